@@ -1,0 +1,3 @@
+# A set of landmarks observed or known at one time.
+std_msgs/Header header
+Landmark[] landmarks

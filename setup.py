@@ -1,0 +1,5 @@
+# Used only by catkin_python_setup(): makes src/iropro (and its sub-packages) importable.
+from setuptools import find_packages, setup
+from catkin_pkg.python_setup import generate_distutils_setup
+
+setup(**generate_distutils_setup(packages=find_packages("src"), package_dir={"": "src"}))

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Builds iropro in a git-ignored catkin workspace (ws/) whose src/iropro links to this repository.
+# src/iropro is a folder of links to the repository's top-level entries (not one link to the
+# root): a link to the root would put ws/ inside its own package, and roslib, which walks the
+# package folder following links, would then find every launch and test file forever.
+# Reconfigures when needed: on the first configure (pitfall P3: env_cached.sh pins an empty
+# PYTHONPATH), when the interpreter changes (P2), or when message, test or CMake files change.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+source "$ROOT/tools/env.sh"
+WS="$IROPRO_WS"
+PKG="$WS/src/iropro"
+mkdir -p "$WS/src"
+[ -L "$PKG" ] && rm "$PKG"
+mkdir -p "$PKG"
+for entry in "$ROOT"/*; do
+  name="$(basename "$entry")"
+  case "$name" in ws|reports) continue ;; esac
+  [ "$(readlink "$PKG/$name" 2>/dev/null)" = "$entry" ] || ln -sfn "$entry" "$PKG/$name"
+done
+for link in "$PKG"/*; do
+  [ -L "$link" ] && [ ! -e "$link" ] && rm "$link"
+done
+cd "$WS"
+ARGS=(-j"${IROPRO_JOBS:-2}" -DPYTHON_EXECUTABLE="$IROPRO_VENV/bin/python3" -DCMAKE_BUILD_TYPE=Release)
+LOG="$WS/build.log"
+
+layout_hash() {
+  # What catkin only notices at configure time: the file lists it globs and the CMake files.
+  (cd "$ROOT" && { find msg srv action scripts test -type f 2>/dev/null | sort;
+                   find . -name CMakeLists.txt -not -path './ws/*' -print0 | sort -z | xargs -0 cat;
+                   cat package.xml setup.py; echo "$IROPRO_VENV"; } | sha1sum | cut -d' ' -f1)
+}
+
+run_make() {
+  # Full output to the log; progress lines to the terminal; the log's tail on failure.
+  local what="$1"; shift
+  echo "[build] catkin_make $what (log: $LOG)"
+  if ! catkin_make "${ARGS[@]}" "$@" >>"$LOG" 2>&1; then
+    tail -60 "$LOG"
+    echo "[build] ERROR: catkin_make $what failed; full log in $LOG" >&2
+    exit 1
+  fi
+  grep -Eo '^\[ *[0-9]+%\] Built target [^ ]+' "$LOG" | tail -3 | sed 's/^/[build]   /' || true
+}
+
+: >"$LOG"
+start=$(date +%s)
+want="$(layout_hash)"
+if [ ! -f build/CMakeCache.txt ]; then
+  run_make "(first configure)"
+  run_make "--force-cmake (once more, so tests see the devel space)" --force-cmake
+elif [ "$(cat build/.iropro-layout 2>/dev/null)" != "$want" ]; then
+  run_make "--force-cmake (files added or CMake changed)" --force-cmake
+else
+  run_make "(incremental)"
+fi
+run_make "tests (C++ test executables)" tests
+echo "$want" > build/.iropro-layout
+echo "[build] done in $(( $(date +%s) - start )) s"
