@@ -1,0 +1,427 @@
+"""Executing a plan: keyframes re-targeted onto the bound landmarks, IK, timed trajectories,
+gripper steps, and the robot's mental model of the world, checked against perception.
+
+For each plan step:
+  1. bind the action's parameters to the step's landmarks (their poses from the mental model);
+  2. dry-run the keyframes on a copy of the mental model: each pose keyframe becomes an absolute
+     tool pose through its reference landmark's top-centre frame (a released object has moved,
+     so later poses relative to it follow it), then a joint target by IK within the joint limits,
+     seeded with the joints saved at demonstration time; a keyframe that no arm configuration
+     reaches stops the step BEFORE the arm moves;
+  3. run it: a minimum-jerk joint trajectory per pose, timed so no joint exceeds
+     speed_fraction x its velocity limit; gripper commands in between;
+  4. update the mental model (thesis 7.3.2): the step's symbolic effects, and the landmark poses,
+     with a held object carried by the hand and set down on what the effects say it is on;
+  5. with check_perception, detect the scene and compare the facts the actions change (on,
+     clear) with the model; a difference stops execution naming the fact.
+
+Drivers are injected (ArmDriver, GripperDriver, kinematics per arm, perceive), so this runs the
+same against the simulator through ROS, or against plain-Python stand-ins in unit tests.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ..domain import (GRIPPER_CLOSE, KEYFRAME_POSE, KIND_OBJECT, ActionModel, Domain,
+                      DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
+                      WorldState)
+from . import geometry
+from .demonstration import BASE, point_to_box_distance
+from .errors import CoreError
+
+
+class MotionError(Exception):
+    """An arm or gripper did not do what it was told (the driver's message says what)."""
+
+
+class Cancelled(Exception):
+    """The user stopped execution."""
+
+
+# --------------------------------------------------------------------------------------------
+# Trajectories
+# --------------------------------------------------------------------------------------------
+@dataclass
+class TrajectoryPoint:
+    positions: List[float]
+    velocities: List[float]
+    accelerations: List[float]
+    time: float                    # seconds from the start of the trajectory
+
+
+def min_jerk_trajectory(start: Sequence[float], goal: Sequence[float],
+                        max_velocity: Sequence[float], speed_fraction: float,
+                        samples: int = 20, min_duration: float = 0.5) -> List[TrajectoryPoint]:
+    """Joint-space minimum-jerk motion whose peak joint speed is speed_fraction x the limit.
+
+    s(u) = 10u^3 - 15u^4 + 6u^5 peaks at 1.875 delta / T, so T = 1.875 max_i |delta_i| / v_i.
+    Starts and ends at rest (zero velocity and acceleration), which the arm driver's tolerance
+    checks like.
+    """
+    q0, q1 = np.asarray(start, float), np.asarray(goal, float)
+    vmax = np.asarray(max_velocity, float) * float(speed_fraction)
+    if q0.shape != q1.shape or q0.shape != vmax.shape:
+        raise ValueError("start, goal and velocity limits must have the same number of joints")
+    if np.any(vmax <= 0):
+        raise ValueError("velocity limits must be positive")
+    delta = q1 - q0
+    duration = max(min_duration, 1.875 * float(np.max(np.abs(delta) / vmax)))
+    pts = []
+    for k in range(1, samples + 1):
+        u = k / samples
+        s = 10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5
+        ds = (30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4) / duration
+        dds = (60 * u - 180 * u ** 2 + 120 * u ** 3) / duration ** 2
+        pts.append(TrajectoryPoint(list(q0 + s * delta), list(ds * delta), list(dds * delta),
+                                   u * duration))
+    return pts
+
+
+# --------------------------------------------------------------------------------------------
+# The mental model
+# --------------------------------------------------------------------------------------------
+class MentalModel:
+    """What the robot believes between detections: a WorldState plus what each hand holds."""
+
+    def __init__(self, state: WorldState, grasp_distance: float = 0.03):
+        self.state = state.copy()
+        self.grasp_distance = grasp_distance
+        self.held: Dict[str, Tuple[str, np.ndarray]] = {}
+
+    def copy(self) -> "MentalModel":
+        m = MentalModel(self.state, self.grasp_distance)
+        m.held = {a: (n, o.copy()) for a, (n, o) in self.held.items()}
+        return m
+
+    def grasp(self, arm: str, tool_pose: geometry.Pose, prefer: Sequence[str] = ()) -> str:
+        """The object at the hand is now held (a preferred one when it is close enough)."""
+        taken = {n for n, _ in self.held.values()}
+        objs = [lm for lm in self.state.landmarks.values()
+                if lm.kind == KIND_OBJECT and lm.name not in taken]
+        scored = sorted((point_to_box_distance(tool_pose[0], lm), lm.name not in prefer,
+                         lm.name, lm) for lm in objs)
+        close = [s for s in scored if s[0] <= self.grasp_distance]
+        if not close:
+            return ""
+        preferred = [s for s in close if not s[1]]
+        lm = (preferred or close)[0][3]
+        offset = np.linalg.inv(geometry.matrix(*tool_pose)) @ \
+            geometry.matrix(lm.position, lm.orientation)
+        self.held[arm] = (lm.name, offset)
+        return lm.name
+
+    def carry(self, arm: str, tool_pose: geometry.Pose) -> None:
+        if arm in self.held:
+            name, offset = self.held[arm]
+            lm = self.state.landmarks[name]
+            pos, quat = geometry.pose_of(geometry.matrix(*tool_pose) @ offset)
+            lm.position, lm.orientation = pos, geometry.yaw_quaternion(geometry.yaw_of(quat))
+
+    def release(self, arm: str, tool_pose: geometry.Pose, support: str = "") -> str:
+        """Let go: the object settles on `support` (or on whatever is under it)."""
+        if arm not in self.held:
+            return ""
+        self.carry(arm, tool_pose)
+        name, _ = self.held.pop(arm)
+        lm = self.state.landmarks[name]
+        below = self.state.landmarks.get(support) if support else self._under(lm)
+        if below is not None:
+            top = below.position[2] + below.size[2] / 2.0
+            lm.position = (lm.position[0], lm.position[1], top + lm.size[2] / 2.0)
+        return name
+
+    def _under(self, lm: Landmark) -> Optional[Landmark]:
+        bottom = lm.position[2] - lm.size[2] / 2.0
+        cands = [o for o in self.state.landmarks.values() if o is not lm and
+                 point_to_box_distance((lm.position[0], lm.position[1], o.position[2]), o) == 0.0
+                 and o.position[2] + o.size[2] / 2.0 <= bottom + 0.02]
+        return max(cands, key=lambda o: o.position[2] + o.size[2] / 2.0, default=None)
+
+    def holding(self, arm: str) -> str:
+        return self.held.get(arm, ("", None))[0]
+
+
+# --------------------------------------------------------------------------------------------
+# Drivers (what execution needs from the robot)
+# --------------------------------------------------------------------------------------------
+class ArmDriver:
+    """Interface: the node implements it with FollowJointTrajectory action clients."""
+
+    def joints(self, arm: str) -> List[float]:
+        raise NotImplementedError
+
+    def follow(self, arm: str, joint_names: Sequence[str], points: Sequence[TrajectoryPoint],
+               should_stop: Callable[[], bool]) -> None:
+        """Run a trajectory to its end; raise MotionError on failure, Cancelled when stopped."""
+        raise NotImplementedError
+
+
+class GripperDriver:
+    def command(self, arm: str, command: str, position: float) -> None:
+        raise NotImplementedError
+
+
+# --------------------------------------------------------------------------------------------
+# Execution
+# --------------------------------------------------------------------------------------------
+@dataclass
+class Motion:
+    keyframe: Keyframe
+    target: Optional[geometry.Pose] = None         # absolute tool pose, for pose keyframes
+    joints: Optional[List[float]] = None
+
+
+@dataclass
+class Progress:
+    step: int
+    steps_total: int
+    keyframe: int
+    keyframes_total: int
+    text: str
+
+
+@dataclass
+class ExecutionResult:
+    success: bool
+    steps_done: int
+    message: str
+    mismatches: List[Predicate] = field(default_factory=list)
+    model: Optional[WorldState] = None          # the mental model at the end
+    perceived: Optional[WorldState] = None      # the last detection, when one was made
+    cancelled: bool = False
+
+
+class PlanExecutor:
+    """Runs plan steps (or a demonstration replay) on the arms; see the module docstring.
+
+    kinematics: arm -> object with joint_names, lower, upper, max_velocity, ik(pos, quat, seed),
+    fk(joints) (iropro.kinematics.ArmKinematics). perceive: (mental model landmarks) ->
+    WorldState, used when check_perception is on.
+    """
+
+    def __init__(self, domain: Domain, vocabulary: Vocabulary, kinematics: Dict[str, object],
+                 arms: ArmDriver, gripper: GripperDriver, speed_fraction: float = 0.7,
+                 perceive: Optional[Callable[[List[Landmark]], WorldState]] = None,
+                 position_tolerance: float = 0.01, orientation_tolerance: float = 0.1,
+                 compared_predicates: Sequence[str] = ("on", "clear")):
+        self.domain = domain
+        self.vocabulary = vocabulary
+        self.kinematics = kinematics
+        self.arms = arms
+        self.gripper = gripper
+        self.speed_fraction = speed_fraction
+        self.perceive = perceive
+        self.position_tolerance = position_tolerance
+        self.orientation_tolerance = orientation_tolerance
+        self.compared = set(compared_predicates)
+        self.feedback: Callable[[Progress], None] = lambda p: None
+        self.should_stop: Callable[[], bool] = lambda: False
+
+    # ---- public -------------------------------------------------------------------------------
+    def execute(self, steps: Sequence[PlanStep], model: MentalModel,
+                check_perception: bool = False) -> ExecutionResult:
+        total = len(steps)
+        perceived = None
+        for i, step in enumerate(steps):
+            label = f"step {i + 1}/{total} ({step.text or step.pddl()})"
+            try:
+                action = self.domain.action(step.action)
+                bindings = action.bind(step.args)
+            except DomainError as exc:
+                return ExecutionResult(False, i, f"{label}: {exc}", model=model.state)
+            missing = [p for p in action.ground(step.args)[0] if not model.state.holds(p)]
+            if missing:
+                facts = ", ".join(f"'{self.vocabulary.english(p)}'" for p in missing)
+                return ExecutionResult(False, i, f"{label}: the robot's model says {facts} "
+                                                 f"does not hold, so the step cannot start. "
+                                                 f"Detect the initial state and plan again",
+                                       model=model.state)
+            try:
+                self.run_step(action, bindings, model, i, total, label)
+            except Cancelled:
+                return ExecutionResult(False, i, f"cancelled during {label}; the arm stopped "
+                                                 f"where it was: detect the scene before "
+                                                 f"planning again", model=model.state,
+                                       cancelled=True)
+            except (CoreError, MotionError) as exc:
+                return ExecutionResult(False, i, f"{label}: {exc}", model=model.state)
+            model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
+            if check_perception and self.perceive is not None:
+                objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
+                perceived = self.perceive(objects)
+                mismatches, text = self.compare(model.state, perceived)
+                if mismatches:
+                    return ExecutionResult(False, i + 1, f"after {label}: {text}. Detect the "
+                                                         f"initial state and plan again from "
+                                                         f"what is there",
+                                           mismatches, model.state, perceived)
+                self._adopt_poses(model, perceived)
+        return ExecutionResult(True, total, f"done: {total} step{'s' if total != 1 else ''}",
+                               model=model.state, perceived=perceived)
+
+    def replay(self, keyframes: Sequence[Keyframe], model: MentalModel,
+               name: str = "demonstration") -> ExecutionResult:
+        """Run recorded keyframes (references are landmark names) on the current scene."""
+        action = ActionModel(name, keyframes=list(keyframes),
+                             arm=keyframes[0].arm if keyframes else "left")
+        try:
+            self.run_step(action, {}, model, 0, 1, f"replay of {name}")
+        except Cancelled:
+            return ExecutionResult(False, 0, f"replay of {name} cancelled", model=model.state,
+                                   cancelled=True)
+        except (CoreError, MotionError) as exc:
+            return ExecutionResult(False, 0, f"replay of {name}: {exc}", model=model.state)
+        return ExecutionResult(True, 1, f"replayed {name}: {len(keyframes)} keyframes",
+                               model=model.state)
+
+    # ---- one step -----------------------------------------------------------------------------
+    def run_step(self, action: ActionModel, bindings: Dict[str, str], model: MentalModel,
+                 index: int, total: int, label: str) -> None:
+        if not action.keyframes:
+            raise CoreError(f"{action.name} has no demonstrated motion: demonstrate it first")
+        supports = {e.args[0]: e.args[1] for e in
+                    (x.substitute(bindings) for x in action.effects)
+                    if e.name == "on" and not e.negated}
+        moved = [a for a in supports]
+        motions = self.plan_step(action, bindings, model.copy(), supports, moved)
+        n = len(motions)
+        for k, m in enumerate(motions):
+            if self.should_stop():
+                raise Cancelled()
+            self.feedback(Progress(index, total, k, n, f"{label} - keyframe {k + 1}/{n}"))
+            kf = m.keyframe
+            if kf.kind == KEYFRAME_POSE:
+                kin = self.kinematics[kf.arm]
+                start = list(self.arms.joints(kf.arm))
+                pts = min_jerk_trajectory(start, m.joints, kin.max_velocity, self.speed_fraction)
+                self.arms.follow(kf.arm, kin.joint_names, pts, self.should_stop)
+                model.carry(kf.arm, m.target)
+            else:
+                self.gripper.command(kf.arm, kf.gripper_command, kf.gripper_position)
+                pose = self._tool_pose(kf.arm, motions, k)
+                if pose is None:
+                    continue
+                if kf.gripper_command == GRIPPER_CLOSE:
+                    model.grasp(kf.arm, pose, prefer=moved)
+                else:
+                    held = model.holding(kf.arm)
+                    model.release(kf.arm, pose, supports.get(held, ""))
+
+    def plan_step(self, action: ActionModel, bindings: Dict[str, str], model: MentalModel,
+                  supports: Dict[str, str], moved: Sequence[str]) -> List[Motion]:
+        """Targets and joint solutions for every keyframe, before anything moves."""
+        motions: List[Motion] = []
+        last: Dict[str, List[float]] = {}
+        for k, kf in enumerate(action.keyframes):
+            if kf.kind != KEYFRAME_POSE:
+                motions.append(Motion(kf))
+                pose = self._tool_pose(kf.arm, motions, k)
+                if pose is not None:
+                    if kf.gripper_command == GRIPPER_CLOSE:
+                        model.grasp(kf.arm, pose, prefer=moved)
+                    else:
+                        held = model.holding(kf.arm)
+                        model.release(kf.arm, pose, supports.get(held, ""))
+                continue
+            target = self.target(kf, bindings, model.state)
+            kin = self.kinematics.get(kf.arm)
+            if kin is None:
+                raise CoreError(f"keyframe {k + 1}: no kinematics for the {kf.arm} arm")
+            seeds = []
+            if len(kf.joint_seed) == len(kin.joint_names):
+                seeds.append(list(kf.joint_seed))
+            if kf.arm in last:
+                seeds.append(last[kf.arm])
+            else:
+                seeds.append(list(self.arms.joints(kf.arm)))
+            joints = self.solve_ik(kin, target, seeds, k)
+            last[kf.arm] = joints
+            motions.append(Motion(kf, target, joints))
+            model.carry(kf.arm, target)
+        return motions
+
+    def target(self, kf: Keyframe, bindings: Dict[str, str], state: WorldState) -> geometry.Pose:
+        """The absolute tool pose of a pose keyframe on this scene."""
+        ref = kf.reference
+        if ref == BASE or not ref:
+            return kf.position, kf.orientation
+        name = bindings.get(ref, ref)
+        if ref.startswith("?") and ref not in bindings:
+            raise CoreError(f"keyframe refers to {ref}, which is not a parameter of the action")
+        lm = state.landmarks.get(name)
+        if lm is None:
+            raise CoreError(f"keyframe refers to {name}, which is not in the scene")
+        return geometry.absolute(geometry.landmark_frame(lm), (kf.position, kf.orientation))
+
+    def solve_ik(self, kin, target: geometry.Pose, seeds: Sequence[Sequence[float]],
+                 k: int) -> List[float]:
+        errors = []
+        lower, upper = np.asarray(kin.lower, float), np.asarray(kin.upper, float)
+        for seed in seeds:
+            try:
+                q = np.asarray(kin.ik(target[0], target[1], seed=list(seed)), float)
+            except Exception as exc:    # IKError from iropro.kinematics, or a numerical failure
+                errors.append(str(exc) or type(exc).__name__)
+                continue
+            if np.any(q < lower - 1e-6) or np.any(q > upper + 1e-6):
+                errors.append("the solution is outside the joint limits")
+                continue
+            pos, quat = kin.fk(list(q))
+            dp = geometry.distance(pos, target[0])
+            da = geometry.angle_between(quat, target[1])
+            if dp > self.position_tolerance or da > self.orientation_tolerance:
+                errors.append(f"closest reach is {dp * 100:.1f} cm and "
+                              f"{math.degrees(da):.0f} deg off")
+                continue
+            return [float(v) for v in np.clip(q, lower, upper)]
+        where = ", ".join(f"{v:.3f}" for v in target[0])
+        raise CoreError(f"keyframe {k + 1}: no arm configuration reaches ({where}) within the "
+                        f"joint limits ({'; '.join(dict.fromkeys(errors))})")
+
+    @staticmethod
+    def _tool_pose(arm: str, motions: Sequence[Motion], k: int) -> Optional[geometry.Pose]:
+        """Where the hand is at keyframe k: the last pose target of that arm before it."""
+        for m in reversed(motions[:k + 1]):
+            if m.target is not None and m.keyframe.arm == arm:
+                return m.target
+        return None
+
+    # ---- checking -----------------------------------------------------------------------------
+    def compare(self, model: WorldState, seen: WorldState) -> Tuple[List[Predicate], str]:
+        """Facts of the compared predicates that differ. Mismatches are stated as the MODEL
+        expects them: a positive literal the model holds and perception does not see, or a
+        negated one the model holds false and perception sees true."""
+        names = set(model.landmarks)
+
+        def relevant(state):
+            return {f for f in state.facts if f.name in self.compared and
+                    all(a in names for a in f.args)}
+
+        expected, got = relevant(model), relevant(seen)
+        missing = sorted(expected - got)
+        extra = sorted(got - expected)
+        say = self.vocabulary.english
+        parts = [f"perception does not see {n} any more" for n, lm in model.landmarks.items()
+                 if lm.kind == KIND_OBJECT and n not in seen.landmarks]
+        parts += [f"perception sees a new object, {n}" for n, lm in seen.landmarks.items()
+                  if lm.kind == KIND_OBJECT and n not in model.landmarks]
+        parts += [f"the robot expected '{say(f)}' but perception does not see it"
+                  for f in missing]
+        parts += [f"perception sees '{say(f)}', which the robot did not expect" for f in extra]
+        mismatches = missing + [f.negate() for f in extra]
+        if not mismatches:
+            return [], ""
+        return mismatches, "; ".join(parts)
+
+    @staticmethod
+    def _adopt_poses(model: MentalModel, seen: WorldState) -> None:
+        """After a matching check, perception's poses are better than the model's estimates."""
+        for n, lm in seen.landmarks.items():
+            if n in model.state.landmarks and lm.kind == KIND_OBJECT:
+                mine = model.state.landmarks[n]
+                mine.position, mine.orientation, mine.size = lm.position, lm.orientation, lm.size

@@ -1,0 +1,852 @@
+"""TeachingCore: every user operation of iRoPro, as the GUI, scripts and tests see it.
+
+One method per operation the study participants used (the activity logs' event kinds: add/open/
+save/quit/rename/copy/delete an action, detect action conditions, change a type, start/stop/
+replay a demonstration, add/delete/negate a condition, generate the action, add/open/save/quit a
+problem, detect the initial state, add/delete initial facts and goal facts, solve, show hints,
+execute). Each one
+  * runs under one lock and in ONE database transaction (a crash loses at most that operation),
+  * restores the in-memory session if it fails, and
+  * returns a Reply (message, warnings, what changed) or raises CoreError with a sentence.
+The node (iropro.core.node) maps each method to a service; nothing here imports rospy.
+
+The robot is reached through a Robot object (detect landmarks, tool pose, joints, gripper) and a
+planner callable; execution drivers come from an executor factory, so the same core runs on the
+simulator, on hardware, or in unit tests.
+"""
+from __future__ import annotations
+
+import copy
+import threading
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence
+
+from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
+                      WorldState)
+from . import language, serialize, transfer
+from .demonstration import Demonstration, DemonstrationRecorder
+from .editing import ActionEditor
+from .errors import CoreError
+from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
+from .hints import PLANNER, Hint, HintFinder
+from .inference import changed_facts, infer_action
+from .problems import ProblemEditor
+from .solving import PLAN_FOUND, PlannerReply, Solution, Solver
+from .store import Store
+from .world import ObjectTracker, Perception, WorldStateBuilder
+
+SECTION_BEFORE = ("precondition", "preconditions", "before", "pre")
+SECTION_AFTER = ("effect", "effects", "after", "eff")
+
+
+class Robot:
+    """What the core needs from the robot (the node implements it over ROS).
+
+    trusts_types: detect() returns landmarks whose types are right (simulator ground truth).
+    """
+
+    trusts_types = False
+
+    def detect(self) -> List[Landmark]:
+        raise CoreError("no perception is connected")
+
+    def tool_pose(self, arm: str):
+        raise CoreError("no arm is connected")
+
+    def joints(self, arm: str) -> List[float]:
+        raise CoreError("no arm is connected")
+
+    def gripper(self, arm: str, command: str, position: float) -> str:
+        """Command the gripper; returns the held object's name when the robot knows it."""
+        raise CoreError("no gripper is connected")
+
+
+@dataclass
+class Reply:
+    message: str
+    warnings: List[str] = field(default_factory=list)
+    action: Optional[ActionModel] = None
+    problem: Optional[Problem] = None
+    state: Optional[WorldState] = None
+    lines: List[str] = field(default_factory=list)        # English, for the GUI's text panel
+    names: List[str] = field(default_factory=list)        # all actions / problems
+    notes: Dict[str, str] = field(default_factory=dict)   # landmark -> why (type, place)
+    keyframes: int = 0
+    solution: Optional[Solution] = None
+    files: List[str] = field(default_factory=list)
+
+
+class TeachingCore:
+    def __init__(self, cell, store: Store, robot: Optional[Robot] = None,
+                 planner: Optional[Callable[[str, str, float], PlannerReply]] = None,
+                 executor_factory: Optional[Callable[[Domain], PlanExecutor]] = None,
+                 domain_name: str = "iropro", time_limit: float = 10.0,
+                 grasp_distance: float = 0.03):
+        self.cell = cell
+        self.store = store
+        self.robot = robot or Robot()
+        self.domain_name = domain_name
+        self.vocabulary = cell.vocabulary()
+        self.tracker = ObjectTracker()
+        self.builder = WorldStateBuilder(cell, self.tracker)
+        self.editor = ActionEditor(self.vocabulary)
+        self.problem_editor = ProblemEditor(self.vocabulary, cell.static_facts)
+        self.hint_finder = HintFinder(self.vocabulary)
+        self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit)
+        self.executor_factory = executor_factory
+        self.recorder = DemonstrationRecorder(grasp_distance)
+        self.world: Optional[WorldState] = None
+        self.world_notes: Dict[str, str] = {}
+        self.current_action = ""
+        self.current_problem = ""
+        self.busy = ""
+        self._stop = threading.Event()
+        self._lock = threading.RLock()
+        # listeners: the node publishes on these
+        self.on_world: Callable[[WorldState], None] = lambda s: None
+        self.on_action: Callable[[Optional[ActionModel]], None] = lambda a: None
+        self.on_problem: Callable[[Optional[Problem]], None] = lambda p: None
+        self.on_plan: Callable[[Optional[Solution]], None] = lambda s: None
+        self._restore()
+
+    # =========================================================================================
+    # plumbing
+    # =========================================================================================
+    def _restore(self) -> None:
+        with self.store.transaction():
+            if self.store.get_domain(self.domain_name) is None:
+                self.store.put_domain(self.domain_name, {
+                    "types": self.cell.types.parents,
+                    "predicates": {p.name: list(p.param_types)
+                                   for p in self.cell.predicates.values()},
+                    "workcell": self.cell.source})
+            self.tracker.load_dict(self.store.get_session("tracker", {}))
+            serialize.recorder_from(self.recorder, self.store.get_session("recorder"))
+            w = self.store.get_session("world")
+            self.world = serialize.state_from(serialize.Located("database: session.world"), w,
+                                              "world") if w else None
+            self.current_action = self.store.get_session("current_action", "")
+            self.current_problem = self.store.get_session("current_problem", "")
+
+    def _save_session(self) -> None:
+        self.store.put_session("tracker", self.tracker.to_dict())
+        self.store.put_session("recorder", serialize.recorder_to(self.recorder))
+        self.store.put_session("world", serialize.state_to(self.world))
+        self.store.put_session("current_action", self.current_action)
+        self.store.put_session("current_problem", self.current_problem)
+
+    @contextmanager
+    def _operation(self):
+        """Lock + one transaction + the in-memory session restored if anything fails."""
+        with self._lock:
+            saved = (copy.deepcopy(self.tracker.to_dict()), serialize.recorder_to(self.recorder),
+                     self.world, dict(self.world_notes), self.current_action,
+                     self.current_problem)
+            try:
+                with self.store.transaction():
+                    yield
+                    self._save_session()
+            except BaseException:
+                tracker, recorder, world, notes, act, prob = saved
+                self.tracker.load_dict(tracker)
+                serialize.recorder_from(self.recorder, recorder)
+                self.world, self.world_notes = world, notes
+                self.current_action, self.current_problem = act, prob
+                raise
+
+    def domain(self) -> Domain:
+        actions = [self._action(n) for n in self.store.action_names(self.domain_name)]
+        return Domain(self.domain_name, self.cell.types, list(self.cell.predicates.values()),
+                      actions)
+
+    def _where(self, kind: str, name: str) -> serialize.Located:
+        return serialize.Located(f"database: {kind} '{name}'")
+
+    def _action(self, name: str) -> ActionModel:
+        real = self._find(self.store.action_names(self.domain_name), name, "action")
+        return serialize.action_from(self._where("action", real),
+                                     self.store.get_action(self.domain_name, real), "")
+
+    def _problem(self, name: str) -> Problem:
+        real = self._find(self.store.problem_names(self.domain_name), name, "problem")
+        return serialize.problem_from(self._where("problem", real),
+                                      self.store.get_problem(self.domain_name, real), "")
+
+    @staticmethod
+    def _find(names: List[str], name: str, kind: str) -> str:
+        for n in names:
+            if n.lower() == (name or "").lower():
+                return n
+        if not name:
+            raise CoreError(f"no {kind} given (and none is open)")
+        raise CoreError(f"no {kind} named '{name}' ({kind}s: {', '.join(names) or 'none yet'})")
+
+    def _put_action(self, a: ActionModel) -> None:
+        self.store.put_action(self.domain_name, a.name, serialize.action_to(a))
+
+    def _put_problem(self, p: Problem) -> None:
+        self.store.put_problem(self.domain_name, p.name, serialize.problem_to(p))
+
+    def _new_name(self, name: str, kind: str, existing: List[str]) -> str:
+        name = (name or "").strip()
+        if not transfer.NAME_RE.match(name):
+            raise CoreError(f"'{name}' cannot be {kind} name: use one word of letters, digits, "
+                            f"'-' and '_' starting with a letter (e.g. move-vacuum)")
+        if name.lower() in {"not", "and", "or", "define"}:
+            raise CoreError(f"'{name}' is a PDDL keyword and cannot be {kind} name")
+        clash = [n for n in existing if n.lower() == name.lower()]
+        if clash:
+            raise CoreError(f"there is already {kind} named '{clash[0]}'")
+        return name
+
+    def _latest_demo(self, action: str):
+        row = self.store.latest_demonstration(self.domain_name, action)
+        if row is None:
+            return None, None, {}
+        demo_id, data = row
+        demo, bindings = serialize.demonstration_from(self._where("demonstration", action),
+                                                      data, "")
+        return demo_id, demo, bindings
+
+    def _action_reply(self, a: ActionModel, message: str, warnings=()) -> Reply:
+        _, demo, bindings = self._latest_demo(a.name)
+        lines = language.describe_action(self.vocabulary, a)
+        if bindings:
+            lines.append("demonstrated with: " + ", ".join(
+                f"{language.strip(k)} = {v}" for k, v in bindings.items()))
+        return Reply(message, list(warnings), action=a, lines=lines,
+                     names=self.store.action_names(self.domain_name),
+                     keyframes=len(a.keyframes))
+
+    def _problem_reply(self, p: Problem, message: str, warnings=()) -> Reply:
+        return Reply(message, list(warnings), problem=p,
+                     lines=language.describe_problem(self.vocabulary, p),
+                     names=self.store.problem_names(self.domain_name))
+
+    def _refuse_if_busy(self, what: str) -> None:
+        if self.busy:
+            raise CoreError(f"cannot {what} while {self.busy}: wait for it or stop it")
+
+    # ---- perception --------------------------------------------------------------------------
+    def _perceive(self) -> Perception:
+        boxes = self.robot.detect()
+        return self.builder.build(boxes, trust_types=self.robot.trusts_types)
+
+    def _perceive_following(self, objects: Sequence[Landmark]) -> WorldState:
+        """For execution checks: names follow the mental model, then a fresh detection."""
+        with self._lock:
+            self.tracker.follow(objects)
+            return self._perceive().state
+
+    # =========================================================================================
+    # world
+    # =========================================================================================
+    def detect_world(self) -> Reply:
+        with self._operation():
+            p = self._perceive()
+            self.world, self.world_notes = p.state, p.notes
+        self.on_world(self.world)
+        return Reply(f"detected {len(p.state.landmarks)} landmarks, {len(p.state.facts)} facts",
+                     p.warnings, state=p.state, notes=p.notes,
+                     lines=language.describe_state(self.vocabulary, p.state, with_reasons=True))
+
+    # =========================================================================================
+    # actions
+    # =========================================================================================
+    def list_actions(self) -> Reply:
+        names = self.store.action_names(self.domain_name)
+        return Reply(f"{len(names)} actions", names=names)
+
+    def add_action(self, name: str, arm: str = "left") -> Reply:
+        if arm not in ("left", "right"):
+            raise CoreError(f"arm must be left or right, got '{arm}'")
+        with self._operation():
+            name = self._new_name(name, "an action", self.store.action_names(self.domain_name))
+            a = ActionModel(name, arm=arm)
+            self._put_action(a)
+            self.current_action = name
+        self.on_action(a)
+        return self._action_reply(a, f"new action {name} on the {arm} arm: demonstrate it")
+
+    def open_action(self, name: str) -> Reply:
+        with self._operation():
+            a = self._action(name)
+            self.current_action = a.name
+        self.on_action(a)
+        return self._action_reply(a, f"opened {a.name}")
+
+    def save_action(self, name: str = "") -> Reply:
+        """Everything is already stored; saving checks the action and says what is missing."""
+        with self._operation():
+            a = self._action(name or self.current_action)
+            warnings = self.editor.problems(a)
+            if not a.keyframes:
+                warnings.append(f"{a.name} has no demonstrated motion yet")
+            if not a.effects:
+                warnings.append(f"{a.name} has no effects, so the planner never needs it")
+        return self._action_reply(a, f"{a.name} is saved", warnings)
+
+    def quit_action(self, name: str = "") -> Reply:
+        with self._operation():
+            a = self._action(name or self.current_action)
+            if self.recorder.active and self.recorder.demo.action == a.name:
+                raise CoreError(f"a demonstration of {a.name} is running: stop it first")
+            self.current_action = ""
+        self.on_action(None)
+        return Reply(f"closed {a.name}", names=self.store.action_names(self.domain_name))
+
+    def rename_action(self, name: str, new_name: str) -> Reply:
+        with self._operation():
+            a = self._action(name or self.current_action)
+            if self.recorder.active and self.recorder.demo.action == a.name:
+                raise CoreError(f"a demonstration of {a.name} is running: stop it first")
+            others = [n for n in self.store.action_names(self.domain_name) if n != a.name]
+            new = self._new_name(new_name, "an action", others)
+            old, a.name = a.name, new
+            self.store.rename_action(self.domain_name, old, new, serialize.action_to(a))
+            if self.current_action == old:
+                self.current_action = new
+        self.on_action(a)
+        return self._action_reply(a, f"renamed {old} to {new}")
+
+    def copy_action(self, name: str, new_name: str) -> Reply:
+        with self._operation():
+            a = self._action(name or self.current_action)
+            new = self._new_name(new_name, "an action", self.store.action_names(self.domain_name))
+            old = a.name
+            a.name = new
+            self._put_action(a)
+            _, demo, bindings = self._latest_demo(old)
+            if demo is not None:
+                demo.action = new
+                self.store.add_demonstration(self.domain_name, new,
+                                             serialize.demonstration_to(demo, bindings))
+            self.current_action = new
+        self.on_action(a)
+        return self._action_reply(a, f"copied {old} to {new} (with its demonstration)")
+
+    def delete_action(self, name: str) -> Reply:
+        with self._operation():
+            a = self._action(name or self.current_action)
+            if self.recorder.active and self.recorder.demo.action == a.name:
+                raise CoreError(f"a demonstration of {a.name} is running: stop it first")
+            self.store.delete_action(self.domain_name, a.name)
+            if self.current_action == a.name:
+                self.current_action = ""
+        self.on_action(None)
+        return Reply(f"deleted {a.name} and its demonstrations",
+                     names=self.store.action_names(self.domain_name))
+
+    # ---- conditions from perception -----------------------------------------------------------
+    def detect_conditions(self, name: str, which: str) -> Reply:
+        """Capture the before-state ('precondition') or the after-state ('effect') of the
+        action's demonstration from perception; shows the conditions they imply."""
+        w = (which or "").strip().lower()
+        if w not in SECTION_BEFORE + SECTION_AFTER:
+            raise CoreError(f"detect conditions for 'precondition' or 'effect', got '{which}'")
+        with self._operation():
+            a = self._action(name or self.current_action)
+            if self.recorder.active:
+                raise CoreError("a demonstration is running: its start and stop capture the "
+                                "states; stop it first")
+            p = self._perceive()
+            self.world, self.world_notes = p.state, p.notes
+            demo_id, demo, bindings = self._latest_demo(a.name)
+            if demo is None:
+                demo = Demonstration(a.name, a.arm)
+            if w in SECTION_BEFORE:
+                demo.before = p.state
+            else:
+                demo.after = p.state
+            data = serialize.demonstration_to(demo, bindings)
+            if demo_id is None:
+                self.store.add_demonstration(self.domain_name, a.name, data)
+            else:
+                self.store.update_demonstration(demo_id, data)
+        self.on_world(self.world)
+        lines = language.describe_state(self.vocabulary, p.state, with_reasons=True)
+        if demo.complete:
+            pre, eff = changed_facts(demo.before, demo.after)
+            lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
+                                               or "nothing"),
+                     "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
+                                               or "nothing")] + lines
+        what = "before" if w in SECTION_BEFORE else "after"
+        return Reply(f"captured the {what}-state of {a.name}: {len(p.state.facts)} facts",
+                     p.warnings, action=a, state=p.state, lines=lines, notes=p.notes)
+
+    # ---- demonstration ------------------------------------------------------------------------
+    def start_demo(self, name: str = "", arm: str = "") -> Reply:
+        with self._operation():
+            self._refuse_if_busy("start a demonstration")
+            a = self._action(name or self.current_action)
+            arm = arm or a.arm
+            p = self._perceive()
+            self.recorder.start(a.name, arm, p.state)
+            self.world, self.world_notes = p.state, p.notes
+            self.current_action = a.name
+            if arm != a.arm:
+                a.arm = arm
+                self._put_action(a)
+        self.on_world(self.world)
+        return Reply(f"demonstrating {a.name} on the {arm} arm: move the arm and save poses",
+                     p.warnings, action=a, state=p.state, notes=p.notes,
+                     lines=language.describe_state(self.vocabulary, p.state, with_reasons=True))
+
+    def save_pose(self, arm: str = "", reference: str = "") -> Reply:
+        with self._operation():
+            if not self.recorder.active:
+                raise CoreError("no demonstration is running: start one first")
+            arm = arm or self.recorder.demo.arm
+            pose = self.robot.tool_pose(arm)
+            joints = self.robot.joints(arm)
+            kf = self.recorder.save_pose(arm, pose, joints, reference)
+            n = len(self.recorder.demo.keyframes)
+        how = "chosen" if reference else "nearest"
+        d = (sum(v * v for v in kf.position)) ** 0.5
+        return Reply(f"pose {n} saved on the {arm} arm, relative to {kf.reference} "
+                     f"({how}; {d * 100:.1f} cm from its top centre)", keyframes=n)
+
+    def gripper(self, arm: str = "", command: str = "", position: float = 0.0) -> Reply:
+        """Open/close the gripper; during a demonstration this is also a recorded step."""
+        with self._operation():
+            if not arm:
+                if not self.recorder.active:
+                    raise CoreError("say which arm's gripper (left or right)")
+                arm = self.recorder.demo.arm
+            if command not in ("open", "close"):
+                raise CoreError(f"gripper command must be open or close, got '{command}'")
+            if command == "open" and not position:
+                position = 100.0
+            hint = self.robot.gripper(arm, command, position)
+            if not self.recorder.active:
+                return Reply(f"{arm} gripper: {command}")
+            pose = self.robot.tool_pose(arm)
+            self.recorder.gripper(arm, command, position, pose, hint)
+            n = len(self.recorder.demo.keyframes)
+            held = self.recorder.holding(arm)
+        what = f", holding {held}" if held else ""
+        return Reply(f"gripper step {n}: {arm} {command}{what}", keyframes=n)
+
+    def stop_demo(self) -> Reply:
+        with self._operation():
+            if not self.recorder.active:
+                raise CoreError("no demonstration is running")
+            p = self._perceive()
+            demo = self.recorder.stop(p.state)
+            self.world, self.world_notes = p.state, p.notes
+            self.store.add_demonstration(self.domain_name, demo.action,
+                                         serialize.demonstration_to(demo, {}))
+            a = self._action(demo.action)
+        self.on_world(self.world)
+        pre, eff = changed_facts(demo.before, demo.after)
+        lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
+                                           or "nothing"),
+                 "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
+                                           or "nothing")]
+        return Reply(f"demonstration of {demo.action} stopped: {len(demo.keyframes)} keyframes; "
+                     f"generate the action to use it", demo.notes + p.warnings, action=a,
+                     state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes)
+
+    def generate_action(self, name: str = "") -> Reply:
+        """Infer parameters, preconditions and effects from the latest demonstration."""
+        with self._operation():
+            a = self._action(name or self.current_action)
+            demo_id, demo, _ = self._latest_demo(a.name)
+            if demo is None:
+                raise CoreError(f"{a.name} has not been demonstrated yet: start a demonstration")
+            inf = infer_action(a.name, demo, self.vocabulary)
+            inf.action.arm = demo.arm
+            self._put_action(inf.action)
+            self.store.update_demonstration(demo_id,
+                                            serialize.demonstration_to(demo, inf.bindings))
+            self.current_action = a.name
+        self.on_action(inf.action)
+        replaced = " (replacing its previous conditions)" if a.preconditions or a.effects else ""
+        return self._action_reply(inf.action, f"generated {a.name} from its demonstration"
+                                              f"{replaced}", inf.notes)
+
+    def replay_demo(self, name: str = "") -> Reply:
+        """Replay the latest demonstration at once on the scene as perceived now."""
+        with self._operation():
+            self._refuse_if_busy("replay")
+            if self.recorder.active:
+                raise CoreError("stop the demonstration before replaying it")
+            a = self._action(name or self.current_action)
+            _, demo, _ = self._latest_demo(a.name)
+            if demo is None or not demo.keyframes:
+                raise CoreError(f"{a.name} has no demonstration to replay")
+            p = self._perceive()
+            self.world, self.world_notes = p.state, p.notes
+            executor = self._executor()
+            self.busy = f"replaying {a.name}"
+        self.on_world(self.world)
+        try:
+            result = executor.replay(demo.keyframes, MentalModel(p.state), a.name)
+        finally:
+            self.busy = ""
+        if not result.success:
+            raise CoreError(result.message)
+        return Reply(result.message, state=p.state, keyframes=len(demo.keyframes))
+
+    # ---- editing ------------------------------------------------------------------------------
+    def edit_condition(self, name: str, section: str, given, op: str = "add") -> Reply:
+        """op: add, delete (remove) or negate a precondition or effect (Predicate or English)."""
+        with self._operation():
+            a = self._action(name or self.current_action)
+            _, _, bindings = self._latest_demo(a.name)
+            if op == "add":
+                e = self.editor.add(a, section, given, bindings)
+            elif op in ("delete", "remove"):
+                e = self.editor.remove(a, section, given, bindings)
+            elif op == "negate":
+                e = self.editor.negate(a, section, given, bindings)
+            else:
+                raise CoreError(f"unknown condition operation '{op}' (add, delete, negate)")
+            self._put_action(e.action)
+        self.on_action(e.action)
+        return self._action_reply(e.action, e.message, e.warnings)
+
+    def change_parameter_type(self, name: str, parameter: str, new_type: str) -> Reply:
+        with self._operation():
+            a = self._action(name or self.current_action)
+            e = self.editor.set_type(a, parameter, new_type)
+            self._put_action(e.action)
+        self.on_action(e.action)
+        return self._action_reply(e.action, e.message, e.warnings)
+
+    # =========================================================================================
+    # problems
+    # =========================================================================================
+    def list_problems(self) -> Reply:
+        names = self.store.problem_names(self.domain_name)
+        return Reply(f"{len(names)} problems", names=names)
+
+    def add_problem(self, name: str) -> Reply:
+        with self._operation():
+            if not self.store.action_names(self.domain_name):
+                raise CoreError("teach an action first: a problem is solved with the actions "
+                                "the robot knows")
+            name = self._new_name(name, "a problem", self.store.problem_names(self.domain_name))
+            p = Problem(name, self.domain_name)
+            self._put_problem(p)
+            self.current_problem = name
+        self.on_problem(p)
+        return self._problem_reply(p, f"new problem {name}: detect its initial state")
+
+    def open_problem(self, name: str) -> Reply:
+        with self._operation():
+            p = self._problem(name)
+            self.current_problem = p.name
+            plan = self.store.latest_plan(self.domain_name, p.name)
+        self.on_problem(p)
+        r = self._problem_reply(p, f"opened {p.name}")
+        if plan:
+            r.solution = serialize.solution_from(self._where("plan", p.name), plan, "")
+            self.on_plan(r.solution)
+        return r
+
+    def save_problem(self, name: str = "") -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            warnings = []
+            if not p.objects:
+                warnings.append(f"{p.name} has no objects: detect its initial state")
+            if not p.goal:
+                warnings.append(f"{p.name} has no goal yet")
+        return self._problem_reply(p, f"{p.name} is saved", warnings)
+
+    def quit_problem(self, name: str = "") -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            self.current_problem = ""
+        self.on_problem(None)
+        return Reply(f"closed {p.name}", names=self.store.problem_names(self.domain_name))
+
+    def rename_problem(self, name: str, new_name: str) -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            others = [n for n in self.store.problem_names(self.domain_name) if n != p.name]
+            new = self._new_name(new_name, "a problem", others)
+            old, p.name = p.name, new
+            self.store.rename_problem(self.domain_name, old, new, serialize.problem_to(p))
+            if self.current_problem == old:
+                self.current_problem = new
+        self.on_problem(p)
+        return self._problem_reply(p, f"renamed {old} to {new}")
+
+    def copy_problem(self, name: str, new_name: str) -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            new = self._new_name(new_name, "a problem", self.store.problem_names(self.domain_name))
+            old, p.name = p.name, new
+            self._put_problem(p)
+            self.current_problem = new
+        self.on_problem(p)
+        return self._problem_reply(p, f"copied {old} to {new}")
+
+    def delete_problem(self, name: str) -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            self.store.delete_problem(self.domain_name, p.name)
+            if self.current_problem == p.name:
+                self.current_problem = ""
+        self.on_problem(None)
+        return Reply(f"deleted {p.name} and its plans",
+                     names=self.store.problem_names(self.domain_name))
+
+    def detect_initial_state(self, name: str = "", use_model: bool = False) -> Reply:
+        """Objects and initial facts from perception, or (use_model) from the robot's world
+        model, e.g. where the last execution left things (thesis 7.4.1)."""
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            if use_model:
+                if self.world is None:
+                    raise CoreError("the robot has no world model yet: detect the scene")
+                state, warnings, notes = self.world, [], dict(self.world_notes)
+            else:
+                perc = self._perceive()
+                self.world, self.world_notes = perc.state, perc.notes
+                state, warnings, notes = perc.state, perc.warnings, perc.notes
+            e = self.problem_editor.redetect(p, state)
+            self._put_problem(e.problem)
+            self.current_problem = p.name
+        self.on_world(self.world)
+        self.on_problem(e.problem)
+        r = self._problem_reply(e.problem, e.message, warnings + e.warnings)
+        r.state, r.notes = state, notes
+        r.lines += language.describe_state(self.vocabulary, state, with_reasons=True)
+        return r
+
+    def edit_initial_state(self, name: str, given, op: str = "add") -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            if op == "add":
+                e = self.problem_editor.add_init(p, given)
+            elif op in ("delete", "remove"):
+                e = self.problem_editor.remove_init(p, given)
+            else:
+                raise CoreError(f"unknown initial-state operation '{op}' (add, delete)")
+            self._put_problem(e.problem)
+        self.on_problem(e.problem)
+        return self._problem_reply(e.problem, e.message, e.warnings)
+
+    def edit_goal(self, name: str, given, op: str = "add") -> Reply:
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            if op == "add":
+                e = self.problem_editor.add_goal(p, given)
+            elif op in ("delete", "remove"):
+                e = self.problem_editor.remove_goal(p, given)
+            else:
+                raise CoreError(f"unknown goal operation '{op}' (add, delete)")
+            self._put_problem(e.problem)
+        self.on_problem(e.problem)
+        return self._problem_reply(e.problem, e.message, e.warnings)
+
+    def change_object_type(self, name: str, obj: str, new_type: str) -> Reply:
+        """Correct a perceived type; remembered for later detections of the same object."""
+        with self._operation():
+            p = self._problem(name or self.current_problem)
+            was_unknown = any(n.lower() == obj.lower() and lm.type == UNKNOWN_TYPE
+                              for n, lm in p.landmarks.items())
+            e = self.problem_editor.set_object_type(p, obj, new_type)
+            real = [n for n in e.problem.objects if n.lower() == obj.lower()][0]
+            if was_unknown:
+                # its place was never derived (unknown objects get no facts): derive them now
+                perc = self.builder.build(list(lm for lm in e.problem.landmarks.values()
+                                               if lm.kind == "object"), trust_types=True,
+                                          keep_names=True)
+                redo = self.problem_editor.redetect(e.problem, perc.state)
+                e.problem = redo.problem
+                e.warnings += ["the initial state was derived again from the detection"]
+            self.tracker.override_type(real, new_type)
+            if self.world is not None and real in self.world.landmarks:
+                self.world.landmarks[real].type = new_type
+            self._put_problem(e.problem)
+        self.on_problem(e.problem)
+        return self._problem_reply(e.problem, e.message, e.warnings)
+
+    # ---- planning -----------------------------------------------------------------------------
+    def solve(self, name: str = "", time_limit: float = 0.0) -> Reply:
+        with self._lock:
+            p = self._problem(name or self.current_problem)
+            domain = self.domain()
+        sol = self.solver.solve(domain, p, time_limit)     # no lock held while planning
+        with self._operation():
+            self._problem(p.name)          # still there?
+            self.store.add_plan(self.domain_name, p.name, serialize.solution_to(sol))
+        self.on_plan(sol)
+        r = self._problem_reply(p, sol.message, sol.warnings)
+        r.solution = sol
+        r.lines = ([f"{i + 1}. {s.text}" for i, s in enumerate(sol.steps)] +
+                   [f"hint: {h.text}" for h in sol.hints])
+        return r
+
+    def show_hints(self, name: str = "") -> Reply:
+        """Hints from the model as it is now, plus what the planner said at the last solve."""
+        with self._lock:
+            p = self._problem(name or self.current_problem)
+            domain = self.domain()
+            plan = self.store.latest_plan(self.domain_name, p.name)
+        from .solving import planning_problem
+        prob, warnings = planning_problem(domain, p)
+        hints = self.hint_finder.find(domain, prob)
+        if plan:
+            for h in plan.get("hints", []):
+                if h.get("kind") == PLANNER and h.get("text") not in [x.text for x in hints]:
+                    hints.append(Hint(PLANNER, h["text"]))
+        r = self._problem_reply(p, f"{len(hints)} hint{'s' if len(hints) != 1 else ''} for "
+                                   f"{p.name}" if hints else
+                                f"nothing in the model stops {p.name} from being solved",
+                                warnings)
+        r.lines = [h.text for h in hints] + language.describe_problem(self.vocabulary, p) + \
+            [line for a in domain.actions for line in language.describe_action(self.vocabulary,
+                                                                                  a)]
+        r.solution = Solution(p.name, plan["outcome"] if plan else "", r.message, hints=hints)
+        return r
+
+    # ---- execution ----------------------------------------------------------------------------
+    def _executor(self) -> PlanExecutor:
+        if self.executor_factory is None:
+            raise CoreError("no arms are connected: execution is not available")
+        ex = self.executor_factory(self.domain())
+        ex.perceive = self._perceive_following
+        ex.should_stop = self._stop.is_set
+        self._stop.clear()
+        return ex
+
+    def stop(self) -> Reply:
+        """Stop a running execution or replay (the arm halts)."""
+        was = self.busy
+        self._stop.set()
+        return Reply(f"stopping: {was}" if was else "nothing is running")
+
+    def execute(self, name: str = "", steps: Sequence[PlanStep] = (),
+                check_perception: bool = True,
+                feedback: Callable[[Progress], None] = lambda p: None,
+                should_stop: Callable[[], bool] = lambda: False) -> ExecutionResult:
+        with self._operation():
+            self._refuse_if_busy("execute")
+            if self.recorder.active:
+                raise CoreError("a demonstration is running: stop it before executing a plan")
+            p = self._problem(name or self.current_problem)
+            if not steps:
+                plan = self.store.latest_plan(self.domain_name, p.name)
+                if not plan or plan.get("outcome") != PLAN_FOUND:
+                    raise CoreError(f"{p.name} has no plan to execute: solve it first")
+                steps = serialize.solution_from(self._where("plan", p.name), plan, "").steps
+            if not p.landmarks:
+                raise CoreError(f"{p.name} has no geometry (imported from PDDL?): detect its "
+                                f"initial state first")
+            missing = [s for s in steps for a in s.args if a not in p.objects]
+            if missing:
+                raise CoreError(f"the plan names objects that {p.name} does not have "
+                                f"({', '.join(sorted(set(a for s in missing for a in s.args)))})"
+                                f": solve it again")
+            executor = self._executor()
+            user_stop = executor.should_stop
+            executor.should_stop = lambda: user_stop() or should_stop()
+            executor.feedback = feedback
+            self.busy = f"executing {p.name}"
+        try:
+            result = executor.execute(list(steps), MentalModel(p.initial_state()),
+                                      check_perception)
+        finally:
+            self.busy = ""
+        with self._operation():
+            self.world = result.perceived if (result.mismatches and result.perceived) \
+                else result.model
+        if self.world is not None:
+            self.on_world(self.world)
+        return result
+
+    # =========================================================================================
+    # transfer
+    # =========================================================================================
+    def export(self, path: str, fmt: str = "json") -> Reply:
+        with self._lock:
+            domain = self.domain()
+            problems = [self._problem(n) for n in self.store.problem_names(self.domain_name)]
+            if fmt == "pddl":
+                files = transfer.export_pddl(path, domain, problems)
+            elif fmt == "json":
+                c = transfer.Contents(domain.actions, problems=problems)
+                for a in domain.actions:
+                    for _, d in self.store.demonstrations(self.domain_name):
+                        if d.get("action") == a.name:
+                            c.demonstrations.append(serialize.demonstration_from(
+                                self._where("demonstration", a.name), d, ""))
+                c.plans = [serialize.solution_from(self._where("plan", d["problem"]), d, "")
+                           for d in self.store.plans(self.domain_name)]
+                files = transfer.export_bundle(path, domain, c)
+            else:
+                raise CoreError(f"export format must be pddl or json, got '{fmt}'")
+        return Reply(f"exported {len(domain.actions)} actions and {len(problems)} problems to "
+                     f"{', '.join(files)}", files=files)
+
+    def import_(self, paths: Sequence[str], fmt: str = "", replace: bool = False) -> Reply:
+        paths = [p for p in paths if p]
+        if not paths:
+            raise CoreError("no file given to import")
+        fmt = fmt or ("json" if paths[0].endswith(".json") else "pddl")
+        if fmt == "json":
+            if len(paths) != 1:
+                raise CoreError("import one JSON bundle at a time")
+            c = transfer.import_bundle(paths[0], self.vocabulary)
+        elif fmt == "pddl":
+            c = transfer.import_pddl(list(paths), self.vocabulary)
+        else:
+            raise CoreError(f"import format must be pddl or json, got '{fmt}'")
+        with self._operation():
+            actions = self.store.action_names(self.domain_name)
+            problems = self.store.problem_names(self.domain_name)
+            clashes = [a.name for a in c.actions if a.name.lower() in map(str.lower, actions)] + \
+                [p.name for p in c.problems if p.name.lower() in map(str.lower, problems)]
+            if clashes and not replace:
+                raise CoreError(f"already there: {', '.join(clashes)}; import with replace to "
+                                f"overwrite them, or rename them first")
+            for a in c.actions:
+                for old in [n for n in actions if n.lower() == a.name.lower()]:
+                    self.store.delete_action(self.domain_name, old)
+                self._put_action(a)
+            for p in c.problems:
+                for old in [n for n in problems if n.lower() == p.name.lower()]:
+                    self.store.delete_problem(self.domain_name, old)
+                p.domain = self.domain_name
+                self._put_problem(p)
+            for demo, bindings in c.demonstrations:
+                self.store.add_demonstration(self.domain_name, demo.action,
+                                             serialize.demonstration_to(demo, bindings))
+            for s in c.plans:
+                self.store.add_plan(self.domain_name, s.problem, serialize.solution_to(s))
+        return Reply(f"imported {len(c.actions)} actions, {len(c.problems)} problems, "
+                     f"{len(c.demonstrations)} demonstrations, {len(c.plans)} plans",
+                     c.warnings, files=list(paths),
+                     names=self.store.action_names(self.domain_name))
+
+    def describe(self, problem: str = "") -> Reply:
+        """The whole domain (and a problem) as PDDL and in English: the debug summary."""
+        from .. import pddl
+        with self._lock:
+            domain = self.domain()
+            lines = []
+            for a in domain.actions:
+                lines += language.describe_action(self.vocabulary, a)
+            r = Reply(f"{len(domain.actions)} actions", lines=lines,
+                      names=self.store.action_names(self.domain_name))
+            r.files = [pddl.write_domain(domain)]
+            if problem:
+                from .solving import planning_problem
+                p = self._problem(problem)
+                prob, r.warnings = planning_problem(domain, p)
+                r.files.append(pddl.write_problem(prob))
+                r.problem = p
+                r.lines += language.describe_problem(self.vocabulary, p)
+        return r
+
+
+def _no_planner(domain_pddl, problem_pddl, time_limit):
+    from .solving import PlannerUnavailable
+    raise PlannerUnavailable("no planner is connected")
