@@ -24,6 +24,7 @@ from iropro.core.execution import ArmDriver, Cancelled, GripperDriver, MotionErr
 from iropro.domain import KIND_OBJECT, UNKNOWN_TYPE, Landmark  # noqa: E402
 
 CELL = workcell.load()
+SPEED_FRACTION = CELL.speed_fraction
 PAD_TOP = CELL.table.height + CELL.pad_size[2]
 DOWN = (1.0, 0.0, 0.0, 0.0)     # tool z pointing down (180 deg about x)
 
@@ -113,3 +114,172 @@ def tool_above(lm, height, yaw=0.0):
     quat = t.quaternion_multiply(geometry.yaw_quaternion(geometry.yaw_of(
         geometry.pose_of(frame)[1]) + yaw), DOWN)
     return (float(top[0]), float(top[1]), float(top[2] + height)), tuple(float(v) for v in quat)
+
+
+def breadth_first_planner(max_states=20000):
+    """A real (small) planner for tests: reads the PDDL text it is given with iropro.pddl,
+    grounds the actions over the typed objects and searches breadth first. Answers like
+    /planner/plan: PLAN_FOUND, EMPTY_PLAN, UNSOLVABLE, TIME_LIMIT (state budget) or PARSE_ERROR."""
+    import itertools
+    from collections import deque
+
+    from iropro import pddl
+    from iropro.core import solving as S
+    from iropro.domain import WorldState
+
+    def plan(domain_pddl, problem_pddl, time_limit):
+        try:
+            dom, _ = pddl.read_domain(domain_pddl, "domain")
+            prob, _ = pddl.read_problem(problem_pddl, "problem", dom)
+        except pddl.PddlError as exc:
+            return S.PlannerReply(S.REPLY_PARSE_ERROR, message=str(exc))
+        objs = prob.objects
+        ground = []
+        for a in dom.actions:
+            choices = [[o for o, t in objs.items() if dom.types.is_a(t, p.type)]
+                       for p in a.parameters]
+            for args in itertools.product(*choices):
+                pre, eff = a.ground(args)
+                ground.append((a.name, args, pre, eff))
+        start = frozenset(prob.init)
+
+        def holds(facts, lit):
+            return (lit.positive() in facts) != lit.negated
+
+        if all(holds(start, g) for g in prob.goal):
+            return S.PlannerReply(S.REPLY_EMPTY_PLAN)
+        seen = {start: None}
+        queue = deque([start])
+        while queue:
+            s = queue.popleft()
+            for name, args, pre, eff in ground:
+                if not all(holds(s, p) for p in pre):
+                    continue
+                w = WorldState(facts=s)
+                w.apply(eff)
+                n = frozenset(w.facts)
+                if n in seen:
+                    continue
+                seen[n] = (s, (name, args))
+                if len(seen) > max_states:
+                    return S.PlannerReply(S.REPLY_TIME_LIMIT, message="state budget spent",
+                                          expanded_states=len(seen))
+                if all(holds(n, g) for g in prob.goal):
+                    steps = []
+                    while seen[n] is not None:
+                        n, step = seen[n]
+                        steps.append(step)
+                    return S.PlannerReply(S.REPLY_PLAN_FOUND, list(reversed(steps)),
+                                          expanded_states=len(seen))
+                queue.append(n)
+        return S.PlannerReply(S.REPLY_UNSOLVABLE, message="search space exhausted",
+                              expanded_states=len(seen))
+
+    return plan
+
+
+class TableWorld:
+    """A small simulated cell for session tests: boxes on the table, a hand per arm.
+
+    Perception reports each box as segmentation would (unknown type, centre, extents); the hand
+    is wherever the test (the "user") or a trajectory puts it; closing the gripper picks the
+    box at the tool point, a held box moves with the hand, opening sets it down on the highest
+    surface under it. It is the Robot, the ArmDriver and the GripperDriver at once.
+    """
+
+    trusts_types = False
+
+    def __init__(self, boxes):
+        from tf import transformations as t
+        self._t = t
+        self.boxes = {}                       # id -> [type, x, y, floor, yaw]
+        for i, (type_name, pos_name) in enumerate(boxes):
+            x, y = CELL.positions[pos_name]
+            self.boxes[f"b{i}"] = [type_name, x, y, PAD_TOP, 0.0]
+        self.hand = {"left": [0.6, 0.7, 0.1, 0.0], "right": [0.66, -0.7, 0.18, 0.0]}
+        self.held = {}
+        self.detections = 0
+        self.fail_detect = False
+
+    # Robot
+    def landmarks(self):
+        out = []
+        for bid, (t, x, y, floor, yaw) in self.boxes.items():
+            out.append(perceived(x, y, CELL.object_types[t].size, yaw, floor))
+        return out
+
+    def detect(self):
+        from iropro.core.errors import CoreError
+        if self.fail_detect:
+            raise CoreError("segmentation: no cloud received in 5 s")
+        self.detections += 1
+        return self.landmarks()
+
+    def tool_pose(self, arm):
+        x, y, z, yaw = self.hand[arm]
+        quat = self._t.quaternion_multiply(geometry.yaw_quaternion(yaw), DOWN)
+        return (x, y, z), tuple(float(v) for v in quat)
+
+    def joints(self, arm):
+        return list(self.hand[arm]) + [0.0, 0.0, 0.0]
+
+    def move_hand(self, arm, pose):
+        """The user (or the arm) puts the hand at a tool pose; a held box comes along."""
+        (x, y, z), quat = pose
+        yaw = geometry.yaw_of(self._t.quaternion_multiply(quat, self._t.quaternion_inverse(DOWN)))
+        old = self.hand[arm]
+        self.hand[arm] = [x, y, z, yaw]
+        if arm in self.held:
+            b = self.boxes[self.held[arm]]
+            b[1] += x - old[0]
+            b[2] += y - old[1]
+            b[3] += z - old[2]
+
+    def gripper(self, arm, command, position):
+        from iropro.core.demonstration import point_to_box_distance
+        if command == "close" and arm not in self.held:
+            point = self.hand[arm][:3]
+            near = sorted((point_to_box_distance(point, lm), bid)
+                          for bid, lm in zip(self.boxes, self.landmarks()))
+            if near and near[0][0] <= 0.02:
+                self.held[arm] = near[0][1]
+        elif command == "open" and arm in self.held:
+            bid = self.held.pop(arm)
+            b = self.boxes[bid]
+            floor = PAD_TOP
+            for other, (t, x, y, f, _) in self.boxes.items():
+                top = f + CELL.object_types[t].size[2]
+                if other != bid and abs(x - b[1]) < 0.03 and abs(y - b[2]) < 0.03 and \
+                        top <= b[3] + 0.01:
+                    floor = max(floor, top)
+            b[3] = floor
+        return ""
+
+    # GripperDriver
+    def command(self, arm, command, position):
+        self.gripper(arm, command, position)
+
+    def where(self):
+        """Ground truth: box type and the position or box it stands on."""
+        out = {}
+        for bid, (t, x, y, f, _) in self.boxes.items():
+            pads = sorted((math.hypot(x - px, y - py), n) for n, (px, py) in CELL.positions.items())
+            out[bid] = (t, pads[0][1] if pads[0][0] < 0.01 else None, round(f - PAD_TOP, 3))
+        return out
+
+
+class TableWorldArms(ArmDriver):
+    """Runs trajectories on TableWorld through the gantry's forward kinematics."""
+
+    def __init__(self, world, kin):
+        self.world, self.kin = world, kin
+        self.trajectories = 0
+
+    def joints(self, arm):
+        return self.world.joints(arm)
+
+    def follow(self, arm, joint_names, points, should_stop):
+        if should_stop():
+            raise Cancelled()
+        self.trajectories += 1
+        self.world.move_hand(arm, self.kin.fk(points[-1].positions))

@@ -124,7 +124,7 @@ def to_parameters(literal: Predicate, action: ActionModel,
             out.append(by_landmark[key])
         else:
             names = ", ".join(strip(p.name) for p in action.parameters) or "none"
-            bound = "; ".join(f"{v} is {strip(k)}" for k, v in (bindings or {}).items())
+            bound = ", ".join(f"{v} is {strip(k)}" for k, v in (bindings or {}).items())
             raise CoreError(f"'{strip(a)}' is not a parameter of {action.name} (its parameters: "
                             f"{names}{'; in its demonstration ' + bound if bound else ''})")
     return Predicate(literal.name, tuple(out), literal.negated)

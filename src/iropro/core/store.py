@@ -68,6 +68,9 @@ class Store:
             self._db.execute("PRAGMA journal_mode=WAL")
             self._db.execute("PRAGMA synchronous=FULL")
             self._db.execute("PRAGMA foreign_keys=ON")
+        except sqlite3.DatabaseError as exc:
+            raise CoreError(f"{path} is not an iropro database ({exc}): move it away or give "
+                            f"~db_path another file") from None
         except (OSError, sqlite3.Error) as exc:
             raise CoreError(f"cannot open the database {path}: {exc}") from None
         self._lock = threading.RLock()
