@@ -1,0 +1,484 @@
+"""iropro_core: the teaching core as a ROS node (a thin shell over iropro.core.session).
+
+Every user operation is a service under ~ (docs/CORE_API.md lists them with their fields and
+errors); plan execution is the actionlib server ~execute. The robot is reached through the
+interfaces of docs/ARCHITECTURE.md: tabletop segmentation (or the simulator's ground truth),
+TF for the gripper tool frames, /robot/joint_states, /sim/gripper, /sim/set_relaxed, the
+FollowJointTrajectory servers per arm, and the planner's /planner/plan.
+"""
+from __future__ import annotations
+
+import threading
+import traceback
+
+import actionlib
+import rospy
+import tf2_ros
+from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger, TriggerResponse
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+from .. import rosmsg, workcell, yamlio
+from .. import msg as M
+from .. import srv as S
+from ..domain import DomainError, Predicate
+from . import solving
+from .errors import CoreError
+from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, PlanExecutor
+from .session import Reply, Robot, TeachingCore
+from .store import Store, default_path
+
+ARMS = ("left", "right")
+JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
+
+
+# --------------------------------------------------------------------------------------------
+# The robot over ROS
+# --------------------------------------------------------------------------------------------
+class RosRobot(Robot, GripperDriver):
+    def __init__(self, cell, perception: str, segment_service: str, segment_timeout: float,
+                 ground_truth_service: str, gripper_service: str, tf_buffer):
+        self.cell = cell
+        self.perception = perception
+        self.trusts_types = perception == "ground_truth"
+        self.segment_service = segment_service
+        self.segment_timeout = segment_timeout
+        self.ground_truth_service = ground_truth_service
+        self.gripper_service = gripper_service
+        self.tf = tf_buffer
+        self._joints = {}
+        self._lock = threading.Lock()
+        rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=5)
+
+    def _on_joints(self, msg: JointState):
+        with self._lock:
+            for n, p in zip(msg.name, msg.position):
+                self._joints[n] = p
+
+    def joint_names(self, arm):
+        try:
+            from ..kinematics import ArmKinematics
+            return list(ArmKinematics(arm).joint_names)
+        except ImportError:
+            return [f"{arm}_{j}" for j in JOINTS]
+
+    # Robot
+    def detect(self):
+        name = self.segment_service if self.perception == "segment" else self.ground_truth_service
+        try:
+            rospy.wait_for_service(name, timeout=2.0)
+        except rospy.ROSException:
+            raise CoreError(f"perception is not running: no service {name}") from None
+        try:
+            if self.perception == "segment":
+                res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout).result
+                if res.status not in (M.SegmentationResult.OK, M.SegmentationResult.NO_OBJECTS):
+                    raise CoreError(f"perception failed: {res.message}")
+                lms = list(res.objects)
+            else:
+                lms = [lm for lm in rospy.ServiceProxy(name, S.GetLandmarks)().landmarks.landmarks
+                       if lm.kind == M.Landmark.KIND_OBJECT]
+        except rospy.ServiceException as exc:
+            raise CoreError(f"perception call {name} failed: {exc}") from None
+        out = []
+        for m in lms:
+            frame = m.pose.header.frame_id or self.cell.frame
+            if frame != self.cell.frame:
+                m.pose = self._to_base(m.pose)
+            out.append(rosmsg.landmark_from_msg(m))
+        return out
+
+    def _to_base(self, pose_stamped):
+        import tf2_geometry_msgs  # noqa: F401  (registers PoseStamped with tf2)
+        try:
+            return self.tf.transform(pose_stamped, self.cell.frame, rospy.Duration(1.0))
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as exc:
+            raise CoreError(f"cannot put a landmark from {pose_stamped.header.frame_id} into "
+                            f"{self.cell.frame}: {exc}") from None
+
+    def tool_pose(self, arm):
+        frame = self.cell.arms[arm].tool_frame
+        try:
+            t = self.tf.lookup_transform(self.cell.frame, frame, rospy.Time(0),
+                                         rospy.Duration(1.0)).transform
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as exc:
+            raise CoreError(f"where is the {arm} gripper? no transform {self.cell.frame} -> "
+                            f"{frame}: {exc}") from None
+        return ((t.translation.x, t.translation.y, t.translation.z),
+                (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
+
+    def joints(self, arm):
+        names = self.joint_names(arm)
+        with self._lock:
+            missing = [n for n in names if n not in self._joints]
+            if missing:
+                raise CoreError(f"no joint states for the {arm} arm yet ({', '.join(missing)})")
+            return [self._joints[n] for n in names]
+
+    def gripper(self, arm, command, position):
+        try:
+            rospy.wait_for_service(self.gripper_service, timeout=2.0)
+            res = rospy.ServiceProxy(self.gripper_service, S.SetGripper)(
+                arm=arm, command=command, position=float(position))
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            raise CoreError(f"the {arm} gripper does not answer ({self.gripper_service}): "
+                            f"{exc}") from None
+        if not res.success:
+            raise CoreError(f"the {arm} gripper refused '{command}': {res.message}")
+        return res.state.held_object
+
+    # GripperDriver (execution)
+    def command(self, arm, command, position):
+        try:
+            self.gripper(arm, command, position)
+        except CoreError as exc:
+            raise MotionError(str(exc)) from None
+
+
+class RosArms(ArmDriver):
+    """FollowJointTrajectory clients, one per arm; cancel stops the arm."""
+
+    def __init__(self, robot: RosRobot, namespace: str, margin: float):
+        self.robot = robot
+        self.margin = margin
+        self.clients = {a: actionlib.SimpleActionClient(
+            f"{namespace}/{a}/follow_joint_trajectory", M.FollowJointTrajectoryAction)
+            for a in ARMS}
+
+    def joints(self, arm):
+        return self.robot.joints(arm)
+
+    def follow(self, arm, joint_names, points, should_stop):
+        client = self.clients[arm]
+        if not client.wait_for_server(rospy.Duration(2.0)):
+            raise MotionError(f"the {arm} arm's trajectory server is not running")
+        goal = M.FollowJointTrajectoryGoal()
+        traj = JointTrajectory()
+        traj.joint_names = list(joint_names)
+        for p in points:
+            traj.points.append(JointTrajectoryPoint(
+                positions=p.positions, velocities=p.velocities, accelerations=p.accelerations,
+                time_from_start=rospy.Duration.from_sec(p.time)))
+        goal.trajectory = traj
+        goal.goal_time_tolerance = rospy.Duration.from_sec(1.0)
+        client.send_goal(goal)
+        deadline = rospy.get_rostime() + rospy.Duration.from_sec(points[-1].time + self.margin)
+        rate = rospy.Rate(50)
+        while not rospy.is_shutdown():
+            if client.wait_for_result(rospy.Duration(0.02)):
+                break
+            if should_stop():
+                client.cancel_goal()
+                client.wait_for_result(rospy.Duration(2.0))
+                raise Cancelled()
+            if rospy.get_rostime() > deadline:
+                client.cancel_goal()
+                raise MotionError(f"the {arm} arm did not finish its motion in time")
+            rate.sleep()
+        res = client.get_result()
+        if res is None:
+            raise MotionError(f"the {arm} arm's trajectory ended without a result "
+                              f"({client.get_goal_status_text()})")
+        if res.error_code != M.FollowJointTrajectoryResult.SUCCESSFUL:
+            raise MotionError(f"the {arm} arm failed: {res.error_string or res.error_code}")
+
+
+def ros_planner(service: str, margin: float):
+    """The planner callable over /planner/plan: unreachable -> PlannerUnavailable, no answer in
+    time_limit + margin -> PlannerTimeout."""
+    def plan(domain_pddl, problem_pddl, time_limit):
+        try:
+            rospy.wait_for_service(service, timeout=2.0)
+        except rospy.ROSException:
+            raise solving.PlannerUnavailable(f"no service {service}") from None
+        proxy = rospy.ServiceProxy(service, S.Plan)
+        box = {}
+
+        def call():
+            try:
+                box["res"] = proxy(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
+                                   time_limit=time_limit)
+            except Exception as exc:      # noqa: BLE001 (reported below)
+                box["err"] = exc
+        worker = threading.Thread(target=call, daemon=True)
+        worker.start()
+        worker.join(time_limit + margin)
+        if worker.is_alive():
+            raise solving.PlannerTimeout(f"{service} gave no answer in {time_limit + margin:.0f} s")
+        if "err" in box:
+            raise solving.PlannerUnavailable(f"{service} failed: {box['err']}")
+        r = box["res"]
+        return solving.PlannerReply(r.outcome, [(s.action, tuple(s.args)) for s in r.steps],
+                                    r.message, list(r.warnings), list(r.unreachable_goals),
+                                    list(r.impossible_actions), r.seconds, r.expanded_states)
+    return plan
+
+
+# --------------------------------------------------------------------------------------------
+# Messages
+# --------------------------------------------------------------------------------------------
+def plan_result_msg(sol) -> M.PlanResult:
+    m = M.PlanResult()
+    if sol is None:
+        return m
+    m.problem, m.outcome, m.message = sol.problem, sol.outcome, sol.message
+    m.steps = [rosmsg.plan_step_to_msg(s) for s in sol.steps]
+    m.hints = [h.text for h in sol.hints]
+    m.hint_kinds = [h.kind for h in sol.hints]
+    m.warnings = list(sol.warnings)
+    m.seconds, m.expanded_states = float(sol.seconds), int(sol.expanded_states)
+    return m
+
+
+def _fill(res, reply: Reply):
+    """Copy a Reply into whichever response fields exist."""
+    res.success, res.message = True, reply.message
+    for field, value in (("warnings", reply.warnings), ("description", reply.lines),
+                         ("names", reply.names), ("keyframes", reply.keyframes),
+                         ("notes", [f"{k}: {v}" for k, v in reply.notes.items()]),
+                         ("files", reply.files)):
+        if hasattr(res, field):
+            setattr(res, field, value)
+    if reply.action is not None and hasattr(res, "action"):
+        res.action = rosmsg.action_to_msg(reply.action)
+    if reply.problem is not None and hasattr(res, "problem"):
+        res.problem = rosmsg.problem_to_msg(reply.problem)
+    if reply.state is not None and hasattr(res, "state"):
+        res.state = rosmsg.world_state_to_msg(reply.state)
+    if reply.solution is not None:
+        if hasattr(res, "plan"):
+            res.plan = plan_result_msg(reply.solution)
+        if hasattr(res, "result"):
+            res.result = plan_result_msg(reply.solution)
+    return res
+
+
+def _given(req):
+    """A ModelEdit's fact: the Predicate when given, else the text."""
+    if req.fact.name:
+        return Predicate(req.fact.name, tuple(req.fact.args), bool(req.fact.negated))
+    return req.text
+
+
+# --------------------------------------------------------------------------------------------
+# The node
+# --------------------------------------------------------------------------------------------
+class CoreNode:
+    def __init__(self):
+        p = lambda n, d: rospy.get_param("~" + n, d)   # noqa: E731
+        self.cell = workcell.load(p("workcell_file", "") or None)
+        db_path = p("db_path", "") or default_path()
+        tf_buffer = tf2_ros.Buffer()
+        self._tf_listener = tf2_ros.TransformListener(tf_buffer)
+        self.robot = RosRobot(self.cell, p("perception", "segment"),
+                              p("segment_service", "/tabletop_segmentation/segment"),
+                              float(p("segment_timeout", 5.0)),
+                              p("ground_truth_service", "/sim/get_ground_truth"),
+                              p("gripper_service", "/sim/gripper"), tf_buffer)
+        self.relax_service = p("relax_service", "/sim/set_relaxed")
+        self.arms = RosArms(self.robot, p("arm_namespace", "/robot/limb"),
+                            float(p("trajectory_margin", 10.0)))
+        self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
+        self.core = TeachingCore(self.cell, Store(db_path), self.robot,
+                                 ros_planner(p("planner_service", "/planner/plan"),
+                                             float(p("planner_call_margin", 5.0))),
+                                 self._executor, p("domain_name", "iropro"),
+                                 float(p("planner_time_limit", 10.0)),
+                                 float(p("grasp_distance", 0.03)))
+        self._publishers()
+        self._services()
+        self._server = actionlib.SimpleActionServer("~execute", M.ExecutePlanAction,
+                                                    self._execute, auto_start=False)
+        self._server.start()
+        rospy.loginfo("iropro_core: database %s (schema %d), %d actions, %d problems",
+                      db_path, self.core.store.schema_version,
+                      len(self.core.store.action_names(self.core.domain_name)),
+                      len(self.core.store.problem_names(self.core.domain_name)))
+
+    def _executor(self, domain):
+        try:
+            from ..kinematics import ArmKinematics
+        except ImportError:
+            raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
+                            "which is not installed") from None
+        kin = {a: ArmKinematics(a) for a in ARMS}
+        return PlanExecutor(domain, self.core.vocabulary, kin, self.arms, self.robot,
+                            self.speed_fraction)
+
+    # ---- topics -------------------------------------------------------------------------------
+    def _publishers(self):
+        self.pub_world = rospy.Publisher("~world_state", M.WorldState, queue_size=1, latch=True)
+        self.pub_action = rospy.Publisher("~current_action", M.ActionModel, queue_size=1,
+                                          latch=True)
+        self.pub_problem = rospy.Publisher("~current_problem", M.Problem, queue_size=1,
+                                           latch=True)
+        self.pub_plan = rospy.Publisher("~current_plan", M.PlanResult, queue_size=1, latch=True)
+
+        def world(s):
+            m = rosmsg.world_state_to_msg(s)
+            m.header.stamp = rospy.Time.now()
+            self.pub_world.publish(m)
+        self.core.on_world = world
+        self.core.on_action = lambda a: self.pub_action.publish(
+            rosmsg.action_to_msg(a) if a is not None else M.ActionModel())
+        self.core.on_problem = lambda p: self.pub_problem.publish(
+            rosmsg.problem_to_msg(p) if p is not None else M.Problem())
+        self.core.on_plan = lambda s: self.pub_plan.publish(plan_result_msg(s))
+        if self.core.world is not None:
+            world(self.core.world)
+        for kind, pub in (("action", self.pub_action), ("problem", self.pub_problem)):
+            name = getattr(self.core, f"current_{kind}")
+            try:
+                if name:
+                    getattr(self.core, f"open_{kind}")(name)
+                    continue
+            except CoreError:
+                pass
+            pub.publish(M.ActionModel() if kind == "action" else M.Problem())
+
+    # ---- services -----------------------------------------------------------------------------
+    def _serve(self, name, srv_type, fn):
+        response = srv_type._response_class
+
+        def handle(req):
+            res = response()
+            try:
+                reply = fn(req)
+                _fill(res, reply)
+                rospy.loginfo("%s: %s", name, reply.message)
+            except (CoreError, DomainError, yamlio.InputError) as exc:
+                res.success, res.message = False, str(exc)
+                rospy.logwarn("%s refused: %s", name, exc)
+            except Exception as exc:     # a bug must not take the node (and the session) down
+                res.success, res.message = False, f"internal error in {name}: {exc}"
+                rospy.logerr("%s: %s", name, traceback.format_exc())
+            return res
+        rospy.Service("~" + name, srv_type, handle)
+
+    def _services(self):
+        c = self.core
+        A, E, P = S.ActionCommand, S.ModelEdit, S.ProblemCommand
+        actions = {
+            "list_actions": lambda r: c.list_actions(),
+            "add_action": lambda r: c.add_action(r.action, r.arm or "left"),
+            "open_action": lambda r: c.open_action(r.action),
+            "save_action": lambda r: c.save_action(r.action),
+            "quit_action": lambda r: c.quit_action(r.action),
+            "rename_action": lambda r: c.rename_action(r.action, r.new_name),
+            "copy_action": lambda r: c.copy_action(r.action, r.new_name),
+            "delete_action": lambda r: c.delete_action(r.action),
+            "detect_conditions": lambda r: c.detect_conditions(r.action, r.which),
+            "generate_action": lambda r: c.generate_action(r.action),
+            "start_demo": lambda r: c.start_demo(r.action, r.arm),
+            "save_pose": lambda r: c.save_pose(r.arm, r.reference),
+            "gripper": lambda r: c.gripper(r.arm, r.gripper_command, r.gripper_position),
+            "stop_demo": lambda r: c.stop_demo(),
+            "replay_demo": lambda r: c.replay_demo(r.action),
+        }
+        for name, fn in actions.items():
+            self._serve(name, A, fn)
+        edits = {
+            "add_condition": lambda r: c.edit_condition(r.target, r.section, _given(r), "add"),
+            "delete_condition": lambda r: c.edit_condition(r.target, r.section, _given(r),
+                                                           "delete"),
+            "negate_condition": lambda r: c.edit_condition(r.target, r.section, _given(r),
+                                                           "negate"),
+            "change_type": lambda r: c.change_parameter_type(r.target, r.name, r.type),
+            "add_initial_fact": lambda r: c.edit_initial_state(r.target, _given(r), "add"),
+            "delete_initial_fact": lambda r: c.edit_initial_state(r.target, _given(r), "delete"),
+            "add_goal": lambda r: c.edit_goal(r.target, _given(r), "add"),
+            "delete_goal": lambda r: c.edit_goal(r.target, _given(r), "delete"),
+            "change_object_type": lambda r: c.change_object_type(r.target, r.name, r.type),
+        }
+        for name, fn in edits.items():
+            self._serve(name, E, fn)
+        problems = {
+            "list_problems": lambda r: c.list_problems(),
+            "add_problem": lambda r: c.add_problem(r.problem),
+            "open_problem": lambda r: c.open_problem(r.problem),
+            "save_problem": lambda r: c.save_problem(r.problem),
+            "quit_problem": lambda r: c.quit_problem(r.problem),
+            "rename_problem": lambda r: c.rename_problem(r.problem, r.new_name),
+            "copy_problem": lambda r: c.copy_problem(r.problem, r.new_name),
+            "delete_problem": lambda r: c.delete_problem(r.problem),
+            "detect_initial_state": lambda r: c.detect_initial_state(r.problem, r.use_model),
+        }
+        for name, fn in problems.items():
+            self._serve(name, P, fn)
+        self._serve("solve", S.Solve, lambda r: c.solve(r.problem, r.time_limit))
+        self._serve("show_hints", S.Solve, lambda r: c.show_hints(r.problem))
+        self._serve("detect_world", S.Detect, lambda r: c.detect_world())
+        self._serve("export", S.Transfer, lambda r: c.export(
+            r.paths[0] if r.paths else "", r.format or "json"))
+        self._serve("import", S.Transfer, lambda r: c.import_(list(r.paths), r.format,
+                                                              r.replace))
+        rospy.Service("~describe", S.Describe, self._describe)
+        rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
+        rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
+
+    def _describe(self, req):
+        res = S.DescribeResponse()
+        try:
+            r = self.core.describe(req.problem)
+            res.success, res.message, res.description = True, r.message, r.lines
+            res.domain_pddl = r.files[0]
+            res.problem_pddl = r.files[1] if len(r.files) > 1 else ""
+        except (CoreError, DomainError) as exc:
+            res.success, res.message = False, str(exc)
+        return res
+
+    def _relax(self, req):
+        """Forwarded to the simulator, so a GUI can drive teaching through the core alone."""
+        try:
+            rospy.wait_for_service(self.relax_service, timeout=2.0)
+            return rospy.ServiceProxy(self.relax_service, S.SetRelaxed)(req.arm, req.relaxed)
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            return S.SetRelaxedResponse(False, f"{self.relax_service} does not answer: {exc}")
+
+    # ---- execution ----------------------------------------------------------------------------
+    def _execute(self, goal):
+        result = M.ExecutePlanResult()
+
+        def feedback(p):
+            self._server.publish_feedback(M.ExecutePlanFeedback(
+                step=p.step, steps_total=p.steps_total, keyframe=p.keyframe,
+                keyframes_total=p.keyframes_total, text=p.text))
+        steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
+        try:
+            out = self.core.execute(goal.problem, steps, goal.check_perception, feedback,
+                                    self._server.is_preempt_requested)
+        except (CoreError, DomainError) as exc:
+            result.success, result.message = False, str(exc)
+            rospy.logwarn("execute refused: %s", exc)
+            self._server.set_aborted(result, result.message)
+            return
+        except Exception as exc:
+            result.success, result.message = False, f"internal error in execute: {exc}"
+            rospy.logerr("execute: %s", traceback.format_exc())
+            self._server.set_aborted(result, result.message)
+            return
+        result.success, result.steps_done, result.message = out.success, out.steps_done, \
+            out.message
+        result.mismatches = rosmsg.predicates_to_msg(out.mismatches)
+        final = out.perceived if (out.mismatches and out.perceived) else out.model
+        if final is not None:
+            result.final_state = rosmsg.world_state_to_msg(final)
+        rospy.loginfo("execute: %s", out.message)
+        if out.cancelled:
+            self._server.set_preempted(result, out.message)
+        elif out.success:
+            self._server.set_succeeded(result, out.message)
+        else:
+            self._server.set_aborted(result, out.message)
+
+
+def main():
+    rospy.init_node("iropro_core")
+    try:
+        CoreNode()
+    except (CoreError, yamlio.InputError) as exc:
+        rospy.logfatal("iropro_core: %s", exc)
+        raise SystemExit(1)
+    rospy.spin()
