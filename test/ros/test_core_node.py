@@ -41,6 +41,15 @@ class CoreNodeTest(unittest.TestCase):
     def tearDown(self):
         kill_core(self.proc)
 
+    def test_every_study_operation_is_advertised(self):
+        import rosservice
+        from iropro.core.session import ACTIVITY_LOG_OPERATIONS
+        advertised = set(rosservice.get_service_list(namespace="/iropro_core"))
+        for name in set(ACTIVITY_LOG_OPERATIONS.values()) - {"execute"}:
+            self.assertIn("/iropro_core/" + name, advertised)
+        client = actionlib.SimpleActionClient("/iropro_core/execute", ExecutePlanAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(30)))
+
     def test_action_services_and_refusals(self):
         r = call("add_action", ActionCommand, action="move", arm="right")
         self.assertTrue(r.success, r.message)

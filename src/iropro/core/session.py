@@ -850,3 +850,25 @@ class TeachingCore:
 def _no_planner(domain_pddl, problem_pddl, time_limit):
     from .solving import PlannerUnavailable
     raise PlannerUnavailable("no planner is connected")
+
+
+# The original GUI's activity-log event codes (shared/data/activity-logs) -> the iropro_core
+# service that does the same. Every code in the logs is in one of the two tables below (a unit
+# test reads the logs and checks it; the node test checks each service is advertised).
+ACTIVITY_LOG_OPERATIONS = {
+    "1.1": "add_action", "1.2": "open_action", "2.0.2": "save_action", "2.0.3": "quit_action",
+    "2.0.4": "rename_action", "2.1.1": "detect_conditions", "2.1.2": "change_type",
+    "2.2.1": "start_demo", "2.2.2": "stop_demo", "2.2.4": "replay_demo",
+    "2.3.1": "delete_condition", "2.3.2": "add_condition", "2.3.3": "generate_action",
+    "3.1": "add_problem", "3.2": "open_problem", "4.0.2": "save_problem", "4.0.3": "quit_problem",
+    "4.1.1": "detect_initial_state", "4.1.2": "change_object_type",
+    "4.1.3": "delete_initial_fact", "4.1.4": "add_initial_fact", "4.2.1": "add_goal",
+    "4.2.2": "delete_goal", "4.2.3": "solve", "4.3.1": "show_hints", "4.3.2": "execute",
+}
+NOT_CORE_OPERATIONS = {
+    "0": "a study login: iropro keeps one session per database file (~db_path)",
+    "2.0.1": "the GUI redrawing its view", "4.0.1": "the GUI redrawing its view",
+    "2.0.5": "the GUI switching tabs", "4.0.5": "the GUI switching tabs",
+    "4.3.0": "the GUI logging solve's answer (outcome no plan)",
+    "4.3.0.1": "the GUI logging solve's answer (outcome plan found)",
+}
