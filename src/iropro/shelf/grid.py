@@ -10,7 +10,7 @@ configured clearance. "As many rows as fit" extends the rows to the board's edge
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Tuple
 
 from .arrangement import APART, Arrangement, Bounds, TOUCHING
 from .estimate import ShelfBoard, ShelfEstimate

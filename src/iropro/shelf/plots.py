@@ -3,7 +3,7 @@ average steps per strategy with their standard deviation (figure 6.6). matplotli
 so it runs headless."""
 from __future__ import annotations
 
-from typing import Dict, List, Sequence
+from typing import Dict, Sequence
 
 from .posterior import TOP_K
 from .strategies import StrategyResult, Trace

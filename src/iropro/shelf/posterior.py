@@ -11,13 +11,13 @@ than shown a guess.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Dict, List, Mapping, Optional, Tuple
+from typing import Dict, List, Mapping, Optional
 
 import numpy as np
 
-from .arrangement import (APART, COLUMN_GAP, COLUMNS, PARAMETERS, ROW_GAP, ROWS, STACKS, SYMBOLS,
-                          TOUCHING, Arrangement, ArrangementError, ObservedArrangement,
-                          check_value, parameter_name)
+from .arrangement import (COLUMN_GAP, COLUMNS, PARAMETERS, ROW_GAP, ROWS, STACKS, SYMBOLS,
+                          TOUCHING, Arrangement, Bounds, ObservedArrangement, check_value,
+                          parameter_name)
 from .prior import ArrangementPrior
 
 TOP_K = 4
@@ -30,8 +30,8 @@ class InferenceError(ValueError):
 class Specification:
     """Direct user input S: a value for any of the five parameters (thesis 6.2.4)."""
 
-    def __init__(self, values: Optional[Mapping[str, int]] = None, bounds=None):
-        from .arrangement import Bounds
+    def __init__(self, values: Optional[Mapping[str, int]] = None,
+                 bounds: Optional[Bounds] = None):
         self.bounds = bounds or Bounds()
         self._values: Dict[str, int] = {}
         for k, v in (values or {}).items():

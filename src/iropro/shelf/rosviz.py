@@ -2,7 +2,7 @@
 draw the top four over the board (needs the built messages; no master)."""
 from __future__ import annotations
 
-from typing import List, Optional
+from typing import List
 
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from std_msgs.msg import ColorRGBA
@@ -11,7 +11,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 
 from iropro import msg as M
 
-from .arrangement import PARAMETERS, Arrangement, ObservedArrangement
+from .arrangement import Arrangement, ObservedArrangement
 from .grid import GridPlan
 from .posterior import Specification
 from .session import STATUS_BAD_PLACEMENT, STATUS_CONFLICT, ShelfSession

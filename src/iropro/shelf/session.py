@@ -11,7 +11,7 @@ from typing import Dict, Iterable, List, Optional, Tuple
 
 from iropro.domain import KIND_OBJECT, Landmark
 
-from .arrangement import PARAMETERS, Arrangement, ArrangementError, parameter_name
+from .arrangement import Arrangement, ArrangementError, parameter_name
 from .config import ShelfConfig
 from .estimate import ArrangementEstimator, PlacementError, ShelfBoard, ShelfEstimate
 from .grid import GridError, GridPlan, GridPlanner

@@ -24,8 +24,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Dict, Iterator, List, Optional, Sequence, Tuple
 
-from .arrangement import (APART, COLUMN_GAP, COLUMNS, PARAMETERS, ROW_GAP, ROWS, STACKS,
-                          TOUCHING, Arrangement)
+from .arrangement import APART, COLUMNS, PARAMETERS, ROWS, STACKS, Arrangement
 from .config import EstimationSettings
 from .estimate import ArrangementEstimator, Placement, ShelfBoard
 from .posterior import TOP_K, ArrangementPosterior, Belief, Specification
