@@ -65,7 +65,10 @@ def test_the_swap_plan_runs_and_the_mental_model_ends_in_the_goal():
         assert lm.position[2] == pytest.approx(PAD_TOP + 0.02)
     # every pose keyframe was reached exactly (FK of the trajectory's end = the target)
     n_pose = sum(1 for k in dom.action("move").keyframes if k.kind == "pose")
-    assert len(arms.trajectories) == 3 * n_pose
+    # each step: its poses, then back to where the arm started (out of the camera's view)
+    assert len(arms.trajectories) == 3 * (n_pose + 1)
+    home = arms.trajectories[n_pose][2][-1].positions
+    assert home == pytest.approx([0.66, -0.7, 0.18, 0, 0, 0, 0])
     for arm, names, pts in arms.trajectories:
         assert arm == "right" and names == kin.joint_names
         speeds = np.abs([p.velocities for p in pts]) / np.array(kin.max_velocity)

@@ -208,7 +208,8 @@ class PlanExecutor:
                  arms: ArmDriver, gripper: GripperDriver, speed_fraction: float = 0.7,
                  perceive: Optional[Callable[[List[Landmark]], WorldState]] = None,
                  position_tolerance: float = 0.01, orientation_tolerance: float = 0.1,
-                 compared_predicates: Sequence[str] = ("on", "clear")):
+                 compared_predicates: Sequence[str] = ("on", "clear"),
+                 return_home: bool = True):
         self.domain = domain
         self.vocabulary = vocabulary
         self.kinematics = kinematics
@@ -219,6 +220,10 @@ class PlanExecutor:
         self.position_tolerance = position_tolerance
         self.orientation_tolerance = orientation_tolerance
         self.compared = set(compared_predicates)
+        # After each step the arms that moved go back to the joints they started from (the
+        # thesis's neutral pose), so the camera sees the table and not the arm.
+        self.return_home = return_home
+        self._home: Dict[str, List[float]] = {}
         self.feedback: Callable[[Progress], None] = lambda p: None
         self.should_stop: Callable[[], bool] = lambda: False
 
@@ -227,6 +232,7 @@ class PlanExecutor:
                 check_perception: bool = False) -> ExecutionResult:
         total = len(steps)
         perceived = None
+        self._home = {}
         for i, step in enumerate(steps):
             label = f"step {i + 1}/{total} ({step.text or step.pddl()})"
             try:
@@ -243,6 +249,7 @@ class PlanExecutor:
                                        model=model.state)
             try:
                 self.run_step(action, bindings, model, i, total, label)
+                self.go_home(model)
             except Cancelled:
                 return ExecutionResult(False, i, f"cancelled during {label}; the arm stopped "
                                                  f"where it was: detect the scene before "
@@ -269,8 +276,10 @@ class PlanExecutor:
         """Run recorded keyframes (references are landmark names) on the current scene."""
         action = ActionModel(name, keyframes=list(keyframes),
                              arm=keyframes[0].arm if keyframes else "left")
+        self._home = {}
         try:
             self.run_step(action, {}, model, 0, 1, f"replay of {name}")
+            self.go_home(model)
         except Cancelled:
             return ExecutionResult(False, 0, f"replay of {name} cancelled", model=model.state,
                                    cancelled=True)
@@ -298,6 +307,7 @@ class PlanExecutor:
             if kf.kind == KEYFRAME_POSE:
                 kin = self.kinematics[kf.arm]
                 start = list(self.arms.joints(kf.arm))
+                self._home.setdefault(kf.arm, start)
                 pts = min_jerk_trajectory(start, m.joints, kin.max_velocity, self.speed_fraction)
                 self.arms.follow(kf.arm, kin.joint_names, pts, self.should_stop)
                 model.carry(kf.arm, m.target)
@@ -311,6 +321,21 @@ class PlanExecutor:
                 else:
                     held = model.holding(kf.arm)
                     model.release(kf.arm, pose, supports.get(held, ""))
+
+    def go_home(self, model: MentalModel) -> None:
+        if not self.return_home:
+            return
+        for arm, home in self._home.items():
+            if self.should_stop():
+                raise Cancelled()
+            kin = self.kinematics[arm]
+            start = list(self.arms.joints(arm))
+            if max(abs(a - b) for a, b in zip(start, home)) < 1e-3:
+                continue
+            pts = min_jerk_trajectory(start, home, kin.max_velocity, self.speed_fraction)
+            self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
+            if model.holding(arm):
+                model.carry(arm, kin.fk(home))
 
     def plan_step(self, action: ActionModel, bindings: Dict[str, str], model: MentalModel,
                   supports: Dict[str, str], moved: Sequence[str]) -> List[Motion]:

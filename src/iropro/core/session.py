@@ -758,6 +758,9 @@ class TeachingCore:
         with self._operation():
             self.world = result.perceived if (result.mismatches and result.perceived) \
                 else result.model
+            if self.world is not None:
+                # later detections name objects after where the model last saw them
+                self.tracker.follow(self.world.landmarks.values())
         if self.world is not None:
             self.on_world(self.world)
         return result
