@@ -1,11 +1,9 @@
 """Execution: re-targeted keyframes, IK within limits, timed trajectories, the mental model,
 and the perception check that stops at a mismatch."""
-import copy
 
 import numpy as np
 import pytest
-from core_helpers import (CELL, PAD_TOP, GantryKinematics, RecordingArms, RecordingGripper, at,
-                          breadth_first_planner)
+from core_helpers import (CELL, PAD_TOP, GantryKinematics, RecordingArms, RecordingGripper, at)
 from test_core_problems import domain_with, solver, swap_scene, taught_move
 from test_core_teaching import demonstrate_move
 

@@ -11,7 +11,7 @@ from iropro.core.demonstration import DemonstrationRecorder, Demonstration
 from iropro.core.errors import CoreError
 from iropro.core.inference import changed_facts, infer_action, role_names
 from iropro.core.world import ObjectTracker, WorldStateBuilder
-from iropro.domain import Keyframe, Predicate
+from iropro.domain import Predicate
 
 P = Predicate
 VOCAB = CELL.vocabulary()

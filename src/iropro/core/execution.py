@@ -20,7 +20,6 @@ same against the simulator through ROS, or against plain-Python stand-ins in uni
 """
 from __future__ import annotations
 
-import copy
 import math
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple

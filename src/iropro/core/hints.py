@@ -19,10 +19,10 @@ from __future__ import annotations
 import itertools
 import re
 from dataclasses import dataclass
-from typing import Dict, Iterable, List, Optional, Sequence
+from typing import List, Sequence
 
-from ..domain import (UNKNOWN_TYPE, ActionModel, Domain, DomainError, Predicate, Problem,
-                      TypeHierarchy, Vocabulary, WorldState)
+from ..domain import (UNKNOWN_TYPE, Domain, DomainError, Predicate, Problem, TypeHierarchy,
+                      Vocabulary, WorldState)
 from . import language
 from .editing import contradictions
 

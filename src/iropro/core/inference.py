@@ -24,7 +24,6 @@ from typing import Dict, List, Tuple
 
 from ..domain import (KEYFRAME_POSE, KIND_OBJECT, ActionModel, Keyframe, Parameter, Predicate,
                       Vocabulary, WorldState)
-from . import geometry
 from .demonstration import BASE, Demonstration
 from .errors import CoreError
 

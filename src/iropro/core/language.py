@@ -6,7 +6,7 @@ to posB" whatever the user called it; an action with other effects reads as its 
 """
 from __future__ import annotations
 
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Union
+from typing import Iterable, List, Mapping, Optional, Sequence, Union
 
 from ..domain import ActionModel, DomainError, Predicate, Problem, Vocabulary, WorldState
 from .errors import CoreError

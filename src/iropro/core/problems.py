@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field
-from typing import Callable, List, Optional
+from typing import Callable, List
 
 from ..domain import (KIND_OBJECT, UNKNOWN_TYPE, DomainError, Predicate, Problem, Vocabulary,
                       WorldState)

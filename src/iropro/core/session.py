@@ -486,6 +486,10 @@ class TeachingCore:
             result = executor.replay(demo.keyframes, MentalModel(p.state), a.name)
         finally:
             self.busy = ""
+        with self._operation():
+            self.world = result.model
+            self.tracker.follow(result.model.landmarks.values())
+        self.on_world(self.world)
         if not result.success:
             raise CoreError(result.message)
         return Reply(result.message, state=p.state, keyframes=len(demo.keyframes))

@@ -13,7 +13,7 @@ import json
 import os
 import re
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Tuple
 
 from .. import pddl, yamlio
 from ..domain import ActionModel, Domain, DomainError, Problem, Vocabulary
