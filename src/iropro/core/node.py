@@ -56,11 +56,8 @@ class RosRobot(Robot, GripperDriver):
                 self._joints[n] = p
 
     def joint_names(self, arm):
-        try:
-            from ..kinematics import ArmKinematics
-            return list(ArmKinematics(arm).joint_names)
-        except ImportError:
-            return [f"{arm}_{j}" for j in JOINTS]
+        """The arm's joints in the order iropro.kinematics uses (left_s0 ... left_w2)."""
+        return [f"{arm}_{j}" for j in JOINTS]
 
     # Robot
     def detect(self):
@@ -281,6 +278,7 @@ class CoreNode:
         self.arms = RosArms(self.robot, p("arm_namespace", "/robot/limb"),
                             float(p("trajectory_margin", 10.0)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
+        self._kinematics = None      # loaded on first use (each holds a pybullet model)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
                                  ros_planner(p("planner_service", "/planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
@@ -298,14 +296,22 @@ class CoreNode:
                       len(self.core.store.problem_names(self.core.domain_name)))
 
     def _executor(self, domain):
-        try:
-            from ..kinematics import ArmKinematics
-        except ImportError:
-            raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
-                            "which is not installed") from None
-        kin = {a: ArmKinematics(a) for a in ARMS}
-        return PlanExecutor(domain, self.core.vocabulary, kin, self.arms, self.robot,
-                            self.speed_fraction)
+        if self._kinematics is None:
+            try:
+                from ..kinematics import ArmKinematics
+            except ImportError:
+                raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
+                                "which is not installed") from None
+            try:
+                self._kinematics = {a: ArmKinematics(a) for a in ARMS}
+            except ValueError as exc:
+                raise CoreError(f"cannot load the arm models: {exc}") from None
+            for a, k in self._kinematics.items():
+                if list(k.joint_names) != self.robot.joint_names(a):
+                    raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
+                                    f"{self.robot.joint_names(a)}")
+        return PlanExecutor(domain, self.core.vocabulary, self._kinematics, self.arms,
+                            self.robot, self.speed_fraction)
 
     # ---- topics -------------------------------------------------------------------------------
     def _publishers(self):
