@@ -310,8 +310,23 @@ class CoreNode:
                 if list(k.joint_names) != self.robot.joint_names(a):
                     raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
                                     f"{self.robot.joint_names(a)}")
+        self._hold_arms()
         return PlanExecutor(domain, self.core.vocabulary, self._kinematics, self.arms,
                             self.robot, self.speed_fraction)
+
+    def _hold_arms(self):
+        """A relaxed (teaching) arm refuses trajectories: hold both before the robot moves.
+        Hardware without the simulator's relax service simply has none to call."""
+        try:
+            rospy.wait_for_service(self.relax_service, timeout=0.5)
+        except rospy.ROSException:
+            return
+        proxy = rospy.ServiceProxy(self.relax_service, S.SetRelaxed)
+        for arm in ARMS:
+            try:
+                proxy(arm, False)
+            except rospy.ServiceException as exc:
+                rospy.logwarn("iropro_core: could not hold the %s arm: %s", arm, exc)
 
     # ---- topics -------------------------------------------------------------------------------
     def _publishers(self):

@@ -1,0 +1,198 @@
+#!/usr/bin/env python3
+"""The teaching cycle of the thesis on the simulator, through the core's services only.
+
+1. A base on posA. A scripted demonstration with the same calls the GUI makes: start_demo,
+   relax the right arm, push the gripper with /sim/teach_target/right and save_pose at each
+   keyframe, gripper close / open, stop_demo (perception sees the base on posC).
+2. generate_action gives the thesis's `move` (chapter 3.3) without "obj is clear"; the user
+   adds it and generalises obj to object, as the thesis does.
+3. Appendix F's swap: bases on posA and posB, posC free; goal swapped. detect_initial_state,
+   add_goal x2, solve with the planner: three moves.
+4. /iropro_core/execute with check_perception; then the simulator's ground truth must have the
+   two bases swapped.
+"""
+import math
+import os
+import tempfile
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+import tf2_ros
+from core_helpers_ros import kill_core, start_core
+from geometry_msgs.msg import PoseStamped
+
+from iropro import pddl, workcell
+from iropro.msg import ExecutePlanAction, ExecutePlanGoal, PlanResult, WorldState
+from iropro.rosmsg import action_from_msg, landmark_from_msg
+from iropro.srv import (ActionCommand, GetLandmarks, LoadScene, ModelEdit, ProblemCommand,
+                        SetRelaxed, Solve)
+
+CELL = workcell.load()
+ARM = "right"                    # the suction cup: a base is flat, so it seals
+THESIS_MOVE = """(define (domain iRoPro) (:requirements :strips :typing)
+  (:types element position object - element cube base roof - object)
+  (:predicates (clear ?e - element) (on ?o - object ?e - element))
+  (:action move :parameters (?o - object ?A - position ?B - position)
+    :precondition (and (on ?o ?A) (clear ?o) (clear ?B))
+    :effect (and (on ?o ?B) (clear ?A) (not (on ?o ?A)) (not (clear ?B)))))"""
+
+
+def call(name, srv, **kw):
+    rospy.wait_for_service(name, timeout=60)
+    return rospy.ServiceProxy(name, srv)(**kw)
+
+
+def core(name, srv, **kw):
+    res = call("/iropro_core/" + name, srv, **kw)
+    return res
+
+
+class CoreOnSimulatorTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_core_sim")
+        cls.tf = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf)
+        cls.teach = rospy.Publisher(f"/sim/teach_target/{ARM}", PoseStamped, queue_size=1)
+        cls.db = os.path.join(tempfile.mkdtemp(prefix="iropro-core-sim-"), "iropro.db")
+        cls.proc = start_core(cls.db)
+
+    @classmethod
+    def tearDownClass(cls):
+        kill_core(cls.proc)
+
+    # ---- the "user" ---------------------------------------------------------------------------
+    def tool(self):
+        t = self.tf.lookup_transform("base", CELL.arms[ARM].tool_frame, rospy.Time(0),
+                                     rospy.Duration(5.0)).transform
+        return ((t.translation.x, t.translation.y, t.translation.z),
+                (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
+
+    def push_to(self, position, orientation, tolerance=0.004, timeout=60.0):
+        """Push the relaxed arm's gripper to a pose and wait until it is there."""
+        msg = PoseStamped()
+        msg.header.frame_id = "base"
+        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = position
+        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
+         msg.pose.orientation.w) = orientation
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            msg.header.stamp = rospy.Time.now()
+            self.teach.publish(msg)
+            pos, _ = self.tool()
+            if math.dist(pos, position) < tolerance:
+                rospy.sleep(0.3)
+                return
+            time.sleep(0.2)
+        self.fail(f"the {ARM} gripper did not reach {position} (it is at {self.tool()[0]})")
+
+    def ok(self, res):
+        self.assertTrue(res.success, res.message)
+        return res
+
+    # ---- the test -----------------------------------------------------------------------------
+    def test_teach_edit_solve_execute_the_swap(self):
+        self.ok(call("/sim/load_scene", LoadScene,
+                     scene_yaml="objects:\n  - {name: b1, type: base, at: posA}\n"))
+        home, down = self.tool()
+        # 1. the demonstration
+        self.ok(core("add_action", ActionCommand, action="move", arm=ARM))
+        start = self.ok(core("start_demo", ActionCommand, action="move", arm=ARM))
+        lms = {m.name: landmark_from_msg(m) for m in start.state.landmarks}
+        objs = [n for n, lm in lms.items() if lm.kind == "object"]
+        self.assertEqual(len(objs), 1, start.message + " ".join(start.notes))
+        obj = lms[objs[0]]
+        self.assertEqual(obj.type, "base", start.notes)
+        top = obj.position[2] + obj.size[2] / 2.0
+        height = obj.size[2]
+        pad = lms["posC"]
+        pad_top = pad.position[2] + pad.size[2] / 2.0
+        self.ok(call("/iropro_core/relax_arm", SetRelaxed, arm=ARM, relaxed=True))
+        ox, oy = obj.position[:2]
+        cx, cy = pad.position[:2]
+        for z in (top + 0.10, top + 0.001):
+            self.push_to((ox, oy, z), down)
+            self.ok(core("save_pose", ActionCommand, arm=ARM))
+        self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="close"))
+        for xyz in ((ox, oy, top + 0.15), (cx, cy, pad_top + height + 0.10),
+                    (cx, cy, pad_top + height + 0.006)):
+            self.push_to(xyz, down)
+            self.ok(core("save_pose", ActionCommand, arm=ARM))
+        r = self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="open"))
+        rospy.sleep(1.0)
+        self.push_to((cx, cy, pad_top + height + 0.12), down)
+        self.ok(core("save_pose", ActionCommand, arm=ARM))
+        self.push_to(home, down, tolerance=0.01)        # out of the camera's way
+        stop = self.ok(core("stop_demo", ActionCommand))
+        self.assertEqual(stop.keyframes, 8)
+        # 2. the inferred model is the thesis's move, less "obj is clear"
+        gen = self.ok(core("generate_action", ActionCommand, action="move"))
+        move = action_from_msg(gen.action)
+        thesis = pddl.read_domain(THESIS_MOVE)[0].action("move")
+        ren = {"?o": "?obj", "?A": "?from", "?B": "?to"}
+        self.assertEqual(set(move.effects), {e.substitute(ren) for e in thesis.effects},
+                         gen.description)
+        self.assertEqual({p.substitute(ren) for p in thesis.preconditions} - set(
+            move.preconditions), {pddl.Predicate("clear", ("?obj",))})
+        self.assertEqual([(p.name, p.type) for p in move.parameters],
+                         [("?obj", "base"), ("?from", "position"), ("?to", "position")])
+        self.ok(core("add_condition", ModelEdit, target="move", section="precondition",
+                     text="obj is clear"))
+        r = self.ok(core("change_type", ModelEdit, target="move", name="obj", type="object"))
+        move = action_from_msg(r.action)
+        self.assertEqual(set(move.preconditions),
+                         {p.substitute(ren) for p in thesis.preconditions})
+        # 3. appendix F's swap
+        self.ok(call("/sim/load_scene", LoadScene, scene_yaml=(
+            "objects:\n  - {name: b1, type: base, at: posA}\n"
+            "  - {name: b2, type: base, at: posB}\n")))
+        truth0 = {m.name: landmark_from_msg(m) for m in
+                  call("/sim/get_ground_truth", GetLandmarks).landmarks.landmarks
+                  if m.kind == "object"}
+        self.ok(core("add_problem", ProblemCommand, problem="swap"))
+        det = self.ok(core("detect_initial_state", ProblemCommand, problem="swap"))
+        on = {f.args[1]: f.args[0] for f in det.problem.init if f.name == "on"}
+        self.assertIn("posA", on, det.description)
+        self.assertIn("posB", on, det.description)
+        self.ok(core("add_goal", ModelEdit, target="swap", text=f"{on['posA']} is on posB"))
+        self.ok(core("add_goal", ModelEdit, target="swap", text=f"{on['posB']} is on posA"))
+        sol = core("solve", Solve, problem="swap", time_limit=30.0)
+        self.assertEqual(sol.result.outcome, PlanResult.OUTCOME_PLAN_FOUND, sol.result.message)
+        self.assertEqual(len(sol.result.steps), 3, sol.description)
+        for s in sol.result.steps:
+            self.assertRegex(s.text, r"^move obj\d+ from pos[ABCM] to pos[ABCM]$")
+        # 4. execution, checked by perception after every step
+        client = actionlib.SimpleActionClient("/iropro_core/execute", ExecutePlanAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(60)))
+        feedback = []
+        client.send_goal(ExecutePlanGoal(problem="swap", check_perception=True),
+                         feedback_cb=feedback.append)
+        self.assertTrue(client.wait_for_result(rospy.Duration(900)), "execution timed out")
+        res = client.get_result()
+        self.assertTrue(res.success, res.message)
+        self.assertEqual(res.steps_done, 3)
+        self.assertGreaterEqual(len(feedback), 3 * 8)
+        self.assertIn("step 3/3", feedback[-1].text)
+        truth = {m.name: landmark_from_msg(m) for m in
+                 call("/sim/get_ground_truth", GetLandmarks).landmarks.landmarks
+                 if m.kind == "object"}
+        threshold = CELL.perception["on_position_threshold"]
+        for name, was, now in (("b1", "posA", "posB"), ("b2", "posB", "posA")):
+            x, y = CELL.positions[now]
+            p = truth[name].position
+            self.assertLess(math.hypot(p[0] - x, p[1] - y), threshold,
+                            f"{name} (on {was} at the start) is at {p}, not on {now}; "
+                            f"it started at {truth0[name].position}")
+            self.assertLess(abs(p[2] - truth0[name].position[2]), 0.01, f"{name} is not "
+                                                                        f"standing on the pad")
+        world = rospy.wait_for_message("/iropro_core/world_state", WorldState, timeout=10)
+        facts = {(f.name, tuple(f.args)) for f in world.facts}
+        self.assertIn(("on", (on["posA"], "posB")), facts)
+        self.assertIn(("on", (on["posB"], "posA")), facts)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("iropro", "core_sim", CoreOnSimulatorTest)
