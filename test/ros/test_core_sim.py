@@ -25,6 +25,7 @@ from core_helpers_ros import kill_core, start_core
 from geometry_msgs.msg import PoseStamped
 
 from iropro import pddl, workcell
+from iropro.domain import Predicate
 from iropro.msg import ExecutePlanAction, ExecutePlanGoal, PlanResult, WorldState
 from iropro.rosmsg import action_from_msg, landmark_from_msg
 from iropro.srv import (ActionCommand, GetLandmarks, LoadScene, ModelEdit, ProblemCommand,
@@ -40,14 +41,13 @@ THESIS_MOVE = """(define (domain iRoPro) (:requirements :strips :typing)
     :effect (and (on ?o ?B) (clear ?A) (not (on ?o ?A)) (not (clear ?B)))))"""
 
 
-def call(name, srv, **kw):
-    rospy.wait_for_service(name, timeout=60)
-    return rospy.ServiceProxy(name, srv)(**kw)
+def call(service, srv, **kw):
+    rospy.wait_for_service(service, timeout=60)
+    return rospy.ServiceProxy(service, srv)(**kw)
 
 
-def core(name, srv, **kw):
-    res = call("/iropro_core/" + name, srv, **kw)
-    return res
+def core(service, srv, **kw):
+    return call("/iropro_core/" + service, srv, **kw)
 
 
 class CoreOnSimulatorTest(unittest.TestCase):
@@ -136,7 +136,7 @@ class CoreOnSimulatorTest(unittest.TestCase):
         self.assertEqual(set(move.effects), {e.substitute(ren) for e in thesis.effects},
                          gen.description)
         self.assertEqual({p.substitute(ren) for p in thesis.preconditions} - set(
-            move.preconditions), {pddl.Predicate("clear", ("?obj",))})
+            move.preconditions), {Predicate("clear", ("?obj",))})
         self.assertEqual([(p.name, p.type) for p in move.parameters],
                          [("?obj", "base"), ("?from", "position"), ("?to", "position")])
         self.ok(core("add_condition", ModelEdit, target="move", section="precondition",
