@@ -147,18 +147,18 @@ def scripted_camera(scenes):
     return perceive, calls
 
 
-def test_perception_agrees_after_every_step():
+def test_perception_agrees_before_and_after_every_step():
     dom, prob, sol = swap_plan()
     # reconstruct where things are after each step of this plan, as boxes on pads
     where = {"obj1": "posA", "obj2": "posB"}
-    scenes = []
+    scenes = [[at("posA", "base"), at("posB", "base")]]
     for s in sol.steps:
         where[s.args[0]] = s.args[2]
         scenes.append([at(where[o], "base", dx=0.004) for o in ("obj1", "obj2")])
     perceive, calls = scripted_camera(scenes)
     result = executor(dom, perceive=perceive).execute(sol.steps,
                                                        MentalModel(prob.initial_state()), True)
-    assert result.success and len(calls) == 3
+    assert result.success and len(calls) == 4
     # the model adopted the perceived poses
     assert result.model.landmarks["obj1"].position[0] == pytest.approx(
         CELL.positions["posB"][0] + 0.004)
@@ -171,7 +171,8 @@ def test_a_mismatch_stops_execution_naming_the_fact():
     other = "obj1" if moved == "obj2" else "obj2"
     # the object slipped: after step 1 it is still where it was
     start = {"obj1": "posA", "obj2": "posB"}
-    perceive, _ = scripted_camera([[at(start["obj1"], "base"), at(start["obj2"], "base")]])
+    seen = [at(start["obj1"], "base"), at(start["obj2"], "base")]
+    perceive, _ = scripted_camera([seen, seen])
     result = executor(dom, perceive=perceive).execute(sol.steps,
                                                        MentalModel(prob.initial_state()), True)
     assert not result.success and result.steps_done == 1
@@ -199,3 +200,15 @@ def test_replay_follows_the_objects_current_place():
     assert grasp[1] == pytest.approx(CELL.positions["posA"][1] - 0.02)
     obj = result.model.landmarks["obj1"]
     assert geometry.xy_distance(obj.position, now.landmarks["posC"].position) < 1e-6
+
+
+def test_a_scene_that_changed_since_detection_stops_before_the_arm_moves():
+    dom, prob, sol = swap_plan()
+    perceive, _ = scripted_camera([[at("posA", "base"), at("posC", "base")]])  # obj2 moved
+    arms = RecordingArms()
+    result = executor(dom, arms, perceive=perceive).execute(
+        sol.steps, MentalModel(prob.initial_state()), True)
+    assert not result.success and result.steps_done == 0 and arms.trajectories == []
+    assert result.message.startswith("before step 1: ")
+    assert "the robot expected 'obj2 is on posB' but perception does not see it" in result.message
+    assert "The scene is not as the problem says" in result.message

@@ -232,6 +232,17 @@ class PlanExecutor:
         total = len(steps)
         perceived = None
         self._home = {}
+        if check_perception and self.perceive is not None and steps:
+            # the scene may have changed since its initial state was detected
+            perceived = self.perceive([lm for lm in model.state.landmarks.values()
+                                       if lm.kind == KIND_OBJECT])
+            mismatches, text = self.compare(model.state, perceived)
+            if mismatches:
+                return ExecutionResult(False, 0, f"before step 1: {text}. The scene is not as "
+                                                 f"the problem says: detect the initial state "
+                                                 f"and plan again", mismatches, model.state,
+                                       perceived)
+            self._adopt_poses(model, perceived)
         for i, step in enumerate(steps):
             label = f"step {i + 1}/{total} ({step.text or step.pddl()})"
             try:
