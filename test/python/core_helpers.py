@@ -255,6 +255,9 @@ class TableWorld:
             b[3] = floor
         return ""
 
+    def holds(self, arm):
+        return arm in self.held
+
     # GripperDriver
     def command(self, arm, command, position):
         self.gripper(arm, command, position)

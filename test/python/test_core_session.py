@@ -319,3 +319,15 @@ def test_a_broken_bundle_is_refused_with_its_line_and_field(setup, tmp_path, edi
     with pytest.raises(Exception, match=message):
         fresh.import_([bundle])
     assert fresh.list_actions().names == []                 # nothing half-imported
+
+
+def test_closing_on_nothing_is_said_and_not_recorded_as_a_grasp(setup):
+    core, world, _ = setup
+    core.add_action("move", "right")
+    core.start_demo("move")
+    world.move_hand("right", tool_above(core.world.landmarks["posC"], 0.10))
+    core.save_pose("right")
+    r = core.gripper("right", "close")
+    assert r.warnings == ["the right gripper closed but holds nothing: put it on the object and "
+                          "close it again"]
+    assert core.recorder.holding("right") == ""

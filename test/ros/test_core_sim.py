@@ -113,10 +113,13 @@ class CoreOnSimulatorTest(unittest.TestCase):
         self.ok(call("/iropro_core/relax_arm", SetRelaxed, arm=ARM, relaxed=True))
         ox, oy = obj.position[:2]
         cx, cy = pad.position[:2]
-        for z in (top + 0.10, top + 0.001):
-            self.push_to((ox, oy, z), down)
-            self.ok(core("save_pose", ActionCommand, arm=ARM))
-        self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="close"))
+        self.push_to((ox, oy, top + 0.10), down)
+        self.ok(core("save_pose", ActionCommand, arm=ARM))
+        # the cup seals only within a few millimetres: press it 2 mm onto the top
+        self.push_to((ox, oy, top - 0.002), down, tolerance=0.0015)
+        self.ok(core("save_pose", ActionCommand, arm=ARM))
+        grip = self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="close"))
+        self.assertEqual(grip.warnings, [], "the suction cup did not take the base")
         for xyz in ((ox, oy, top + 0.15), (cx, cy, pad_top + height + 0.10),
                     (cx, cy, pad_top + height + 0.006)):
             self.push_to(xyz, down)

@@ -47,6 +47,7 @@ class RosRobot(Robot, GripperDriver):
         self.gripper_service = gripper_service
         self.tf = tf_buffer
         self._joints = {}
+        self._holding = {}
         self._lock = threading.Lock()
         rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=5)
 
@@ -124,7 +125,11 @@ class RosRobot(Robot, GripperDriver):
                             f"{exc}") from None
         if not res.success:
             raise CoreError(f"the {arm} gripper refused '{command}': {res.message}")
+        self._holding[arm] = bool(res.state.holding)
         return res.state.held_object
+
+    def holds(self, arm):
+        return self._holding.get(arm)
 
     # GripperDriver (execution)
     def command(self, arm, command, position):

@@ -61,6 +61,10 @@ class Robot:
         """Command the gripper; returns the held object's name when the robot knows it."""
         raise CoreError("no gripper is connected")
 
+    def holds(self, arm: str) -> Optional[bool]:
+        """Whether the gripper holds something after the last command (None: cannot tell)."""
+        return None
+
 
 @dataclass
 class Reply:
@@ -420,14 +424,20 @@ class TeachingCore:
             if command == "open" and not position:
                 position = 100.0
             hint = self.robot.gripper(arm, command, position)
+            warnings = []
+            if command == "close" and self.robot.holds(arm) is False:
+                warnings.append(f"the {arm} gripper closed but holds nothing: put it on the "
+                                f"object and close it again")
             if not self.recorder.active:
-                return Reply(f"{arm} gripper: {command}")
+                return Reply(f"{arm} gripper: {command}", warnings)
             pose = self.robot.tool_pose(arm)
+            if warnings:
+                pose = None             # nothing was taken: do not pretend the object moves
             self.recorder.gripper(arm, command, position, pose, hint)
             n = len(self.recorder.demo.keyframes)
             held = self.recorder.holding(arm)
         what = f", holding {held}" if held else ""
-        return Reply(f"gripper step {n}: {arm} {command}{what}", keyframes=n)
+        return Reply(f"gripper step {n}: {arm} {command}{what}", warnings, keyframes=n)
 
     def stop_demo(self) -> Reply:
         with self._operation():
