@@ -19,6 +19,7 @@
     <param name="planner_time_limit" value="10.0"/>
     <param name="planner_call_margin" value="5.0"/>
     <param name="trajectory_margin" value="10.0"/>
+    <param name="goal_tolerance" value="0.005"/>   <!-- rad per joint: a keyframe is reached -->
     <param name="speed_fraction" value="0.7"/>  <!-- of the joint velocity limits (workcell: 0.7) -->
     <param name="grasp_distance" value="0.03"/>
   </node>

@@ -34,7 +34,8 @@ def swap_plan():
 
 def test_min_jerk_trajectories_respect_the_speed_limit_and_start_and_end_at_rest():
     vmax = [1.5, 1.5, 1.5, 1.5, 4.0, 4.0, 4.0]
-    pts = min_jerk_trajectory([0] * 7, [0.9, -0.3, 0, 0, 2.0, 0, 0], vmax, 0.7, samples=200)
+    pts = min_jerk_trajectory([0] * 7, [0.9, -0.3, 0, 0, 2.0, 0, 0], vmax, 0.7, samples=200,
+                              min_spacing=0)
     peak = np.max(np.abs([p.velocities for p in pts]) / np.array(vmax))
     assert peak == pytest.approx(0.7, rel=1e-3)           # exactly the allowed fraction
     assert pts[-1].positions == pytest.approx([0.9, -0.3, 0, 0, 2.0, 0, 0])
@@ -42,6 +43,9 @@ def test_min_jerk_trajectories_respect_the_speed_limit_and_start_and_end_at_rest
     assert pts[-1].time == pytest.approx(1.875 * 0.9 / (0.7 * 1.5))
     assert all(b.time > a.time for a, b in zip(pts, pts[1:]))
     assert min_jerk_trajectory([0] * 7, [0] * 7, vmax, 0.7)[-1].time == 0.5   # minimum duration
+    # by default points are at least 0.1 s apart (here 1.6 s: 16 points, not 20)
+    spaced = min_jerk_trajectory([0] * 7, [0.9, -0.3, 0, 0, 2.0, 0, 0], vmax, 0.7)
+    assert len(spaced) == 16 and spaced[0].time >= 0.1
     with pytest.raises(ValueError, match="same number of joints"):
         min_jerk_trajectory([0] * 7, [0] * 6, vmax, 0.7)
 

@@ -55,12 +55,15 @@ class TrajectoryPoint:
 
 def min_jerk_trajectory(start: Sequence[float], goal: Sequence[float],
                         max_velocity: Sequence[float], speed_fraction: float,
-                        samples: int = 20, min_duration: float = 0.5) -> List[TrajectoryPoint]:
+                        samples: int = 20, min_duration: float = 0.5,
+                        min_spacing: float = 0.1) -> List[TrajectoryPoint]:
     """Joint-space minimum-jerk motion whose peak joint speed is speed_fraction x the limit.
 
     s(u) = 10u^3 - 15u^4 + 6u^5 peaks at 1.875 delta / T, so T = 1.875 max_i |delta_i| / v_i.
     Starts and ends at rest (zero velocity and acceleration), which the arm driver's tolerance
-    checks like.
+    checks like. Points are at least min_spacing apart: an arm driver that checks the speed
+    implied between where the arm really is and the first point must not see a small settling
+    error divided by a tiny first interval.
     """
     q0, q1 = np.asarray(start, float), np.asarray(goal, float)
     vmax = np.asarray(max_velocity, float) * float(speed_fraction)
@@ -70,6 +73,8 @@ def min_jerk_trajectory(start: Sequence[float], goal: Sequence[float],
         raise ValueError("velocity limits must be positive")
     delta = q1 - q0
     duration = max(min_duration, 1.875 * float(np.max(np.abs(delta) / vmax)))
+    if min_spacing > 0:
+        samples = max(2, min(samples, int(duration / min_spacing)))
     pts = []
     for k in range(1, samples + 1):
         u = k / samples

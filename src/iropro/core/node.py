@@ -47,6 +47,8 @@ class RosRobot(Robot, GripperDriver):
         self.gripper_service = gripper_service
         self.tf = tf_buffer
         self._joints = {}
+        self._speeds = {}
+        self._stamp = None
         self._holding = {}
         self._lock = threading.Lock()
         rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=5)
@@ -55,6 +57,21 @@ class RosRobot(Robot, GripperDriver):
         with self._lock:
             for n, p in zip(msg.name, msg.position):
                 self._joints[n] = p
+            for n, v in zip(msg.name, msg.velocity):
+                self._speeds[n] = v
+            self._stamp = msg.header.stamp
+
+    def wait_still(self, arm, timeout=1.5, speed=0.02):
+        """Until the arm's joints are (almost) at rest, so the next motion starts from where
+        the arm really is."""
+        names = self.joint_names(arm)
+        deadline = rospy.get_rostime() + rospy.Duration.from_sec(timeout)
+        while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
+            with self._lock:
+                v = [abs(self._speeds.get(n, 0.0)) for n in names]
+            if v and max(v) < speed:
+                return
+            rospy.sleep(0.02)
 
     def joint_names(self, arm):
         """The arm's joints in the order iropro.kinematics uses (left_s0 ... left_w2)."""
@@ -142,9 +159,10 @@ class RosRobot(Robot, GripperDriver):
 class RosArms(ArmDriver):
     """FollowJointTrajectory clients, one per arm; cancel stops the arm."""
 
-    def __init__(self, robot: RosRobot, namespace: str, margin: float):
+    def __init__(self, robot: RosRobot, namespace: str, margin: float, goal_tolerance: float):
         self.robot = robot
         self.margin = margin
+        self.goal_tolerance = goal_tolerance
         self.clients = {a: actionlib.SimpleActionClient(
             f"{namespace}/{a}/follow_joint_trajectory", M.FollowJointTrajectoryAction)
             for a in ARMS}
@@ -164,7 +182,11 @@ class RosArms(ArmDriver):
                 positions=p.positions, velocities=p.velocities, accelerations=p.accelerations,
                 time_from_start=rospy.Duration.from_sec(p.time)))
         goal.trajectory = traj
-        goal.goal_time_tolerance = rospy.Duration.from_sec(1.0)
+        # the keyframe is reached when every joint is within goal_tolerance (the default of a
+        # driver may be loose: 0.02 rad at the shoulder is 2 cm at the gripper)
+        goal.goal_tolerance = [M.JointTolerance(name=n, position=self.goal_tolerance)
+                               for n in joint_names]
+        goal.goal_time_tolerance = rospy.Duration.from_sec(2.0)
         client.send_goal(goal)
         deadline = rospy.get_rostime() + rospy.Duration.from_sec(points[-1].time + self.margin)
         rate = rospy.Rate(50)
@@ -185,6 +207,7 @@ class RosArms(ArmDriver):
                               f"({client.get_goal_status_text()})")
         if res.error_code != M.FollowJointTrajectoryResult.SUCCESSFUL:
             raise MotionError(f"the {arm} arm failed: {res.error_string or res.error_code}")
+        self.robot.wait_still(arm)
 
 
 def ros_planner(service: str, margin: float):
@@ -281,7 +304,8 @@ class CoreNode:
                               p("gripper_service", "/sim/gripper"), tf_buffer)
         self.relax_service = p("relax_service", "/sim/set_relaxed")
         self.arms = RosArms(self.robot, p("arm_namespace", "/robot/limb"),
-                            float(p("trajectory_margin", 10.0)))
+                            float(p("trajectory_margin", 10.0)),
+                            float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
