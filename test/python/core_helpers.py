@@ -59,7 +59,9 @@ class GantryKinematics:
         quat = t.quaternion_multiply(yaw_q, DOWN)
         return (q[0], q[1], q[2]), tuple(quat)
 
-    def ik(self, pos, quat, seed=None):
+    def ik(self, pos, quat, seed=None, pos_tol=0.0, rot_tol=0.0):
+        """Exact, or (pos_tol > 0) the nearest tool position within the limits when that is
+        no farther than pos_tol, like iropro.kinematics at the edge of the workspace."""
         self.calls.append((tuple(pos), tuple(quat), tuple(seed or ())))
         from tf import transformations as t
         r = t.quaternion_matrix(quat)
@@ -67,6 +69,10 @@ class GantryKinematics:
             raise ValueError("the gantry's tool can only point down")
         yaw = math.atan2(r[1, 0], r[0, 0])
         q = [pos[0], pos[1], pos[2], yaw, 0.0, 0.0, 0.0]
+        if pos_tol > 0:
+            near = [min(max(v, lo), hi) for v, lo, hi in zip(q[:3], self.lower, self.upper)]
+            if math.dist(near, q[:3]) <= pos_tol:
+                q[:3] = near
         for i, (lo, hi) in enumerate(zip(self.lower, self.upper)):
             if not lo <= q[i] <= hi:
                 raise ValueError(f"joint {i} would be {q[i]:.3f}, outside [{lo}, {hi}]")

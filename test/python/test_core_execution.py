@@ -216,3 +216,20 @@ def test_a_scene_that_changed_since_detection_stops_before_the_arm_moves():
     assert result.message.startswith("before step 1: ")
     assert "the robot expected 'obj2 is on posB' but perception does not see it" in result.message
     assert "The scene is not as the problem says" in result.message
+
+
+def test_at_the_edge_of_reach_a_few_millimetres_are_accepted_and_said():
+    dom, prob, sol = swap_plan()
+    grasp_z = PAD_TOP + 0.04            # the demo's grasp height on a base
+    # the arm cannot get lower than 4 mm above the grasp: strict IK fails, 4 mm is accepted
+    kin = GantryKinematics(lower=(0.3, -0.9, grasp_z + 0.004, -3.0, -1, -1, -1))
+    result = executor(dom, RecordingArms(), kin).execute(sol.steps,
+                                                          MentalModel(prob.initial_state()))
+    assert result.success
+    assert "keyframe 2 reached 4 mm and 0.0 deg from its target (edge of the arm's reach)" in \
+        result.message and result.message.startswith("done: 3 steps; step 1/3")
+    # 2 cm is too far (position_tolerance 1 cm): refused before the arm moves
+    kin = GantryKinematics(lower=(0.3, -0.9, grasp_z + 0.02, -3.0, -1, -1, -1))
+    arms = RecordingArms()
+    result = executor(dom, arms, kin).execute(sol.steps, MentalModel(prob.initial_state()))
+    assert not result.success and arms.trajectories == []

@@ -20,6 +20,7 @@ same against the simulator through ROS, or against plain-Python stand-ins in uni
 """
 from __future__ import annotations
 
+import inspect
 import math
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
@@ -228,6 +229,8 @@ class PlanExecutor:
         # thesis's neutral pose), so the camera sees the table and not the arm.
         self.return_home = return_home
         self._home: Dict[str, List[float]] = {}
+        self.notes: List[str] = []          # what was only approximately done
+        self._label = ""
         self.feedback: Callable[[Progress], None] = lambda p: None
         self.should_stop: Callable[[], bool] = lambda: False
 
@@ -237,6 +240,7 @@ class PlanExecutor:
         total = len(steps)
         perceived = None
         self._home = {}
+        self.notes = []
         if check_perception and self.perceive is not None and steps:
             # the scene may have changed since its initial state was detected
             perceived = self.perceive([lm for lm in model.state.landmarks.values()
@@ -283,8 +287,10 @@ class PlanExecutor:
                                                          f"what is there",
                                            mismatches, model.state, perceived)
                 self._adopt_poses(model, perceived)
-        return ExecutionResult(True, total, f"done: {total} step{'s' if total != 1 else ''}",
-                               model=model.state, perceived=perceived)
+        done = f"done: {total} step{'s' if total != 1 else ''}"
+        if self.notes:
+            done += "; " + "; ".join(dict.fromkeys(self.notes))
+        return ExecutionResult(True, total, done, model=model.state, perceived=perceived)
 
     def replay(self, keyframes: Sequence[Keyframe], model: MentalModel,
                name: str = "demonstration") -> ExecutionResult:
@@ -308,6 +314,7 @@ class PlanExecutor:
                  index: int, total: int, label: str) -> None:
         if not action.keyframes:
             raise CoreError(f"{action.name} has no demonstrated motion: demonstrate it first")
+        self._label = label
         supports = {e.args[0]: e.args[1] for e in
                     (x.substitute(bindings) for x in action.effects)
                     if e.name == "on" and not e.negated}
@@ -400,25 +407,41 @@ class PlanExecutor:
 
     def solve_ik(self, kin, target: geometry.Pose, seeds: Sequence[Sequence[float]],
                  k: int) -> List[float]:
+        """Joints for a target, within the limits. Tried exactly first; at the edge of the
+        workspace, a solution within position_tolerance / orientation_tolerance is accepted
+        (and said in self.notes), the way a person accepts a few millimetres."""
         errors = []
         lower, upper = np.asarray(kin.lower, float), np.asarray(kin.upper, float)
-        for seed in seeds:
-            try:
-                q = np.asarray(kin.ik(target[0], target[1], seed=list(seed)), float)
-            except Exception as exc:    # IKError from iropro.kinematics, or a numerical failure
-                errors.append(str(exc) or type(exc).__name__)
-                continue
-            if np.any(q < lower - 1e-6) or np.any(q > upper + 1e-6):
-                errors.append("the solution is outside the joint limits")
-                continue
-            pos, quat = kin.fk(list(q))
-            dp = geometry.distance(pos, target[0])
-            da = geometry.angle_between(quat, target[1])
-            if dp > self.position_tolerance or da > self.orientation_tolerance:
-                errors.append(f"closest reach is {dp * 100:.1f} cm and "
-                              f"{math.degrees(da):.0f} deg off")
-                continue
-            return [float(v) for v in np.clip(q, lower, upper)]
+        loose = {}
+        try:
+            params = inspect.signature(kin.ik).parameters
+            if "pos_tol" in params and "rot_tol" in params:
+                loose = {"pos_tol": self.position_tolerance, "rot_tol": self.orientation_tolerance}
+        except (TypeError, ValueError):
+            pass
+        for options in ({}, loose) if loose else ({},):
+            for seed in seeds:
+                try:
+                    q = np.asarray(kin.ik(target[0], target[1], seed=list(seed), **options),
+                                   float)
+                except Exception as exc:    # IKError from iropro.kinematics, numerical failure
+                    errors.append(str(exc) or type(exc).__name__)
+                    continue
+                if np.any(q < lower - 1e-6) or np.any(q > upper + 1e-6):
+                    errors.append("the solution is outside the joint limits")
+                    continue
+                pos, quat = kin.fk(list(q))
+                dp = geometry.distance(pos, target[0])
+                da = geometry.angle_between(quat, target[1])
+                if dp > self.position_tolerance or da > self.orientation_tolerance:
+                    errors.append(f"closest reach is {dp * 100:.1f} cm and "
+                                  f"{math.degrees(da):.0f} deg off")
+                    continue
+                if options:
+                    self.notes.append(f"{self._label}: keyframe {k + 1} reached {dp * 1000:.0f} mm and "
+                                      f"{math.degrees(da):.1f} deg from its target (edge of "
+                                      f"the arm's reach)")
+                return [float(v) for v in np.clip(q, lower, upper)]
         where = ", ".join(f"{v:.3f}" for v in target[0])
         raise CoreError(f"keyframe {k + 1}: no arm configuration reaches ({where}) within the "
                         f"joint limits ({'; '.join(dict.fromkeys(errors))})")
