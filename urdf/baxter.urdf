@@ -7,11 +7,6 @@
   <material name="rgb_1a_4c_80"><color rgba="0.1 0.3 0.5 1"/></material>
   <material name="silver"><color rgba="0.72 0.72 0.74 1"/></material>
   <link name="base">
-    <inertial>
-      <origin xyz="0 0 0" rpy="0 0 0"/>
-      <mass value="0.001"/>
-      <inertia ixx="1.000e-09" ixy="0" ixz="0" iyy="1.000e-09" iyz="0" izz="1.000e-09"/>
-    </inertial>
   </link>
   <link name="torso">
     <inertial>

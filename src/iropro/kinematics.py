@@ -19,7 +19,7 @@ import numpy as np
 import pybullet
 
 from . import package_path
-from .bullet import PhysicsClient
+from .bullet import PhysicsClient, quiet_stdout
 
 DEFAULT_URDF = package_path("urdf", "baxter.urdf")
 JOINT_SUFFIXES = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
@@ -63,10 +63,11 @@ class ArmKinematics:
         self.urdf_path = urdf_path or DEFAULT_URDF
         self.joint_names = [f"{arm}_{s}" for s in JOINT_SUFFIXES]
         self.tool_frame = f"{arm}_gripper"
-        self._p = PhysicsClient(pybullet.DIRECT)
         try:
-            self._body = self._p.loadURDF(self.urdf_path, useFixedBase=True,
-                                          flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
+            with quiet_stdout():
+                self._p = PhysicsClient(pybullet.DIRECT)
+                self._body = self._p.loadURDF(self.urdf_path, useFixedBase=True,
+                                              flags=pybullet.URDF_USE_INERTIA_FROM_FILE)
         except pybullet.error as exc:
             self.close()
             raise ValueError(f"{self.urdf_path}: cannot load the robot model ({exc})") from None

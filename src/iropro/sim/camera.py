@@ -12,7 +12,7 @@ import pybullet
 
 OPTICAL_RPY = (-math.pi / 2, 0.0, -math.pi / 2)     # camera_link -> camera_rgb_optical_frame
 NEAR = 0.4            # m: the Kinect sees nothing closer (and the robot's own head is closer)
-LIGHT = (0.2, 0.1, 1.0)   # from above: no shadows across the table, colours stay even
+LIGHT = (0.0, 0.0, 1.0)   # straight down: no arm shadows across the table, even colours
 FAR = 4.5             # m: nor farther; such pixels become NaN, as on the real sensor
 
 

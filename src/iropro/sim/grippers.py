@@ -27,6 +27,9 @@ CLAW_CLOSING_MARGIN = 0.0005     # m: the command must be this much tighter than
 CLAW_RELEASE_MARGIN = 0.001      # m: ... or this much wider than the held opening to let go
 NORMAL_ACROSS = 0.5              # cos 60 deg: a contact pushes across the jaw, not on a fingertip end
 
+SETTLE_MIN_TIME = 0.05           # s after a command before the fingers count as stopped
+SETTLE_SPEED = 0.002             # m/s
+
 SEAL_RADIUS = 0.013              # m: rim points tested (the cup is 2.4 cm in radius)
 SEAL_POINTS = 8
 SEAL_TOUCH = 0.003               # m: the nearest rim point must touch ...
@@ -77,14 +80,11 @@ class _Holder:
         self.held = None
 
     def forget(self):
-        """The scene was replaced: the held object no longer exists."""
-        if self._constraint is not None:
-            try:
-                self.world.p.removeConstraint(self._constraint)
-            except pybullet.error:
-                pass
-        self._constraint = None
-        self.held = None
+        """Let go at once (reset, or the scene is about to be replaced). Collisions with the
+        object are restored too: pybullet reuses body ids, and a new object must not inherit
+        the old one's pass-through fingers."""
+        if self.held is not None:
+            self._detach()
 
     @property
     def holding(self):
@@ -101,6 +101,7 @@ class Claw(_Holder):
         self.arm = arm
         self.target = 100.0              # percent open
         self._held_q = None
+        self._commanded_at = -1.0
 
     # 0..100 % <-> finger travel 0 .. CLAW_TRAVEL (each finger)
     @staticmethod
@@ -115,7 +116,16 @@ class Claw(_Holder):
     def command(self, percent):
         if not math.isfinite(percent) or not 0.0 <= percent <= 100.0:
             raise ValueError(f"claw position must be 0 (closed) .. 100 (open), got {percent}")
+        if float(percent) != self.target:
+            self._commanded_at = self.world.time
         self.target = float(percent)
+
+    def settled(self):
+        """The fingers have stopped: at the target, or on an object."""
+        if self.world.time - self._commanded_at < SETTLE_MIN_TIME:
+            return False
+        states = self.world.p.getJointStates(self.robot.body, self.robot.finger_index)
+        return all(abs(s[1]) < SETTLE_SPEED for s in states)
 
     def opening(self):
         """Current opening in percent, from the finger joints."""
@@ -184,6 +194,10 @@ class SuctionCup(_Holder):
 
     def command(self, on: bool):
         self.on = bool(on)
+
+    def settled(self):
+        """Off, or on and holding (a cup that finds nothing keeps trying, like the real one)."""
+        return not self.on or self.holding
 
     def reset(self):
         self.forget()

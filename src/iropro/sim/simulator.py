@@ -144,11 +144,13 @@ class Simulator:
     def command_arm(self, arm, joints, velocities=None):
         """Stream a setpoint (the replay's way of moving); limited to the joint velocity limits."""
         lower, upper, vmax, _ = self.robot.limits[arm]
-        q = np.clip(np.asarray(joints, float), lower, upper)
-        step = vmax * self.world.dt * 4      # the setpoint may lead by a few physics steps
-        self._setpoint[arm] = self._setpoint[arm] + np.clip(q - self._setpoint[arm], -step, step)
-        self._setpoint_v[arm] = (np.zeros(7) if velocities is None
-                                 else np.clip(np.asarray(velocities, float), -vmax, vmax))
+        # np.minimum/maximum rather than np.clip: this runs every physics step of a replay
+        q = np.minimum(np.maximum(np.asarray(joints, float), lower), upper)
+        step = vmax * (self.world.dt * 4)    # the setpoint may lead by a few physics steps
+        move = np.minimum(np.maximum(q - self._setpoint[arm], -step), step)
+        self._setpoint[arm] = self._setpoint[arm] + move
+        self._setpoint_v[arm] = (np.zeros(7) if velocities is None else
+                                 np.minimum(np.maximum(np.asarray(velocities, float), -vmax), vmax))
 
     def follow(self, arm, goal: Goal):
         """Start a trajectory goal (raises GoalRejected with the reason)."""
@@ -201,6 +203,12 @@ class Simulator:
 
     def gripper_state(self, arm):
         return self.grippers[arm].state()
+
+    def gripper_settled(self, arm):
+        return self.grippers[self._arm(arm)].settled()
+
+    def is_relaxed(self, arm):
+        return self.teach[self._arm(arm)].relaxed
 
     # -- teaching -------------------------------------------------------------------------------
     def set_relaxed(self, arm, relaxed):

@@ -1,0 +1,32 @@
+<launch>
+  <!-- The simulated work cell: pybullet Baxter (node `sim`), its TF via robot_state_publisher. -->
+  <arg name="gui" default="false"/>                <!-- a pybullet window; headless (DIRECT) by default -->
+  <arg name="camera_rate" default="10.0"/>         <!-- Hz of simulated time -->
+  <arg name="camera_width" default="320"/>         <!-- 320x240 or 640x480 -->
+  <arg name="camera_height" default="240"/>
+  <arg name="scene" default="$(find iropro)/config/scenes/default.yaml"/>
+  <arg name="publish_clock" default="true"/>       <!-- /clock; the other nodes then run on sim time -->
+  <arg name="realtime" default="true"/>            <!-- false: as fast as the machine allows -->
+  <arg name="workcell_file" default=""/>           <!-- empty: config/workcell.yaml -->
+
+  <param name="/use_sim_time" value="$(arg publish_clock)"/>
+  <param name="robot_description" textfile="$(find iropro)/urdf/baxter.urdf"/>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <remap from="joint_states" to="/robot/joint_states"/>
+    <param name="publish_frequency" value="50.0"/>
+  </node>
+
+  <node pkg="iropro" type="sim_node" name="sim" output="screen" required="true">
+    <param name="gui" value="$(arg gui)"/>
+    <param name="camera_rate" value="$(arg camera_rate)"/>
+    <param name="camera_width" value="$(arg camera_width)"/>
+    <param name="camera_height" value="$(arg camera_height)"/>
+    <param name="scene" value="$(arg scene)"/>
+    <param name="publish_clock" value="$(arg publish_clock)"/>
+    <param name="realtime" value="$(arg realtime)"/>
+    <param name="physics_rate" value="240.0"/>
+    <param name="joint_state_rate" value="100.0"/>
+    <param name="workcell_file" value="$(arg workcell_file)"/>
+  </node>
+</launch>
