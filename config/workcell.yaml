@@ -3,8 +3,11 @@
 frame: base
 
 table:
-  # The real cell's table top was a little below `base`; -0.18 puts the recorded claw and suction
-  # grasps of shared/data/demos on the table surface to within about 1.5 cm.
+  # The real cell's table top was a little below `base` (its perception measured it each session).
+  # Fitted to the recordings in shared/data/demos (scripts/replay_demo): the suction cup touches
+  # a 4 cm base with the table at -0.170 .. -0.181; the claw's fingertips go down to a table at
+  # -0.190 .. -0.208 (the two arms disagree by ~2.5 cm). -0.18 takes the suction value, since a
+  # cup must touch while a claw may grip higher; replay_demo re-fits it for each recording.
   height: -0.18
   center: [0.72, 0.0]
   size: [0.6, 1.2]        # x, y extent of the top
@@ -109,7 +112,7 @@ camera:
 
 arms:
   left:
-    gripper: claw                 # electric claw, extended narrow fingers; 0-100 % ~ 0-10 cm opening
+    gripper: claw                 # electric claw, extended narrow fingers; 0-100 % = 3.45-7.62 cm between the tips (docs/SIMULATOR.md)
     tool_frame: left_gripper
     start_position: [0.602, 0.761, 0.107]   # gripper pointing down
   right:

@@ -32,6 +32,8 @@ APT_PKGS=(
   python3-venv python3-dev python3-numpy python3-yaml python3-matplotlib
   # headless screenshots of rviz and the simulator
   xvfb imagemagick xdotool x11-utils mesa-utils
+  # the simulator's camera: off-screen OpenGL through EGL (Mesa's llvmpipe without a GPU)
+  libegl1 libegl-mesa0 libgl1-mesa-dri
 )
 
 missing=()
