@@ -47,11 +47,18 @@ CALL_TIMEOUT = 30.0          # s of wall time a service waits for the simulation
 class SimThread:
     """A queue of work for the thread that owns the simulator."""
 
-    def __init__(self):
+    def __init__(self, on_error: Callable[[str], None] = print):
         self._q: "queue.Queue" = queue.Queue()
+        self._on_error = on_error
 
     def post(self, fn: Callable[[], None]):
-        self._q.put((fn, None))
+        """Run fn in the simulation thread; nobody waits, so failures are only logged."""
+        def run():
+            try:
+                fn()
+            except Exception as exc:      # a bad request must not stop the simulation
+                self._on_error(f"sim: request failed: {type(exc).__name__}: {exc}")
+        self._q.put((run, None))
 
     def call(self, fn: Callable[[], object], timeout=CALL_TIMEOUT):
         """Run fn in the simulation thread and return its result (or raise its exception)."""
@@ -154,7 +161,7 @@ class SimNode:
                              camera_height=height, physics_rate=physics_rate)
         cam = self.cell.camera
         self.optical_frame = cam["optical_frame"]
-        self.thread = SimThread()
+        self.thread = SimThread(rospy.logerr)
         self._snap_lock = threading.Lock()
         self._joints: Dict[str, np.ndarray] = {arm: self.sim.arm_joints(arm) for arm in ARMS}
         self._relaxed = {arm: False for arm in ARMS}
