@@ -25,8 +25,6 @@ try:
 except ImportError:
     sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
-import numpy as np  # noqa: E402
-
 from iropro import workcell  # noqa: E402
 from iropro.sim import scene as scene_mod  # noqa: E402
 from iropro.sim.camera import Kinect  # noqa: E402
@@ -110,7 +108,7 @@ def tiny_render_ms(cell, width, height, n=5):
 def ros_messages():
     try:
         import rospy
-        from iropro.sim.node import camera_info_message, cloud_message, image_message
+        from iropro.sim.node import cloud_message, image_message
     except ImportError:
         return None
 

@@ -13,7 +13,7 @@ forward-kinematics check, so callers can trust it without re-checking.
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 import pybullet
@@ -49,7 +49,8 @@ def quat_angle(q1, q2) -> float:
     return 2.0 * math.acos(min(1.0, d))
 
 
-def _rotation(q) -> np.ndarray:
+def rotation_matrix(q) -> np.ndarray:
+    """3x3 rotation of an xyzw quaternion."""
     return np.array(pybullet.getMatrixFromQuaternion(q), dtype=float).reshape(3, 3)
 
 
@@ -86,6 +87,7 @@ class ArmKinematics:
         self.upper = np.array([i[9] for i in infos], dtype=float)
         self.max_velocity = np.array([i[11] for i in infos], dtype=float)
         self._tool = by_link[self.tool_frame]
+        self._links = by_link
         starts = np.array(_STARTS_LEFT, dtype=float)
         if arm == "right":
             starts = starts * _MIRROR
@@ -114,10 +116,7 @@ class ArmKinematics:
     def link_pose(self, joints, link: str) -> Tuple[np.ndarray, np.ndarray]:
         """Any link's frame in `base` for the 7 joints of this arm (others at zero)."""
         q = self._vector(joints, "joints")
-        index = None
-        for j in range(self._p.getNumJoints(self._body)):
-            if self._p.getJointInfo(self._body, j)[12].decode() == link:
-                index = j
+        index = self._links.get(link)
         if index is None:
             raise ValueError(f"no link '{link}' in {self.urdf_path}")
         self._set(q)
@@ -134,7 +133,7 @@ class ArmKinematics:
         states = self._p.getLinkStates(self._body, self._joints, computeForwardKinematics=True)
         J = np.empty((6, 7))
         for k, s in enumerate(states):
-            axis = _rotation(s[5])[:, 2]
+            axis = rotation_matrix(s[5])[:, 2]
             J[:3, k] = np.cross(axis, tool_pos - np.asarray(s[4]))
             J[3:, k] = axis
         return J
@@ -179,14 +178,14 @@ class ArmKinematics:
 
     def _solve(self, start, target_p, target_q, pos_tol, rot_tol, clamp, iterations=150):
         q = np.array(start, dtype=float)
-        R_t = _rotation(target_q)
+        R_t = rotation_matrix(target_q)
         dp = dr = float("inf")
         damping = 0.05
         for _ in range(iterations):
             self._set(q)
             p, quat = self._tool_pose()
             e_p = target_p - p
-            R = _rotation(quat)
+            R = rotation_matrix(quat)
             E = R_t @ R.T                       # rotation still to do, in base
             angle_axis = 0.5 * np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
             dp = float(np.linalg.norm(e_p))

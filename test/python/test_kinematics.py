@@ -1,9 +1,8 @@
 """Forward kinematics against baxter-kinematics.md §6, and IK round trips and refusals."""
 import numpy as np
-import pybullet
 import pytest
 
-from iropro.kinematics import ArmKinematics, IKError, quat_angle
+from iropro.kinematics import ArmKinematics, IKError, quat_angle, rotation_matrix
 
 # (left joints, right joints, hand origin (left), claw endpoint, vacuum endpoint, hand quat (left))
 VECTORS = {
@@ -46,7 +45,7 @@ def test_fk_matches_every_test_vector_within_1mm(kin, arm, name):
     want_q = np.array(quat) if arm == "left" else _mirror_quat(quat)
     want_q = want_q / np.linalg.norm(want_q)         # the doc rounds to 4 decimals
     assert quat_angle(hq, want_q) < 2e-3
-    z = np.array(pybullet.getMatrixFromQuaternion(hq)).reshape(3, 3)[:, 2]
+    z = rotation_matrix(hq)[:, 2]
     # both tool variants on both arms: claw endpoint 0.1577, vacuum endpoint 0.08 along the hand z
     assert np.linalg.norm(hp + CLAW * z - np.array(claw) * sign) < 1e-3
     assert np.linalg.norm(hp + VACUUM * z - np.array(vacuum) * sign) < 1e-3

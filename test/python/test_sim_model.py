@@ -1,5 +1,4 @@
 """The robot and cell models: committed URDFs are what the generator makes; numbers from the docs."""
-import os
 import subprocess
 import sys
 import xml.etree.ElementTree as ET

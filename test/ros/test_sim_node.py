@@ -15,7 +15,7 @@ from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
 from iropro import workcell
-from iropro.kinematics import ArmKinematics
+from iropro.kinematics import ArmKinematics, rotation_matrix
 from iropro.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryGoal,
                         FollowJointTrajectoryResult, GripperState, LandmarkArray)
 from iropro.srv import GetLandmarks, LoadScene, SetGripper, SetRelaxed
@@ -25,10 +25,9 @@ LEFT = [f"left_{s}" for s in ("s0", "s1", "e0", "e1", "w0", "w1", "w2")]
 
 
 def matrix(t):
-    import pybullet
     q = (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w)
     T = np.eye(4)
-    T[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
+    T[:3, :3] = rotation_matrix(q)
     T[:3, 3] = (t.translation.x, t.translation.y, t.translation.z)
     return T
 

@@ -10,6 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import pybullet
 
+from ..kinematics import rotation_matrix
+
 OPTICAL_RPY = (-math.pi / 2, 0.0, -math.pi / 2)     # camera_link -> camera_rgb_optical_frame
 NEAR = 0.4            # m: the Kinect sees nothing closer (and the robot's own head is closer)
 LIGHT = (0.0, 0.0, 1.0)   # straight down: no arm shadows across the table, even colours
@@ -53,7 +55,7 @@ class Frame:
 
 def _matrix(position, quat):
     T = np.eye(4)
-    T[:3, :3] = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+    T[:3, :3] = rotation_matrix(quat)
     T[:3, 3] = position
     return T
 

@@ -21,6 +21,7 @@ from typing import Optional
 import numpy as np
 import pybullet
 
+from ..kinematics import rotation_matrix
 from . import model
 
 CLAW_CLOSING_MARGIN = 0.0005     # m: the command must be this much tighter than the fingers
@@ -37,10 +38,6 @@ SEAL_REACH = 0.012               # m: ... and the farthest be within the lip's c
 SEAL_FLATNESS_DEG = 8.0          # all rim hits on one plane (normals this close)
 SEAL_TILT_DEG = 30.0             # the face may be tilted this much from the cup
 SEAL_RAY_START = 0.004           # m: rays start this far inside the cup's lip
-
-
-def _rot(q):
-    return np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
 
 
 class _Holder:
@@ -160,7 +157,7 @@ class Claw(_Holder):
         """The object both fingers press on from inside the jaw, if any."""
         p, robot = self.world.p, self.robot
         _, gq = robot.link_pose(self.attach_link)
-        across = _rot(gq)[:, 1]                       # the jaw closes along the gripper's y
+        across = rotation_matrix(gq)[:, 1]                       # the jaw closes along the gripper's y
         touched = []
         for finger, outward in zip(self.fingers, (across, -across)):
             bodies = set()
@@ -217,7 +214,7 @@ class SuctionCup(_Holder):
         """The object whose flat face closes the cup now, or None."""
         p = self.world.p
         tp, tq = self.robot.link_pose(self.tool)
-        R = _rot(tq)
+        R = rotation_matrix(tq)
         axis = R[:, 2]                              # the cup looks along the tool's z
         rim = tp + self._rim @ R.T
         starts = rim - SEAL_RAY_START * axis

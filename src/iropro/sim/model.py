@@ -9,7 +9,7 @@ A test checks that the committed files equal what this module generates today.
 from __future__ import annotations
 
 import math
-from typing import Iterable, List, Optional, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 from xml.sax.saxutils import quoteattr
 
 H = math.pi / 2.0

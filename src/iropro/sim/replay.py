@@ -19,13 +19,12 @@ import math
 import os
 import time as _time
 from dataclasses import dataclass
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional
 
 import numpy as np
-import pybullet
 
 from .. import workcell as workcell_mod
-from ..kinematics import JOINT_SUFFIXES
+from ..kinematics import JOINT_SUFFIXES, rotation_matrix
 from ..yamlio import InputError
 from . import model, scene as scene_mod
 
@@ -178,7 +177,7 @@ class DemoReplay:
                                 for l in sim.grippers[arm].fingers))
             else:
                 pos, quat = sim.kinematics[arm].fk(q)
-                axis_z = np.array(pybullet.getMatrixFromQuaternion(quat))[8]
+                axis_z = rotation_matrix(quat)[2, 2]
                 rim_drop = CUP_RADIUS * math.sqrt(max(0.0, 1.0 - axis_z * axis_z))
                 lows.append(pos[2] - rim_drop)
         return np.array(lows)
@@ -214,7 +213,7 @@ class DemoReplay:
             w = self._window(event, SUCTION_WINDOW)
             k = int(w[np.argmin(self._lowest_points(w))])
         pos, quat = kin.fk(self.demo.joints[self.demo.arm][k])
-        R = np.array(pybullet.getMatrixFromQuaternion(quat)).reshape(3, 3)
+        R = rotation_matrix(quat)
         if self.demo.arm == "left":
             pos = pos - PINCH_ABOVE_ENDPOINT * R[:, 2]
         jaw = R[:, 1]

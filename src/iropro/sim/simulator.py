@@ -7,7 +7,7 @@ in step(); callers that share a Simulator between threads must serialise calls t
 from __future__ import annotations
 
 import logging
-from typing import Dict, List, Optional
+from typing import Dict, List
 
 import numpy as np
 
@@ -102,15 +102,12 @@ class Simulator:
         for obj in scene:
             self.world.add_object(obj.name, obj.type, obj.position, obj.yaw)
         self.scene = scene
-        self.settle(0.3)
+        self.advance(0.3)
 
     def reset(self):
         """Arms to the start pose, grippers open/off, the current scene put back as loaded."""
         self.reset_robot()
         self.load_scene(self.scene)
-
-    def settle(self, seconds):
-        self.advance(seconds)
 
     # -- time -----------------------------------------------------------------------------------
     def step(self):
