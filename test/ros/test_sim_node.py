@@ -196,6 +196,14 @@ class SimNodeTest(unittest.TestCase):
         rospy.sleep(1.0)
         self.assertLess(np.linalg.norm(self.tool() - start), 0.003)
         self.assertTrue(self.relax(arm="left", relaxed=True).success)
+        for frame, x in (("camera_link", target.pose.position.x), ("base", float("nan"))):
+            bad = PoseStamped()
+            bad.header.frame_id = frame
+            bad.pose.position.x, bad.pose.position.y = x, target.pose.position.y
+            bad.pose.position.z, bad.pose.orientation = target.pose.position.z, t.rotation
+            pub.publish(bad)                           # wrong frame / not finite: ignored
+            rospy.sleep(0.7)
+            self.assertLess(np.linalg.norm(self.tool() - start), 0.003, frame)
         goal = np.array([target.pose.position.x, target.pose.position.y, target.pose.position.z])
         pub.publish(target)
         self.assertTrue(self.wait_until(lambda: np.linalg.norm(self.tool() - goal) < 0.01, 20),
