@@ -233,3 +233,31 @@ def test_at_the_edge_of_reach_a_few_millimetres_are_accepted_and_said():
     arms = RecordingArms()
     result = executor(dom, arms, kin).execute(sol.steps, MentalModel(prob.initial_state()))
     assert not result.success and arms.trajectories == []
+
+
+def test_the_swap_on_baxters_own_kinematics():
+    """The same plan with iropro.kinematics (the simulator's arm model): every keyframe is
+    solved within the joint limits before the arm moves, and the trajectories end there."""
+    from iropro.kinematics import ArmKinematics
+    dom, prob, sol = swap_plan()
+    kin = {a: ArmKinematics(a) for a in ("left", "right")}
+    right = kin["right"]
+    start = right.ik(CELL.arms["right"].start_position, (0.0, 1.0, 0.0, 0.0))
+    arms = RecordingArms(start=list(start))
+    ex = PlanExecutor(dom, VOCAB, kin, arms, RecordingGripper(), SPEED)
+    result = ex.execute(sol.steps, MentalModel(prob.initial_state()))
+    assert result.success, result.message
+    assert prob.goal_holds(result.model)
+    lower, upper = np.array(right.lower), np.array(right.upper)
+    for arm, names, pts in arms.trajectories:
+        assert names == list(right.joint_names)
+        end = np.array(pts[-1].positions)
+        assert np.all(end >= lower - 1e-9) and np.all(end <= upper + 1e-9)
+        speeds = np.abs([p.velocities for p in pts]) / np.array(right.max_velocity)
+        assert np.max(speeds) <= SPEED + 1e-9
+    # the grasp of step 1 is on the moved base's top centre
+    moved = sol.steps[0].args[0]
+    top = prob.landmarks[moved].position[2] + prob.landmarks[moved].size[2] / 2.0
+    grasp = right.fk(arms.trajectories[1][2][-1].positions)[0]
+    assert abs(grasp[2] - top) < 0.01
+    assert geometry.xy_distance(grasp, prob.landmarks[moved].position) < 0.01
