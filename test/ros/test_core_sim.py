@@ -195,6 +195,31 @@ class CoreOnSimulatorTest(unittest.TestCase):
         facts = {(f.name, tuple(f.args)) for f in world.facts}
         self.assertIn(("on", (on["posA"], "posB")), facts)
         self.assertIn(("on", (on["posB"], "posA")), facts)
+        # 5. swap them back from the world model, and cancel: the arm stops
+        self.ok(core("add_problem", ProblemCommand, problem="back"))
+        self.ok(core("detect_initial_state", ProblemCommand, problem="back", use_model=True))
+        self.ok(core("add_goal", ModelEdit, target="back", text=f"{on['posA']} is on posA"))
+        self.ok(core("add_goal", ModelEdit, target="back", text=f"{on['posB']} is on posB"))
+        sol = core("solve", Solve, problem="back")
+        self.assertEqual(sol.result.outcome, PlanResult.OUTCOME_PLAN_FOUND, sol.result.message)
+        feedback = []
+        client.send_goal(ExecutePlanGoal(problem="back", check_perception=True),
+                         feedback_cb=feedback.append)
+        deadline = time.time() + 120
+        while len(feedback) < 2 and time.time() < deadline:
+            time.sleep(0.05)
+        self.assertGreaterEqual(len(feedback), 2, "no progress before the cancel")
+        client.cancel_goal()
+        self.assertTrue(client.wait_for_result(rospy.Duration(60)))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.PREEMPTED)
+        res = client.get_result()
+        self.assertFalse(res.success)
+        self.assertIn("cancelled during step 1/3", res.message)
+        from sensor_msgs.msg import JointState
+        rospy.sleep(1.0)
+        js = rospy.wait_for_message("/robot/joint_states", JointState, timeout=10)
+        speeds = [abs(v) for n, v in zip(js.name, js.velocity) if n.startswith(ARM + "_")]
+        self.assertLess(max(speeds), 0.05, f"the {ARM} arm is still moving: {speeds}")
 
 
 if __name__ == "__main__":
