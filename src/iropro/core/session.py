@@ -24,6 +24,7 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
                       WorldState)
+from .. import pddl
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
 from .editing import ActionEditor
@@ -32,7 +33,8 @@ from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
 from .hints import PLANNER, Hint, HintFinder
 from .inference import changed_facts, infer_action
 from .problems import ProblemEditor
-from .solving import PLAN_FOUND, PlannerReply, Solution, Solver
+from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, Solver,
+                      planning_problem)
 from .store import Store
 from .world import ObjectTracker, Perception, WorldStateBuilder
 
@@ -704,7 +706,6 @@ class TeachingCore:
             p = self._problem(name or self.current_problem)
             domain = self.domain()
             plan = self.store.latest_plan(self.domain_name, p.name)
-        from .solving import planning_problem
         prob, warnings = planning_problem(domain, p)
         hints = self.hint_finder.find(domain, prob)
         if plan:
@@ -845,7 +846,6 @@ class TeachingCore:
 
     def describe(self, problem: str = "") -> Reply:
         """The whole domain (and a problem) as PDDL and in English: the debug summary."""
-        from .. import pddl
         with self._lock:
             domain = self.domain()
             lines = []
@@ -855,7 +855,6 @@ class TeachingCore:
                       names=self.store.action_names(self.domain_name))
             r.files = [pddl.write_domain(domain)]
             if problem:
-                from .solving import planning_problem
                 p = self._problem(problem)
                 prob, r.warnings = planning_problem(domain, p)
                 r.files.append(pddl.write_problem(prob))
@@ -865,7 +864,6 @@ class TeachingCore:
 
 
 def _no_planner(domain_pddl, problem_pddl, time_limit):
-    from .solving import PlannerUnavailable
     raise PlannerUnavailable("no planner is connected")
 
 
