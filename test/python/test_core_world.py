@@ -58,6 +58,10 @@ def test_stacks_of_two_are_recognised_bottom_first():
     assert (m.bottom, m.top) == ("cube", "roof")
     assert "also fit" in m.reason and "cube on cube" in m.reason
     assert s.match((0.066, 0.066, 0.2)) is None
+    # seen from the torso camera the cube hides the base's ends: the cluster is the cube's
+    # footprint, as tall as both (measured in the simulator)
+    m = s.match((0.066, 0.064, 0.09))
+    assert (m.bottom, m.top) == ("base", "cube") and m.error == pytest.approx(0.002)
 
 
 def _builder():

@@ -10,6 +10,10 @@
    add_goal x2, solve with the planner: three moves.
 4. /iropro_core/execute with check_perception; then the simulator's ground truth must have the
    two bases swapped.
+5. Thesis task 4 (stack a cube on a base): no plan, and the hint names the type to generalise;
+   after change_type the same action stacks (the place shown on a pad lands on the base).
+6. From the world model: the cube back onto posC, cancelled mid-step: preempted, the arm
+   stops.
 """
 import math
 import os
@@ -23,6 +27,7 @@ import rostest
 import tf2_ros
 from core_helpers_ros import kill_core, start_core
 from geometry_msgs.msg import PoseStamped
+from sensor_msgs.msg import JointState
 
 from iropro import pddl, workcell
 from iropro.domain import Predicate
@@ -195,11 +200,46 @@ class CoreOnSimulatorTest(unittest.TestCase):
         facts = {(f.name, tuple(f.args)) for f in world.facts}
         self.assertIn(("on", (on["posA"], "posB")), facts)
         self.assertIn(("on", (on["posB"], "posA")), facts)
-        # 5. swap them back from the world model, and cancel: the arm stops
+        # 5. thesis task 4: stack a cube on a base. With ?to a position there is no plan, and
+        #    the hint says which type to generalise; after that the place demonstrated on a
+        #    pad lands on the base's top
+        self.ok(call("/sim/load_scene", LoadScene, scene_yaml=(
+            "objects:\n  - {name: c1, type: cube, at: posA}\n"
+            "  - {name: b3, type: base, at: posB}\n")))
+        self.ok(core("add_problem", ProblemCommand, problem="stack"))
+        det = self.ok(core("detect_initial_state", ProblemCommand, problem="stack"))
+        types = {o.name: o.type for o in det.problem.objects}
+        cube = [n for n, t in types.items() if t == "cube"][0]
+        base = [n for n, t in types.items() if t == "base"][0]
+        self.ok(core("add_goal", ModelEdit, target="stack", text=f"{cube} is on {base}"))
+        sol = core("solve", Solve, problem="stack")
+        self.assertEqual(sol.result.outcome, PlanResult.OUTCOME_NO_PLAN, sol.result.message)
+        self.assertIn("generalise to's type from position to element in move",
+                      " ".join(sol.result.hints))
+        self.ok(core("change_type", ModelEdit, target="move", name="to", type="element"))
+        sol = core("solve", Solve, problem="stack")
+        self.assertEqual(sol.result.outcome, PlanResult.OUTCOME_PLAN_FOUND, sol.result.message)
+        self.assertEqual([s.text for s in sol.result.steps], [f"move {cube} from posA to {base}"])
+        client.send_goal(ExecutePlanGoal(problem="stack", check_perception=True))
+        self.assertTrue(client.wait_for_result(rospy.Duration(600)))
+        res = client.get_result()
+        self.assertTrue(res.success, res.message)
+        truth = {m.name: landmark_from_msg(m) for m in
+                 call("/sim/get_ground_truth", GetLandmarks).landmarks.landmarks}
+        c, b = truth["c1"], truth["b3"]
+        self.assertLess(math.hypot(c.position[0] - b.position[0], c.position[1] - b.position[1]),
+                        0.02, f"the cube is at {c.position}, the base at {b.position}")
+        self.assertAlmostEqual(c.position[2] - c.size[2] / 2.0, b.position[2] + b.size[2] / 2.0,
+                               delta=0.01)
+        # 6. from the world model (where the last execution left things), take the cube off
+        #    again, and cancel during the step: the arm stops
+        self.ok(core("change_type", ModelEdit, target="move", name="from", type="element"))
         self.ok(core("add_problem", ProblemCommand, problem="back"))
-        self.ok(core("detect_initial_state", ProblemCommand, problem="back", use_model=True))
-        self.ok(core("add_goal", ModelEdit, target="back", text=f"{on['posA']} is on posA"))
-        self.ok(core("add_goal", ModelEdit, target="back", text=f"{on['posB']} is on posB"))
+        det = self.ok(core("detect_initial_state", ProblemCommand, problem="back",
+                           use_model=True))
+        self.assertIn(Predicate("on", (cube, base)),
+                      {Predicate(f.name, tuple(f.args)) for f in det.problem.init})
+        self.ok(core("add_goal", ModelEdit, target="back", text=f"{cube} is on posC"))
         sol = core("solve", Solve, problem="back")
         self.assertEqual(sol.result.outcome, PlanResult.OUTCOME_PLAN_FOUND, sol.result.message)
         feedback = []
@@ -214,8 +254,7 @@ class CoreOnSimulatorTest(unittest.TestCase):
         self.assertEqual(client.get_state(), actionlib.GoalStatus.PREEMPTED)
         res = client.get_result()
         self.assertFalse(res.success)
-        self.assertIn("cancelled during step 1/3", res.message)
-        from sensor_msgs.msg import JointState
+        self.assertIn("cancelled during step 1/1", res.message)
         rospy.sleep(1.0)
         js = rospy.wait_for_message("/robot/joint_states", JointState, timeout=10)
         speeds = [abs(v) for n, v in zip(js.name, js.velocity) if n.startswith(ARM + "_")]

@@ -78,9 +78,10 @@ class StackClassifier:
     """A cluster as tall as two known objects over one footprint: which two, bottom first.
 
     Upright references only (a stack is built, not tumbled): the footprint is compared as
-    (shorter side, longer side), and the expected footprint of a stack is the larger of its two
-    objects' footprints side by side. Candidates the workcell's stacking rules forbid are only
-    chosen when nothing allowed fits.
+    (shorter side, longer side). Seen from the torso camera, the top object hides much of the
+    one below, so the cluster's footprint lies anywhere between the top object's footprint and
+    the larger of the two side by side; the height must be the sum. Candidates the workcell's
+    stacking rules forbid are only chosen when nothing allowed fits.
     """
 
     def __init__(self, object_types, tolerance: float, may_stack=None):
@@ -95,9 +96,9 @@ class StackClassifier:
         fits = []
         for bottom, (fb, hb) in self.refs.items():
             for top, (ft, ht) in self.refs.items():
-                expected_fp = (max(fb[0], ft[0]), max(fb[1], ft[1]))
-                err = max(abs(fp[0] - expected_fp[0]), abs(fp[1] - expected_fp[1]),
-                          abs(height - (hb + ht)))
+                widest = (max(fb[0], ft[0]), max(fb[1], ft[1]))
+                off = [max(0.0, ft[i] - fp[i], fp[i] - widest[i]) for i in (0, 1)]
+                err = max(off[0], off[1], abs(height - (hb + ht)))
                 if err <= self.tolerance:
                     allowed = self.may_stack(top, bottom) if self.may_stack else True
                     fits.append((not allowed, err, bottom, top))
