@@ -1,0 +1,35 @@
+# Tabletop perception: the PCL pipeline as a library, the ROS node and the segment_pcd command.
+find_package(PCL REQUIRED COMPONENTS common io filters features kdtree search sample_consensus
+             segmentation surface)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+
+add_library(iropro_perception
+  horizontal_plane_finder.cpp
+  table_model.cpp
+  surface_patches.cpp
+  object_grouping.cpp
+  segment_refinement.cpp
+  upright_box_fitter.cpp
+  table_leveler.cpp
+  tabletop_params.cpp
+  tabletop_segmenter.cpp
+  params_file.cpp
+  segmentation_json.cpp
+  segmentation_image.cpp)
+target_include_directories(iropro_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+                           ${YAMLCPP_INCLUDE_DIRS})
+target_compile_definitions(iropro_perception PUBLIC ${PCL_DEFINITIONS})
+target_link_libraries(iropro_perception iropro_common ${PCL_LIBRARIES} ${OpenCV_LIBS}
+                      ${YAMLCPP_LIBRARIES})
+add_dependencies(iropro_perception ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# rosrun iropro segment_pcd FILE.pcd --json
+add_executable(segment_pcd segment_pcd.cpp)
+target_link_libraries(segment_pcd iropro_perception)
+set_target_properties(segment_pcd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS iropro_perception segment_pcd
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+        RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -1,0 +1,219 @@
+#include "iropro/perception/surface_patches.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+
+#include <pcl/common/centroid.h>
+#include <pcl/common/eigen.h>
+#include <pcl/search/kdtree.h>
+
+namespace iropro {
+namespace perception {
+
+namespace {
+
+// Disjoint sets over 0..n-1 with path halving; small and allocation-free after construction.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int a) {
+    while (parent_[a] != a) {
+      parent_[a] = parent_[parent_[a]];
+      a = parent_[a];
+    }
+    return a;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent_[a] = b;
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+constexpr int kMinPatchPoints = 6;
+
+// Sorted, counted patch pairs from a list of (a, b) keys.
+void collectEdges(std::vector<std::uint64_t>& keys, PatchGraph& graph) {
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t k = 0; k < keys.size();) {
+    std::size_t end = k;
+    while (end < keys.size() && keys[end] == keys[k]) ++end;
+    graph.edges.emplace_back(static_cast<int>(keys[k] >> 32),
+                             static_cast<int>(keys[k] & 0xffffffffu));
+    graph.edge_weights.push_back(static_cast<int>(end - k));
+    k = end;
+  }
+}
+
+std::uint64_t edgeKey(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+}  // namespace
+
+void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint,
+                          SurfacePatch& patch) {
+  patch.valid = false;
+  if (patch.indices.empty()) return;
+  EIGEN_ALIGN16 Eigen::Matrix3f cov;
+  Eigen::Vector4f centroid;
+  const unsigned n = pcl::computeMeanAndCovarianceMatrix(cloud, patch.indices, cov, centroid);
+  patch.centroid = centroid.head<3>();
+  if (n < static_cast<unsigned>(kMinPatchPoints)) return;
+  Eigen::Matrix3f vectors;
+  Eigen::Vector3f values;
+  pcl::eigen33(cov, vectors, values);  // ascending eigenvalues
+  const float sum = values.sum();
+  // A line of points (second eigenvalue ~0) has no defined normal.
+  if (!(sum > 0.0f) || values(1) < 1e-8f) return;
+  Eigen::Vector3f normal = vectors.col(0).normalized();
+  if (!normal.allFinite()) return;
+  if (normal.dot(viewpoint - patch.centroid) < 0) normal = -normal;
+  patch.normal = normal;
+  patch.curvature = values(0) / sum;
+  patch.valid = true;
+}
+
+PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& points) const {
+  PatchGraph graph;
+  const int width = static_cast<int>(cloud.width);
+  const int height = static_cast<int>(cloud.height);
+  const int n = static_cast<int>(points.size());
+  if (n == 0 || !cloud.isOrganized()) return graph;
+
+  // Pixel -> position in `points` (-1: not a candidate).
+  std::vector<int> slot(static_cast<std::size_t>(width) * height, -1);
+  for (int k = 0; k < n; ++k) slot[points[k]] = k;
+
+  const float base2 = max_distance_ * max_distance_;
+  auto close = [&](int i, int j) {
+    const auto& a = cloud[i];
+    const auto& b = cloud[j];
+    const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
+    const float d2 = dx * dx + dy * dy + dz * dz;
+    if (per_metre_ <= 0.0f) return d2 <= base2;
+    const float range = (a.getVector3fMap() - viewpoint_).norm();
+    const float tol = max_distance_ + per_metre_ * range;
+    return d2 <= tol * tol;
+  };
+
+  // 1. Union neighbouring close pixels of the same block.
+  DisjointSets sets(n);
+  for (int k = 0; k < n; ++k) {
+    const int i = points[k];
+    const int u = i % width, v = i / width;
+    if (u + 1 < width && (u + 1) / block_ == u / block_) {
+      const int s = slot[i + 1];
+      if (s >= 0 && close(i, i + 1)) sets.unite(k, s);
+    }
+    if (v + 1 < height && (v + 1) / block_ == v / block_) {
+      const int s = slot[i + width];
+      if (s >= 0 && close(i, i + width)) sets.unite(k, s);
+    }
+  }
+
+  // 2. One patch per set.
+  std::vector<int> patch_of(n, -1);
+  std::vector<int> root_patch(n, -1);
+  for (int k = 0; k < n; ++k) {
+    const int r = sets.find(k);
+    if (root_patch[r] < 0) {
+      root_patch[r] = static_cast<int>(graph.patches.size());
+      graph.patches.emplace_back();
+    }
+    patch_of[k] = root_patch[r];
+    graph.patches[patch_of[k]].indices.push_back(points[k]);
+  }
+
+  // 3. Touching pixels across block borders connect their patches.
+  std::vector<std::uint64_t> keys;
+  for (int k = 0; k < n; ++k) {
+    const int i = points[k];
+    const int u = i % width, v = i / width;
+    if (u + 1 < width && (u + 1) / block_ != u / block_) {
+      const int s = slot[i + 1];
+      if (s >= 0 && patch_of[s] != patch_of[k] && close(i, i + 1))
+        keys.push_back(edgeKey(patch_of[k], patch_of[s]));
+    }
+    if (v + 1 < height && (v + 1) / block_ != v / block_) {
+      const int s = slot[i + width];
+      if (s >= 0 && patch_of[s] != patch_of[k] && close(i, i + width))
+        keys.push_back(edgeKey(patch_of[k], patch_of[s]));
+    }
+  }
+  collectEdges(keys, graph);
+
+  for (auto& patch : graph.patches) computePatchGeometry(cloud, viewpoint_, patch);
+  return graph;
+}
+
+PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& points) const {
+  PatchGraph graph;
+  const int n = static_cast<int>(points.size());
+  if (n == 0) return graph;
+
+  auto cellOf = [&](const PointT& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x / cell_)),
+                           static_cast<int>(std::floor(p.y / cell_)),
+                           static_cast<int>(std::floor(p.z / cell_)));
+  };
+  std::vector<Eigen::Vector3i> cells(n);
+  for (int k = 0; k < n; ++k) cells[k] = cellOf(cloud[points[k]]);
+
+  // Neighbours within the distance, found once; the search sees only the candidate points.
+  Cloud::ConstPtr input(&cloud, [](const Cloud*) {});
+  pcl::IndicesConstPtr subset(new pcl::Indices(points));
+  pcl::search::KdTree<PointT> tree(false);
+  tree.setInputCloud(input, subset);
+  // kd-tree results are cloud indices; a sorted copy maps them back to positions in `points`.
+  std::vector<std::pair<pcl::index_t, int>> order(n);
+  for (int k = 0; k < n; ++k) order[k] = {points[k], k};
+  std::sort(order.begin(), order.end());
+  auto positionOf = [&](pcl::index_t idx) {
+    auto it = std::lower_bound(order.begin(), order.end(), std::make_pair(idx, -1));
+    return (it != order.end() && it->first == idx) ? it->second : -1;
+  };
+
+  DisjointSets sets(n);
+  std::vector<std::pair<int, int>> crossing;
+  pcl::Indices found;
+  std::vector<float> distances;
+  for (int k = 0; k < n; ++k) {
+    tree.radiusSearch(cloud[points[k]], max_distance_, found, distances);
+    for (const auto idx : found) {
+      const int s = positionOf(idx);
+      if (s <= k) continue;
+      if (cells[s] == cells[k]) sets.unite(k, s);
+      else crossing.emplace_back(k, s);
+    }
+  }
+  std::vector<int> patch_of(n, -1);
+  std::vector<int> root_patch(n, -1);
+  for (int k = 0; k < n; ++k) {
+    const int r = sets.find(k);
+    if (root_patch[r] < 0) {
+      root_patch[r] = static_cast<int>(graph.patches.size());
+      graph.patches.emplace_back();
+    }
+    patch_of[k] = root_patch[r];
+    graph.patches[patch_of[k]].indices.push_back(points[k]);
+  }
+  std::vector<std::uint64_t> keys;
+  for (const auto& c : crossing)
+    if (patch_of[c.first] != patch_of[c.second])
+      keys.push_back(edgeKey(patch_of[c.first], patch_of[c.second]));
+  collectEdges(keys, graph);
+  for (auto& patch : graph.patches) computePatchGeometry(cloud, viewpoint_, patch);
+  return graph;
+}
+
+}  // namespace perception
+}  // namespace iropro

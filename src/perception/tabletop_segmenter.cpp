@@ -1,0 +1,255 @@
+#include "iropro/perception/tabletop_segmenter.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include <pcl/common/transforms.h>
+#include <pcl/filters/crop_box.h>
+
+#include "iropro/perception/horizontal_plane_finder.h"
+#include "iropro/perception/object_grouping.h"
+#include "iropro/perception/segment_refinement.h"
+#include "iropro/perception/surface_patches.h"
+#include "iropro/perception/table_model.h"
+#include "iropro/perception/upright_box_fitter.h"
+
+namespace iropro {
+namespace perception {
+
+const char* statusName(Status status) {
+  switch (status) {
+    case Status::OK: return "OK";
+    case Status::NO_CLOUD: return "NO_CLOUD";
+    case Status::EMPTY_CLOUD: return "EMPTY_CLOUD";
+    case Status::NO_VALID_POINTS: return "NO_VALID_POINTS";
+    case Status::NO_PLANE: return "NO_PLANE";
+    case Status::NO_OBJECTS: return "NO_OBJECTS";
+    case Status::TF_ERROR: return "TF_ERROR";
+  }
+  return "UNKNOWN";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class StageClock {
+ public:
+  explicit StageClock(StageTimes& times) : times_(times), start_(Clock::now()), last_(start_) {}
+  void mark(const char* stage) {
+    const auto now = Clock::now();
+    times_.emplace_back(stage, std::chrono::duration<double>(now - last_).count());
+    last_ = now;
+  }
+  double total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+ private:
+  StageTimes& times_;
+  Clock::time_point start_, last_;
+};
+
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0,
+                   double e = 0, double f = 0, double g = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof(buf), fmt, a, b, c, d, e, f, g);
+  return buf;
+}
+
+}  // namespace
+
+TabletopSegmenter::TabletopSegmenter(const TabletopParams& params) { setParams(params); }
+
+void TabletopSegmenter::setParams(const TabletopParams& params) {
+  std::string error;
+  if (!validateTabletopParams(params, &error)) throw std::invalid_argument(error);
+  params_ = params;
+}
+
+SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
+                                              bool has_color) const {
+  const TabletopParams& p = params_;
+  SegmentationOutput out;
+  StageClock clock(out.stages);
+  auto finish = [&](Status status, const std::string& message) {
+    out.status = status;
+    out.message = message;
+    out.seconds = clock.total();
+    return out;
+  };
+
+  if (cloud.empty()) return finish(Status::EMPTY_CLOUD, "the cloud has no points");
+
+  // 1. Into base, in place; the viewpoint follows.
+  const Eigen::Vector3f viewpoint = cloud_to_base * cloud.sensor_origin_.head<3>();
+  if (!cloud_to_base.matrix().isIdentity(0.0f)) {
+    pcl::transformPointCloud(cloud, cloud, cloud_to_base.matrix());
+  }
+  cloud.sensor_origin_.head<3>() = viewpoint;
+  cloud.sensor_origin_.w() = 1.0f;
+  clock.mark("transform");
+
+  // 2. Crop box (drops non-finite points too).
+  pcl::Indices cropped;
+  {
+    Cloud::ConstPtr input(&cloud, [](const Cloud*) {});
+    pcl::CropBox<PointT> crop;
+    crop.setMin(Eigen::Vector4f(p.crop_x_min, p.crop_y_min, p.crop_z_min, 1.0f));
+    crop.setMax(Eigen::Vector4f(p.crop_x_max, p.crop_y_max, p.crop_z_max, 1.0f));
+    crop.setInputCloud(input);
+    crop.filter(cropped);
+  }
+  clock.mark("crop");
+  if (cropped.empty()) {
+    return finish(Status::NO_VALID_POINTS,
+                  format("none of the %.0f points is finite and inside the crop box "
+                         "x [%.2f, %.2f] y [%.2f, %.2f] z [%.2f, %.2f] of base",
+                         static_cast<double>(cloud.size()), p.crop_x_min, p.crop_x_max,
+                         p.crop_y_min, p.crop_y_max, p.crop_z_min, p.crop_z_max));
+  }
+
+  // 3. The table plane.
+  HorizontalPlaneFinder finder;
+  finder.setMaxAngle(static_cast<float>(p.plane_max_angle_deg * M_PI / 180.0));
+  finder.setInlierDistance(static_cast<float>(p.plane_inlier_distance));
+  finder.setRefineDistance(static_cast<float>(p.plane_refine_distance));
+  finder.setMinInliers(static_cast<std::size_t>(p.table_min_points));
+  finder.setSampleStride(p.plane_sample_stride);
+  finder.setMaxIterations(p.plane_max_iterations);
+  PlaneFit plane;
+  std::string why;
+  const bool found = finder.find(cloud, cropped, plane, &why);
+  clock.mark("plane");
+  if (!found) return finish(Status::NO_PLANE, why);
+
+  // 4. Its outline, and what stands on it.
+  out.table = TableModelBuilder().build(cloud, plane);
+  out.has_table = true;
+  out.table_indices = std::move(plane.inliers);
+  clock.mark("table");
+  AboveTableSelector selector;
+  selector.setMinHeight(static_cast<float>(p.object_min_height));
+  selector.setMaxHeight(static_cast<float>(p.object_max_height));
+  selector.setHullMargin(static_cast<float>(p.hull_margin));
+  const pcl::Indices above = selector.select(cloud, cropped, out.table);
+  clock.mark("above");
+
+  const std::string table_text =
+      format("table at z=%.3f (%.0f points, %.2f x %.2f m)", out.table.extent.cz,
+             static_cast<double>(out.table.inlier_count), out.table.extent.sx,
+             out.table.extent.sy);
+  if (above.empty()) return finish(Status::NO_OBJECTS, table_text + ", nothing on it");
+
+  // 5. Objects.
+  const bool convex = p.clustering == "convex" || (p.clustering == "auto" && cloud.isOrganized());
+  std::vector<pcl::Indices> groups;
+  if (convex) {
+    PatchGraph graph;
+    float patch_size;
+    if (cloud.isOrganized()) {
+      OrganizedPatchBuilder builder;
+      builder.setBlockSize(p.patch_block_pixels);
+      builder.setNeighbourDistance(static_cast<float>(p.cluster_tolerance));
+      builder.setDistancePerMetre(static_cast<float>(p.cluster_tolerance_per_metre));
+      builder.setViewpoint(viewpoint);
+      graph = builder.build(cloud, above);
+      patch_size = static_cast<float>(p.patch_block_pixels) * 0.002f;  // ~2 mm per pixel at 1 m
+    } else {
+      VoxelPatchBuilder builder;
+      builder.setCellSize(static_cast<float>(p.patch_cell_size));
+      builder.setNeighbourDistance(static_cast<float>(p.cluster_tolerance));
+      builder.setViewpoint(viewpoint);
+      graph = builder.build(cloud, above);
+      patch_size = static_cast<float>(p.patch_cell_size);
+    }
+    clock.mark("patches");
+    ConvexPatchGrouper grouper;
+    grouper.setConcavityTolerance(static_cast<float>(p.concavity_tolerance_deg));
+    grouper.setSmoothnessCheck(p.smoothness_check, patch_size,
+                               static_cast<float>(p.smoothness_threshold));
+    grouper.setSanityCheck(p.sanity_check);
+    grouper.setKFactor(p.k_factor);
+    grouper.setMinSegmentPatches(p.min_segment_patches);
+    int count = 0;
+    std::vector<int> group = grouper.group(graph, count);
+    if (p.stack_split) {
+      StackSplitter splitter;
+      splitter.setStepHeight(static_cast<float>(p.stack_step_height));
+      splitter.setMargin(static_cast<float>(p.stack_margin));
+      splitter.setMinLevelPoints(static_cast<std::size_t>(p.stack_min_level_points));
+      count = splitter.split(cloud, graph, out.table, group, count);
+    }
+    if (p.occlusion_merge) {
+      OcclusionMerger merger;
+      merger.setMaxAngle(static_cast<float>(p.occlusion_max_angle_deg * M_PI / 180.0));
+      merger.setMaxPlaneDistance(static_cast<float>(p.occlusion_max_distance));
+      merger.setMinFacePoints(static_cast<std::size_t>(p.occlusion_min_face_points));
+      count = merger.merge(cloud, graph, viewpoint, group, count);
+    }
+    if (p.absorb_fragments) {
+      count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points));
+    }
+    groups = pointsOfGroups(graph, group, count);
+  } else {
+    EuclideanGrouper grouper;
+    grouper.setTolerance(static_cast<float>(p.cluster_tolerance));
+    groups = grouper.group(cloud, above);
+  }
+  clock.mark("grouping");
+
+  // 6. Boxes of the groups of a plausible size.
+  UprightBoxFitter fitter;
+  fitter.setTrimFraction(static_cast<float>(p.box_trim_fraction));
+  fitter.setTableSnapHeight(static_cast<float>(p.table_snap_height));
+  fitter.setUseColor(has_color);
+  std::size_t too_small = 0, too_large = 0;
+  for (const auto& g : groups) {
+    if (g.size() < static_cast<std::size_t>(p.cluster_min_points)) {
+      ++too_small;
+      continue;
+    }
+    if (g.size() > static_cast<std::size_t>(p.cluster_max_points)) {
+      ++too_large;
+      continue;
+    }
+    out.objects.push_back(fitter.fit(cloud, g, out.table));
+  }
+  SupportResolver support;
+  support.setMinOverlap(static_cast<float>(p.support_min_overlap));
+  support.setContactTolerance(static_cast<float>(p.support_contact_tolerance));
+  support.setTableSnapHeight(static_cast<float>(p.table_snap_height));
+  support.resolve(out.objects, out.table);
+  // Left to right as the robot sees the table (+y is its left), so names are stable.
+  std::vector<std::size_t> order(out.objects.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return out.objects[a].box.cy > out.objects[b].box.cy;
+  });
+  std::vector<int> new_index(order.size());
+  std::vector<DetectedObject> sorted;
+  sorted.reserve(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    new_index[order[k]] = static_cast<int>(k);
+    sorted.push_back(std::move(out.objects[order[k]]));
+  }
+  for (auto& o : sorted)
+    if (o.supported_by >= 0) o.supported_by = new_index[o.supported_by];
+  out.objects = std::move(sorted);
+  clock.mark("boxes");
+
+  std::ostringstream summary;
+  summary << table_text << ", " << out.objects.size() << " object"
+          << (out.objects.size() == 1 ? "" : "s");
+  if (too_small || too_large) {
+    summary << " (ignored: " << too_small << " clusters under " << p.cluster_min_points
+            << " points, " << too_large << " over " << p.cluster_max_points << ")";
+  }
+  if (out.objects.empty()) return finish(Status::NO_OBJECTS, summary.str());
+  return finish(Status::OK, summary.str());
+}
+
+}  // namespace perception
+}  // namespace iropro
