@@ -83,13 +83,23 @@ std::vector<int> ConvexPatchGrouper::group(const PatchGraph& graph, int& count) 
   return group;
 }
 
-std::vector<pcl::Indices> pointsOfGroups(const PatchGraph& graph, const std::vector<int>& group,
-                                         int count) {
+std::vector<pcl::Indices> pointsOfGroups(
+    const PatchGraph& graph, const std::vector<int>& group, int count,
+    const std::vector<std::pair<pcl::index_t, int>>& moves) {
   std::vector<pcl::Indices> out(count > 0 ? count : 0);
+  std::vector<std::pair<pcl::index_t, int>> sorted = moves;
+  std::sort(sorted.begin(), sorted.end());
+  auto movedTo = [&](pcl::index_t idx) {
+    const auto it = std::lower_bound(sorted.begin(), sorted.end(), std::make_pair(idx, -1));
+    return (it != sorted.end() && it->first == idx) ? it->second : -1;
+  };
   for (std::size_t i = 0; i < graph.patches.size(); ++i) {
     if (group[i] < 0) continue;
-    auto& dst = out[group[i]];
-    dst.insert(dst.end(), graph.patches[i].indices.begin(), graph.patches[i].indices.end());
+    for (const auto idx : graph.patches[i].indices) {
+      const int to = sorted.empty() ? -1 : movedTo(idx);
+      const int g = to >= 0 ? group[to] : -1;
+      out[g >= 0 && g < count ? g : group[i]].push_back(idx);
+    }
   }
   for (auto& g : out) std::sort(g.begin(), g.end());
   return out;

@@ -14,6 +14,10 @@ namespace perception {
 
 namespace {
 
+// A point this far above a horizontal surface is no longer on it (Kinect noise at 1 m is a few
+// millimetres).
+constexpr float kAboveLevel = 0.006f;
+
 std::vector<std::vector<std::pair<int, int>>> neighbourLists(const PatchGraph& graph) {
   std::vector<std::vector<std::pair<int, int>>> nb(graph.patches.size());
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
@@ -106,7 +110,8 @@ int relabelConnected(const PatchGraph& graph, std::vector<int>& group) {
 }
 
 int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
-                         std::vector<int>& group, int count) const {
+                         std::vector<int>& group, int count,
+                         std::vector<std::pair<pcl::index_t, int>>* moves) const {
   const int n = static_cast<int>(graph.patches.size());
   const float cos_tilt = std::cos(max_tilt_);
   std::vector<std::vector<int>> members(count);
@@ -115,7 +120,9 @@ int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const Tabl
   std::vector<float> height(n);
   for (int i = 0; i < n; ++i) height[i] = table.heightOf(graph.patches[i].centroid);
 
+  const auto nb = neighbourLists(graph);
   std::vector<int> result = group;
+  std::vector<std::pair<pcl::index_t, int>> pending;  // (point, target patch)
   int next = count;  // new labels beyond the old ones; renumbered at the end
   bool changed = false;
   for (int g = 0; g < count; ++g) {
@@ -160,27 +167,74 @@ int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const Tabl
       }
     }
     if (!stacked) continue;
-    // Each patch goes to the lowest level at or above it whose outline holds it; the rest (an
-    // object whose top is hidden, strips along creases) is labelled apart and sorted out by
-    // connectivity and fragment absorption.
-    const int first = next;
-    next += static_cast<int>(levels.size()) + 1;
+    // Each patch goes to the lowest level at or above it whose outline holds it. A patch that
+    // no outline holds (the side of a box seen at an angle, a strip along a crease) takes the
+    // level of the neighbour it touches most among those at or above it; what is left (an
+    // object whose top is hidden) is labelled apart, and connectivity sorts it out.
+    std::vector<int> level_of(n, -2);  // -2: not in this group
     for (const int i : members[g]) {
       const Eigen::Vector2f c = graph.patches[i].centroid.head<2>();
-      int best = -1;
+      level_of[i] = -1;
       for (std::size_t l = 0; l < levels.size(); ++l) {
         if (levels[l].height < height[i] - 0.01f) continue;
         if (levels[l].hull.signedDistance(c) < -margin_) continue;
-        best = static_cast<int>(l);  // levels ascend: the first fit is the lowest
+        level_of[i] = static_cast<int>(l);  // levels ascend: the first fit is the lowest
         break;
       }
-      result[i] = first + (best >= 0 ? best : static_cast<int>(levels.size()));
+    }
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (const int i : members[g]) {
+        if (level_of[i] != -1) continue;
+        int best = -1, best_weight = 0;
+        for (const auto& e : nb[i]) {
+          const int l = level_of[e.first];
+          if (l < 0 || levels[l].height < height[i] - 0.01f) continue;
+          if (e.second > best_weight) {
+            best = l;
+            best_weight = e.second;
+          }
+        }
+        if (best >= 0) {
+          level_of[i] = best;
+          grew = true;
+        }
+      }
+    }
+    const int first = next;
+    next += static_cast<int>(levels.size()) + 1;
+    for (const int i : members[g])
+      result[i] = first + (level_of[i] >= 0 ? level_of[i] : static_cast<int>(levels.size()));
+    // Points above their patch's level that a higher level's outline holds belong up there;
+    // the target is a patch of that level touching this one (or any of it), named by patch
+    // until the final labels exist.
+    for (const int i : members[g]) {
+      const int l = level_of[i];
+      if (l < 0) continue;
+      for (const auto idx : graph.patches[i].indices) {
+        const auto& pt = cloud[idx];
+        const float h = table.heightOf(pt.getVector3fMap());
+        if (h <= levels[l].height + kAboveLevel) continue;
+        for (std::size_t up = l + 1; up < levels.size(); ++up) {
+          if (levels[up].height < h - 0.01f) continue;
+          if (levels[up].hull.signedDistance(Eigen::Vector2f(pt.x, pt.y)) < -margin_) continue;
+          int target = -1;
+          for (const auto& e : nb[i])
+            if (level_of[e.first] == static_cast<int>(up)) target = e.first;
+          for (std::size_t m = 0; target < 0 && m < members[g].size(); ++m)
+            if (level_of[members[g][m]] == static_cast<int>(up)) target = members[g][m];
+          if (target >= 0) pending.emplace_back(idx, target);
+          break;
+        }
+      }
     }
     changed = true;
   }
   if (!changed) return count;
   group = result;
-  return relabelConnected(graph, group);
+  const int split_count = relabelConnected(graph, group);
+  if (moves) moves->insert(moves->end(), pending.begin(), pending.end());
+  return split_count;
 }
 
 int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph,
@@ -314,6 +368,62 @@ int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph,
   }
   const int merged = applyUnion(sets, group, count);
   return merged;
+}
+
+std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& cloud,
+                                                                const PatchGraph& graph,
+                                                                const std::vector<int>& group) const {
+  std::vector<std::pair<pcl::index_t, int>> moves;
+  const int n = static_cast<int>(graph.patches.size());
+  const auto nb = neighbourLists(graph);
+  for (int i = 0; i < n; ++i) {
+    if (group[i] < 0) continue;
+    bool seam = false;
+    for (const auto& e : nb[i])
+      if (group[e.first] >= 0 && group[e.first] != group[i]) seam = true;
+    if (!seam) continue;
+    // Planes of the flat patches around (and of this one, if flat), with their groups.
+    struct Plane { Eigen::Vector3f normal, centroid; int group, patch; };
+    std::vector<Plane> planes;
+    auto consider = [&](int j) {
+      const SurfacePatch& q = graph.patches[j];
+      if (group[j] >= 0 && q.valid && q.curvature < max_curvature_)
+        planes.push_back({q.normal, q.centroid, group[j], j});
+    };
+    consider(i);
+    for (const auto& e : nb[i]) consider(e.first);
+    // Planes of other groups nearly parallel to one of this group's tell nothing about the
+    // seam (boxes standing flush): only clearly different faces compete for the points.
+    std::vector<Plane> competing;
+    for (const auto& pl : planes) {
+      bool distinct = true;
+      if (pl.group != group[i])
+        for (const auto& own : planes)
+          if (own.group == group[i] && std::fabs(own.normal.dot(pl.normal)) > min_angle_cos_) distinct = false;
+      if (distinct) competing.push_back(pl);
+    }
+    planes.swap(competing);
+    bool other = false, own = false;
+    for (const auto& pl : planes) {
+      other |= pl.group != group[i];
+      own |= pl.group == group[i];
+    }
+    if (!other || !own) continue;
+    for (const auto idx : graph.patches[i].indices) {
+      const Eigen::Vector3f x = cloud[idx].getVector3fMap();
+      float best = max_distance_;
+      const Plane* nearest = nullptr;
+      for (const auto& pl : planes) {
+        const float d = std::fabs(pl.normal.dot(x - pl.centroid));
+        if (d < best) {
+          best = d;
+          nearest = &pl;
+        }
+      }
+      if (nearest && nearest->group != group[i]) moves.emplace_back(idx, nearest->patch);
+    }
+  }
+  return moves;
 }
 
 int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,

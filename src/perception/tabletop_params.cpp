@@ -75,6 +75,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
       dbl("occlusion_max_distance", &P::occlusion_max_distance, "largest offset between their planes"),
       integer("occlusion_min_face_points", &P::occlusion_min_face_points, "points of a piece's face"),
       boolean("absorb_fragments", &P::absorb_fragments, "small groups join the group they touch most"),
+      boolean("crease_refinement", &P::crease_refinement, "seam points go to the nearest face plane"),
       dbl("box_trim_fraction", &P::box_trim_fraction, "points ignored at each end of an extent"),
       dbl("table_snap_height", &P::table_snap_height, "lower bottoms stand on the table, metres"),
       dbl("support_min_overlap", &P::support_min_overlap, "footprint overlap to rest on an object"),

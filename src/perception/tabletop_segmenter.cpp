@@ -175,12 +175,13 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     grouper.setMinSegmentPatches(p.min_segment_patches);
     int count = 0;
     std::vector<int> group = grouper.group(graph, count);
+    std::vector<std::pair<pcl::index_t, int>> moves;
     if (p.stack_split) {
       StackSplitter splitter;
       splitter.setStepHeight(static_cast<float>(p.stack_step_height));
       splitter.setMargin(static_cast<float>(p.stack_margin));
       splitter.setMinLevelPoints(static_cast<std::size_t>(p.stack_min_level_points));
-      count = splitter.split(cloud, graph, out.table, group, count);
+      count = splitter.split(cloud, graph, out.table, group, count, &moves);
     }
     if (p.occlusion_merge) {
       OcclusionMerger merger;
@@ -192,7 +193,11 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     if (p.absorb_fragments) {
       count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points));
     }
-    groups = pointsOfGroups(graph, group, count);
+    if (p.crease_refinement) {
+      const auto seam = CreaseRefiner().refine(cloud, graph, group);
+      moves.insert(moves.end(), seam.begin(), seam.end());
+    }
+    groups = pointsOfGroups(graph, group, count, moves);
   } else {
     EuclideanGrouper grouper;
     grouper.setTolerance(static_cast<float>(p.cluster_tolerance));

@@ -10,6 +10,8 @@ namespace perception {
 
 namespace {
 
+constexpr float kRestingQuantile = 0.02f;
+
 // The k-th smallest and k-th largest of `values` (k = trim * n), reordering them.
 std::pair<float, float> trimmedRange(std::vector<float>& values, float trim) {
   const std::size_t n = values.size();
@@ -76,6 +78,10 @@ DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& ind
   }
   const auto ra = trimmedRange(along, trim_);
   const auto rc = trimmedRange(across, trim_);
+  // Where the object rests is judged from its lowest few percent, not its single lowest
+  // point: a handful of stray points from the object below must not put it on the table.
+  std::vector<float> low = heights;
+  const auto rb = trimmedRange(low, std::max(trim_, kRestingQuantile));
   const auto rh = trimmedRange(heights, trim_);
   const float ca = 0.5f * (ra.first + ra.second), cc = 0.5f * (rc.first + rc.second);
 
@@ -86,7 +92,7 @@ DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& ind
   box.sy = rc.second - rc.first;
   box.yaw = yaw;
   obj.top_height = rh.second;
-  obj.bottom_height = rh.first < snap_ ? 0.0f : rh.first;
+  obj.bottom_height = rb.first < snap_ ? 0.0f : rb.first;
   const double surface = table.surfaceZ(static_cast<float>(box.cx), static_cast<float>(box.cy));
   box.cz = surface + 0.5 * (obj.top_height + obj.bottom_height);
   box.sz = obj.top_height - obj.bottom_height;

@@ -47,9 +47,11 @@ class ConvexPatchGrouper {
   int min_segment_patches_ = 2;
 };
 
-// Point sets of the groups (ids from ConvexPatchGrouper::group).
-std::vector<pcl::Indices> pointsOfGroups(const PatchGraph& graph, const std::vector<int>& group,
-                                         int count);
+// Point sets of the groups (ids from ConvexPatchGrouper::group), after moving single points
+// (cloud index, patch): the point joins that patch's group.
+std::vector<pcl::Indices> pointsOfGroups(
+    const PatchGraph& graph, const std::vector<int>& group, int count,
+    const std::vector<std::pair<pcl::index_t, int>>& moves = {});
 
 class EuclideanGrouper {
  public:

@@ -41,9 +41,13 @@ class StackSplitter {
   void setMinLevelPoints(std::size_t n) { min_level_points_ = n; }  // default 150
   void setStepHeight(float metres) { step_ = metres; }              // default 0.02
   void setMargin(float metres) { margin_ = metres; }                // default 0.015
-  // Splits the groups (ids 0..count-1) in place; returns the new count.
+  // Splits the groups (ids 0..count-1) in place; returns the new count. Points of a patch that
+  // rise above the level it went to, into the outline of a higher level, are listed in `moves`
+  // (cloud index, patch whose group it joins): the patch straddled the foot of the object
+  // standing there.
   int split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
-            std::vector<int>& group, int count) const;
+            std::vector<int>& group, int count,
+            std::vector<std::pair<pcl::index_t, int>>* moves = nullptr) const;
 
  private:
   float max_tilt_ = 15.0f * static_cast<float>(M_PI) / 180.0f;
@@ -70,6 +74,22 @@ class OcclusionMerger {
   std::size_t min_face_points_ = 150;
   float occluder_margin_ = 0.01f;
   float max_curvature_ = 0.02f;
+};
+
+// Where two groups meet, the patches along the seam straddle the crease and carry points of
+// both (a patch is ~8 pixels wide). Each point of such a patch goes to the group whose nearby
+// flat patch's plane it lies closest to, which puts the boundary on the crease itself.
+class CreaseRefiner {
+ public:
+  void setMaxPlaneDistance(float metres) { max_distance_ = metres; }  // default 0.01
+  // Point moves (cloud index, patch whose group it joins), for pointsOfGroups.
+  std::vector<std::pair<pcl::index_t, int>> refine(const Cloud& cloud, const PatchGraph& graph,
+                                                   const std::vector<int>& group) const;
+
+ private:
+  float max_distance_ = 0.01f;
+  float max_curvature_ = 0.01f;
+  float min_angle_cos_ = 0.866f;  // planes of two groups compete when 30+ degrees apart
 };
 
 // Groups of fewer than `min_points` points join the group they touch most (they are strips cut

@@ -59,6 +59,7 @@ struct TabletopParams {
   double occlusion_max_distance = 0.015;
   int occlusion_min_face_points = 100;
   bool absorb_fragments = true;
+  bool crease_refinement = true;
   // Boxes.
   double box_trim_fraction = 0.0;
   double table_snap_height = 0.04;
