@@ -185,8 +185,10 @@ def main():
         found = len(result["objects"])
         ref = reference.get(name, {})
         ms = result["seconds"] * 1e3
+        cpu_ms = result.get("cpu_seconds", result["seconds"]) * 1e3
         entry = {"file": name, "category": categories.get(name, "other"), "found": found,
-                 "ms": ms, "ref_clusters": ref.get("clusters"), "ref_ms": ref.get("ms"),
+                 "ms": ms, "cpu_ms": cpu_ms, "ref_clusters": ref.get("clusters"),
+                 "ref_ms": ref.get("ms"),
                  "status": result["status"], "organized": result["height"] > 1}
         if "ground_truth" in result:
             ev = evaluate(result)
@@ -202,7 +204,7 @@ def main():
             matched, err, ok = "-", "-", "-"
         rows.append([name, entry["category"], result["status"], gt, found,
                      "-" if entry["ref_clusters"] is None else entry["ref_clusters"], ok, matched,
-                     err, f"{ms:.1f}", fmt_ms(entry["ref_ms"]),
+                     err, f"{ms:.1f}", f"{cpu_ms:.1f}", fmt_ms(entry["ref_ms"]),
                      f"{result.get('level_seconds', 0) * 1e3:.1f}"])
         per_file.append(entry)
 
@@ -210,9 +212,10 @@ def main():
           f"{len(files)} clouds, median of {args.repeat} runs each, "
           f"pinned to CPU {args.cores or '(none)'}\n")
     print("Per file (gt = labelled objects/parts; ref = the README's open3d pipeline; size error ="
-          " median / max over matched objects, cm; level = optical-frame levelling, not in ms)")
+          " median / max over matched objects, cm; ms = wall clock, cpu = this thread's CPU time;"
+          " level = optical-frame levelling, not in ms)")
     print(table(["file", "category", "status", "gt", "found", "ref", "count ok", "matched",
-                 "size err cm", "ms", "ref ms", "level ms"], rows))
+                 "size err cm", "ms", "cpu ms", "ref ms", "level ms"], rows))
 
     summary = []
     for _, cat in CATEGORIES + [("", "other")]:
@@ -249,6 +252,7 @@ def main():
                  "matched", "within 1 cm", "med err cm", "med ms", "ref med ms"], summary))
 
     organized = [e["ms"] for e in per_file if e["organized"]]
+    organized_cpu = [e["cpu_ms"] for e in per_file if e["organized"]]
     all_ms = [e["ms"] for e in per_file]
     boxes = [e for e in per_file if e["category"] in BOX_CATEGORIES and "gt_objects" in e]
     box_errs = [m["error"] for e in boxes for m in e["matches"]]
@@ -257,6 +261,9 @@ def main():
         ["median ms, 640x480 organized clouds (one core)", "<= 33",
          f"{statistics.median(organized):.1f} (max {max(organized):.1f}, n={len(organized)})"
          if organized else "-"],
+        ["median CPU ms, the same clouds", "<= 33",
+         f"{statistics.median(organized_cpu):.1f} (max {max(organized_cpu):.1f})"
+         if organized_cpu else "-"],
         ["median ms, all clouds", "-", f"{statistics.median(all_ms):.1f}" if all_ms else "-"],
         ["box + stacked scenes with count == gt_objects", ">= 90 %",
          f"{sum(1 for e in boxes if e['found'] == e['gt_objects'])}/{len(boxes)}"],

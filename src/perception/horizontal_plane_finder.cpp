@@ -103,16 +103,30 @@ bool HorizontalPlaneFinder::find(const Cloud& cloud, const pcl::Indices& candida
     offset = -offset;
   }
 
-  // Refit on the full-resolution points: first in the RANSAC band, then in the tighter one.
-  pcl::Indices inliers = within(cloud, candidates, n, offset, inlier_distance_);
+  // Refit by least squares, first in the RANSAC band, then in the tighter one. A quarter of
+  // the points (every other row and column) pins the plane down as well as all of them; the
+  // reported inliers are then taken from every point.
+  pcl::Indices refit_sample;
+  if (cloud.isOrganized()) {
+    const auto width = static_cast<pcl::index_t>(cloud.width);
+    refit_sample.reserve(candidates.size() / 4 + 1);
+    for (const auto i : candidates)
+      if (((i % width) & 1) == 0 && ((i / width) & 1) == 0) refit_sample.push_back(i);
+  } else {
+    for (std::size_t k = 0; k < candidates.size(); k += 4) refit_sample.push_back(candidates[k]);
+  }
+  if (refit_sample.size() < 3) refit_sample = candidates;
+  float band = inlier_distance_;
   for (int pass = 0; pass < 2; ++pass) {
+    const pcl::Indices near = within(cloud, refit_sample, n, offset, band);
     Eigen::Vector3f refined;
     float refined_offset;
-    if (!fitPlane(cloud, inliers, up_, refined, refined_offset)) break;
+    if (!fitPlane(cloud, near, up_, refined, refined_offset)) break;
     n = refined;
     offset = refined_offset;
-    inliers = within(cloud, candidates, n, offset, refine_distance_);
+    band = refine_distance_;
   }
+  pcl::Indices inliers = within(cloud, candidates, n, offset, refine_distance_);
   const float angle = std::acos(std::min(1.0f, std::fabs(n.dot(up_))));
   if (angle > max_angle_) {
     std::ostringstream os;

@@ -242,14 +242,17 @@ int main(int argc, char** argv) {
     out.status = level_status;
     out.message = level_message;
   } else {
-    std::vector<double> times;
+    std::vector<double> times, cpu_times;
     for (int r = 0; r < repeat; ++r) {
       cloud = original;  // the copy is the file reader's job, outside the timed pipeline
       out = segmenter.segment(cloud, to_base, has_color);
       times.push_back(out.seconds);
+      cpu_times.push_back(out.cpu_seconds);
     }
     std::sort(times.begin(), times.end());
+    std::sort(cpu_times.begin(), cpu_times.end());
     out.seconds = times[times.size() / 2];
+    out.cpu_seconds = cpu_times[cpu_times.size() / 2];
   }
 
   std::vector<std::string> object_extras;

@@ -77,7 +77,8 @@ std::string segmentationToJson(const SegmentationOutput& out,
     if (k) os << ", ";
     os << objectToJson(out.objects[k], k < object_extras.size() ? object_extras[k] : "");
   }
-  os << "], \"seconds\": " << jsonNumber(out.seconds) << ", \"stages\": {";
+  os << "], \"seconds\": " << jsonNumber(out.seconds)
+     << ", \"cpu_seconds\": " << jsonNumber(out.cpu_seconds) << ", \"stages\": {";
   for (std::size_t k = 0; k < out.stages.size(); ++k) {
     if (k) os << ", ";
     os << jsonString(out.stages[k].first) << ": " << jsonNumber(out.stages[k].second);

@@ -120,18 +120,22 @@ PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& 
     }
   }
 
-  // 2. One patch per set.
+  // 2. One patch per set (sizes counted first, so each patch allocates once).
   std::vector<int> patch_of(n, -1);
   std::vector<int> root_patch(n, -1);
+  std::vector<int> sizes;
   for (int k = 0; k < n; ++k) {
     const int r = sets.find(k);
     if (root_patch[r] < 0) {
-      root_patch[r] = static_cast<int>(graph.patches.size());
-      graph.patches.emplace_back();
+      root_patch[r] = static_cast<int>(sizes.size());
+      sizes.push_back(0);
     }
     patch_of[k] = root_patch[r];
-    graph.patches[patch_of[k]].indices.push_back(points[k]);
+    ++sizes[patch_of[k]];
   }
+  graph.patches.resize(sizes.size());
+  for (std::size_t i = 0; i < sizes.size(); ++i) graph.patches[i].indices.reserve(sizes[i]);
+  for (int k = 0; k < n; ++k) graph.patches[patch_of[k]].indices.push_back(points[k]);
 
   // 3. Touching pixels across block borders connect their patches.
   std::vector<std::uint64_t> keys;

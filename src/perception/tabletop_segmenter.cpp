@@ -4,11 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <sstream>
 #include <stdexcept>
 
-#include <pcl/common/transforms.h>
-#include <pcl/filters/crop_box.h>
 
 #include "iropro/perception/horizontal_plane_finder.h"
 #include "iropro/perception/object_grouping.h"
@@ -37,19 +36,29 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 class StageClock {
  public:
-  explicit StageClock(StageTimes& times) : times_(times), start_(Clock::now()), last_(start_) {}
+  explicit StageClock(StageTimes& times)
+      : times_(times), start_(Clock::now()), cpu_start_(threadCpuSeconds()), cpu_last_(cpu_start_) {}
+  // Stages are timed in CPU time, so a profile taken on a busy machine still adds up.
   void mark(const char* stage) {
-    const auto now = Clock::now();
-    times_.emplace_back(stage, std::chrono::duration<double>(now - last_).count());
-    last_ = now;
+    const double now = threadCpuSeconds();
+    times_.emplace_back(stage, now - cpu_last_);
+    cpu_last_ = now;
   }
   double total() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  double cpu() const { return threadCpuSeconds() - cpu_start_; }
 
  private:
   StageTimes& times_;
-  Clock::time_point start_, last_;
+  Clock::time_point start_;
+  double cpu_start_, cpu_last_;
 };
 
 std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0,
@@ -78,30 +87,33 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     out.status = status;
     out.message = message;
     out.seconds = clock.total();
+    out.cpu_seconds = clock.cpu();
     return out;
   };
 
   if (cloud.empty()) return finish(Status::EMPTY_CLOUD, "the cloud has no points");
 
-  // 1. Into base, in place; the viewpoint follows.
+  // 1. Into base, in place, and the crop box, in one pass over the frame (a 640x480 cloud is
+  // 300k points; touching them once instead of twice is a tenth of the frame budget).
   const Eigen::Vector3f viewpoint = cloud_to_base * cloud.sensor_origin_.head<3>();
-  if (!cloud_to_base.matrix().isIdentity(0.0f)) {
-    pcl::transformPointCloud(cloud, cloud, cloud_to_base.matrix());
+  const Eigen::Matrix3f rotation = cloud_to_base.linear();
+  const Eigen::Vector3f translation = cloud_to_base.translation();
+  const bool identity = cloud_to_base.matrix().isIdentity(0.0f);
+  const float x0 = static_cast<float>(p.crop_x_min), x1 = static_cast<float>(p.crop_x_max);
+  const float y0 = static_cast<float>(p.crop_y_min), y1 = static_cast<float>(p.crop_y_max);
+  const float z0 = static_cast<float>(p.crop_z_min), z1 = static_cast<float>(p.crop_z_max);
+  pcl::Indices cropped;
+  cropped.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    PointT& pt = cloud[i];
+    if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z)) continue;
+    if (!identity) pt.getVector3fMap() = rotation * pt.getVector3fMap() + translation;
+    if (pt.x < x0 || pt.x > x1 || pt.y < y0 || pt.y > y1 || pt.z < z0 || pt.z > z1) continue;
+    cropped.push_back(static_cast<pcl::index_t>(i));
   }
   cloud.sensor_origin_.head<3>() = viewpoint;
   cloud.sensor_origin_.w() = 1.0f;
-  clock.mark("transform");
-
-  // 2. Crop box (drops non-finite points too).
-  pcl::Indices cropped;
-  {
-    Cloud::ConstPtr input(&cloud, [](const Cloud*) {});
-    pcl::CropBox<PointT> crop;
-    crop.setMin(Eigen::Vector4f(p.crop_x_min, p.crop_y_min, p.crop_z_min, 1.0f));
-    crop.setMax(Eigen::Vector4f(p.crop_x_max, p.crop_y_max, p.crop_z_max, 1.0f));
-    crop.setInputCloud(input);
-    crop.filter(cropped);
-  }
+  cloud.sensor_orientation_ = Eigen::Quaternionf(rotation * cloud.sensor_orientation_);
   clock.mark("crop");
   if (cropped.empty()) {
     return finish(Status::NO_VALID_POINTS,
@@ -172,9 +184,11 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
                                static_cast<float>(p.smoothness_threshold));
     grouper.setSanityCheck(p.sanity_check);
     grouper.setKFactor(p.k_factor);
+    grouper.setUsePclLccp(p.use_pcl_lccp);
     grouper.setMinSegmentPatches(p.min_segment_patches);
     int count = 0;
     std::vector<int> group = grouper.group(graph, count);
+    clock.mark("lccp");
     std::vector<std::pair<pcl::index_t, int>> moves;
     if (p.stack_split) {
       StackSplitter splitter;
@@ -182,6 +196,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       splitter.setMargin(static_cast<float>(p.stack_margin));
       splitter.setMinLevelPoints(static_cast<std::size_t>(p.stack_min_level_points));
       count = splitter.split(cloud, graph, out.table, group, count, &moves);
+      clock.mark("stack_split");
     }
     if (p.occlusion_merge) {
       OcclusionMerger merger;
@@ -189,13 +204,16 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       merger.setMaxPlaneDistance(static_cast<float>(p.occlusion_max_distance));
       merger.setMinFacePoints(static_cast<std::size_t>(p.occlusion_min_face_points));
       count = merger.merge(cloud, graph, viewpoint, group, count);
+      clock.mark("occlusion_merge");
     }
     if (p.absorb_fragments) {
       count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points));
+      clock.mark("absorb");
     }
     if (p.crease_refinement) {
       const auto seam = CreaseRefiner().refine(cloud, graph, group);
       moves.insert(moves.end(), seam.begin(), seam.end());
+      clock.mark("crease");
     }
     groups = pointsOfGroups(graph, group, count, moves);
   } else {

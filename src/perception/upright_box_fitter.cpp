@@ -11,6 +11,7 @@ namespace perception {
 namespace {
 
 constexpr float kRestingQuantile = 0.02f;
+constexpr std::size_t kOrientationPoints = 2000;
 
 // The k-th smallest and k-th largest of `values` (k = trim * n), reordering them.
 std::pair<float, float> trimmedRange(std::vector<float>& values, float trim) {
@@ -64,9 +65,16 @@ DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& ind
     g += p.g;
     b += p.b;
   }
-  // The rectangle's orientation from OpenCV; its extents again along those axes, so that the
-  // trim (if any) applies to them.
-  const cv::RotatedRect rect = cv::minAreaRect(footprint);
+  // The rectangle's orientation from OpenCV, on at most a few thousand evenly spaced points
+  // (the orientation of 20k points is as well defined by 2k, at a tenth of the cost); its
+  // extents again from every point along those axes, so the trim (if any) applies to them.
+  std::vector<cv::Point2f> thinned;
+  const std::size_t step = n > kOrientationPoints ? n / kOrientationPoints : 1;
+  if (step > 1) {
+    thinned.reserve(n / step + 1);
+    for (std::size_t k = 0; k < n; k += step) thinned.push_back(footprint[k]);
+  }
+  const cv::RotatedRect rect = cv::minAreaRect(step > 1 ? thinned : footprint);
   const double yaw = rect.angle * M_PI / 180.0;
   const float ux = static_cast<float>(std::cos(yaw)), uy = static_cast<float>(std::sin(yaw));
   std::vector<float> along, across;

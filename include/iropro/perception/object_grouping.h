@@ -32,6 +32,11 @@ class ConvexPatchGrouper {
   void setKFactor(int k) { k_factor_ = k < 0 ? 0 : k; }
   // Segments of at most this many patches are merged into their largest neighbour (default 2).
   void setMinSegmentPatches(int n) { min_segment_patches_ = n < 0 ? 0 : n; }
+  // true: PCL's LCCPSegmentation does the grouping (it supports the k factor); false (default):
+  // the same convexity, sanity and smoothness criteria evaluated here on a union-find, which
+  // skips LCCP's map and boost-graph bookkeeping (3-15 ms a frame, more than the rest of the
+  // grouping) and gives the same groups for k = 0.
+  void setUsePclLccp(bool on) { use_pcl_ = on; }
 
   // One group id per patch (0..count-1), or -1 for a patch left out (no normal, touching
   // nothing that has one).
@@ -45,6 +50,11 @@ class ConvexPatchGrouper {
   bool sanity_ = false;
   int k_factor_ = 0;
   int min_segment_patches_ = 2;
+  bool use_pcl_ = false;
+
+  std::vector<int> groupWithPcl(const PatchGraph& graph, int& count) const;
+  std::vector<int> groupDirect(const PatchGraph& graph, int& count) const;
+  bool convex(const SurfacePatch& a, const SurfacePatch& b) const;
 };
 
 // Point sets of the groups (ids from ConvexPatchGrouper::group), after moving single points

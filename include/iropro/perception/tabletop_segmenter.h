@@ -47,7 +47,8 @@ struct TabletopParams {
   bool smoothness_check = false;
   double smoothness_threshold = 0.1;
   bool sanity_check = false;
-  int k_factor = 0;
+  int k_factor = 0;                // PCL LCCP only
+  bool use_pcl_lccp = false;       // PCL's LCCPSegmentation instead of the same criteria inline
   int min_segment_patches = 2;
   // Refinements of the convex grouping (see segment_refinement.h).
   bool stack_split = true;

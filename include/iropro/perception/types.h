@@ -75,7 +75,8 @@ struct SegmentationOutput {
   TableModel table;
   pcl::Indices table_indices;    // the table plane's points (for pictures and debugging)
   std::vector<DetectedObject> objects;
-  double seconds = 0.0;
+  double seconds = 0.0;       // wall clock
+  double cpu_seconds = 0.0;   // this thread's CPU time: what a shared machine cannot inflate
   StageTimes stages;
 };
 
