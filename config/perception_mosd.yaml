@@ -11,3 +11,4 @@ crop_z_max: 1.5
 object_max_height: 0.6
 cluster_min_points: 300
 cluster_max_points: 150000
+color_threshold: 0.0          # printed boxes: colour edges are everywhere, not between objects

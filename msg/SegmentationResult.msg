@@ -13,3 +13,4 @@ string message            # what went wrong, or a one-line summary
 Landmark table            # size = extent of the table plane, pose = its centre at the table height
 Landmark[] objects
 float64 seconds           # time spent in the pipeline
+int32[] supported_by      # per object: index in objects of the object it rests on, -1 = the table

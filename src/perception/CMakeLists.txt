@@ -17,19 +17,26 @@ add_library(iropro_perception
   tabletop_segmenter.cpp
   params_file.cpp
   segmentation_json.cpp
-  segmentation_image.cpp)
+  segmentation_image.cpp
+  ros_conversion.cpp
+  labelled_objects.cpp)
 target_include_directories(iropro_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
                            ${YAMLCPP_INCLUDE_DIRS})
 target_compile_definitions(iropro_perception PUBLIC ${PCL_DEFINITIONS})
-target_link_libraries(iropro_perception iropro_common ${PCL_LIBRARIES} ${OpenCV_LIBS}
+target_link_libraries(iropro_perception iropro_common ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS}
                       ${YAMLCPP_LIBRARIES})
 add_dependencies(iropro_perception ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+
+# The node (launch/perception.launch starts it as tabletop_segmentation).
+add_executable(tabletop_segmentation tabletop_segmentation_node.cpp)
+target_link_libraries(tabletop_segmentation iropro_perception ${catkin_LIBRARIES})
+add_dependencies(tabletop_segmentation ${PROJECT_NAME}_generate_messages_cpp)
 
 # rosrun iropro segment_pcd FILE.pcd --json
 add_executable(segment_pcd segment_pcd.cpp)
 target_link_libraries(segment_pcd iropro_perception)
-set_target_properties(segment_pcd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-install(TARGETS iropro_perception segment_pcd
+set_target_properties(segment_pcd tabletop_segmentation PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS iropro_perception segment_pcd tabletop_segmentation
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
         RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -75,7 +75,11 @@ std::vector<int> ConvexPatchGrouper::groupDirect(const PatchGraph& graph, int& c
   for (const auto& e : graph.edges) {
     const SurfacePatch& a = graph.patches[e.first];
     const SurfacePatch& b = graph.patches[e.second];
-    if (a.valid && b.valid && convex(a, b)) sets.unite(e.first, e.second);
+    if (!a.valid || !b.valid) continue;
+    if (color_threshold_ > 0 &&
+        chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold_)
+      continue;
+    if (convex(a, b)) sets.unite(e.first, e.second);
   }
   // Segments of few patches join their largest neighbouring segment, smallest first, until
   // none is left (LCCP's merging of small segments).

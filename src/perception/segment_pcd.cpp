@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -22,13 +21,12 @@
 #include <pcl/io/pcd_io.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "iropro/perception/labelled_objects.h"
 #include "iropro/perception/params_file.h"
 #include "iropro/perception/segmentation_image.h"
 #include "iropro/perception/segmentation_json.h"
 #include "iropro/perception/table_leveler.h"
-#include "iropro/perception/table_model.h"
 #include "iropro/perception/tabletop_segmenter.h"
-#include "iropro/perception/upright_box_fitter.h"
 
 using namespace iropro::perception;
 
@@ -272,56 +270,21 @@ int main(int argc, char** argv) {
       os << "}";
       object_extras.push_back(os.str());
     }
-    // The labelled objects, boxed exactly as found ones are: the same candidate points (crop
-    // box, heights, outline), the same fitter, the same support rule.
-    std::map<std::uint32_t, pcl::Indices> by_object;
-    std::map<std::uint32_t, std::set<std::uint32_t>> values;
-    std::map<std::uint32_t, int> labelled;
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      const std::uint32_t l = labels[i].label;
-      if (l < 20) continue;
-      ++labelled[l / 10];
-      values[l / 10].insert(l);
-      const auto& p = cloud[i];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-      if (p.x < params.crop_x_min || p.x > params.crop_x_max || p.y < params.crop_y_min ||
-          p.y > params.crop_y_max || p.z < params.crop_z_min || p.z > params.crop_z_max)
-        continue;
-      by_object[l / 10].push_back(static_cast<pcl::index_t>(i));
-    }
-    AboveTableSelector selector;
-    selector.setMinHeight(static_cast<float>(params.object_min_height));
-    selector.setMaxHeight(static_cast<float>(params.object_max_height));
-    selector.setHullMargin(static_cast<float>(params.hull_margin));
-    UprightBoxFitter fitter;
-    fitter.setTrimFraction(static_cast<float>(params.box_trim_fraction));
-    fitter.setTableSnapHeight(static_cast<float>(params.table_snap_height));
-    fitter.setUseColor(has_color);
-    std::vector<DetectedObject> truth;
-    std::vector<std::uint32_t> ids;
-    for (const auto& kv : values) {
-      const pcl::Indices above = selector.select(cloud, by_object[kv.first], out.table);
-      truth.push_back(fitter.fit(cloud, above, out.table));
-      ids.push_back(kv.first);
-    }
-    SupportResolver support;
-    support.setMinOverlap(static_cast<float>(params.support_min_overlap));
-    support.setContactTolerance(static_cast<float>(params.support_contact_tolerance));
-    support.setTableSnapHeight(static_cast<float>(params.table_snap_height));
-    support.resolve(truth, out.table);
+    // The labelled objects, boxed exactly as found ones are.
+    const std::vector<LabelledObject> truth = labelledObjects(cloud, labels, out.table, params, has_color);
     std::ostringstream os;
     os << ", \"ground_truth\": [";
     for (std::size_t k = 0; k < truth.size(); ++k) {
       std::ostringstream ex;
-      ex << ", \"id\": " << ids[k] << ", \"labelled_points\": " << labelled[ids[k]]
+      ex << ", \"id\": " << truth[k].id << ", \"labelled_points\": " << truth[k].labelled_points
          << ", \"label_values\": [";
       bool first = true;
-      for (const auto v : values[ids[k]]) {
+      for (const auto v : truth[k].label_values) {
         ex << (first ? "" : ", ") << v;
         first = false;
       }
       ex << "]";
-      os << (k ? ", " : "") << objectToJson(truth[k], ex.str());
+      os << (k ? ", " : "") << objectToJson(truth[k].object, ex.str());
     }
     os << "]";
     extra = os.str();

@@ -57,12 +57,35 @@ std::uint64_t edgeKey(int a, int b) {
   return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
 }
 
+constexpr float kMinBrightness = 90.0f;  // r + g + b below this: too dark for a hue
+
+Eigen::Vector3f chromaOf(const PointT& p, float& brightness) {
+  brightness = static_cast<float>(p.r) + p.g + p.b;
+  if (brightness <= 0) return Eigen::Vector3f::Constant(1.0f / 3.0f);
+  return Eigen::Vector3f(p.r, p.g, p.b) / brightness;
+}
+
 }  // namespace
+
+float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b,
+                     float brightness_b) {
+  if (brightness_a < kMinBrightness || brightness_b < kMinBrightness) return 0.0f;
+  return (a - b).norm();
+}
 
 void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint,
                           SurfacePatch& patch) {
   patch.valid = false;
   if (patch.indices.empty()) return;
+  Eigen::Vector3f chroma_sum = Eigen::Vector3f::Zero();
+  float brightness_sum = 0.0f;
+  for (const auto i : patch.indices) {
+    float b;
+    chroma_sum += chromaOf(cloud[i], b);
+    brightness_sum += b;
+  }
+  patch.chroma = chroma_sum / static_cast<float>(patch.indices.size());
+  patch.brightness = brightness_sum / static_cast<float>(patch.indices.size());
   EIGEN_ALIGN16 Eigen::Matrix3f cov;
   Eigen::Vector4f centroid;
   const unsigned n = pcl::computeMeanAndCovarianceMatrix(cloud, patch.indices, cov, centroid);
@@ -105,18 +128,25 @@ PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& 
     return d2 <= tol * tol;
   };
 
-  // 1. Union neighbouring close pixels of the same block.
+  auto sameColor = [&](int i, int j) {
+    if (color_threshold_ <= 0.0f) return true;
+    float bi, bj;
+    const Eigen::Vector3f ci = chromaOf(cloud[i], bi), cj = chromaOf(cloud[j], bj);
+    return chromaDistance(ci, bi, cj, bj) <= color_threshold_;
+  };
+
+  // 1. Union neighbouring close pixels of the same block (and colour, if asked).
   DisjointSets sets(n);
   for (int k = 0; k < n; ++k) {
     const int i = points[k];
     const int u = i % width, v = i / width;
     if (u + 1 < width && (u + 1) / block_ == u / block_) {
       const int s = slot[i + 1];
-      if (s >= 0 && close(i, i + 1)) sets.unite(k, s);
+      if (s >= 0 && close(i, i + 1) && sameColor(i, i + 1)) sets.unite(k, s);
     }
     if (v + 1 < height && (v + 1) / block_ == v / block_) {
       const int s = slot[i + width];
-      if (s >= 0 && close(i, i + width)) sets.unite(k, s);
+      if (s >= 0 && close(i, i + width) && sameColor(i, i + width)) sets.unite(k, s);
     }
   }
 
@@ -195,8 +225,19 @@ PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& poin
     for (const auto idx : found) {
       const int s = positionOf(idx);
       if (s <= k) continue;
-      if (cells[s] == cells[k]) sets.unite(k, s);
-      else crossing.emplace_back(k, s);
+      if (cells[s] == cells[k]) {
+        if (color_threshold_ > 0.0f) {
+          float bk, bs;
+          const Eigen::Vector3f ck = chromaOf(cloud[points[k]], bk), cs = chromaOf(cloud[idx], bs);
+          if (chromaDistance(ck, bk, cs, bs) > color_threshold_) {
+            crossing.emplace_back(k, s);
+            continue;
+          }
+        }
+        sets.unite(k, s);
+      } else {
+        crossing.emplace_back(k, s);
+      }
     }
   }
   std::vector<int> patch_of(n, -1);

@@ -66,6 +66,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
       boolean("sanity_check", &P::sanity_check, "LCCP's sanity criterion"),
       integer("k_factor", &P::k_factor, "LCCP's extended convexity (use_pcl_lccp only)"),
       boolean("use_pcl_lccp", &P::use_pcl_lccp, "group with PCL's LCCPSegmentation (slower)"),
+      dbl("color_threshold", &P::color_threshold, "chromaticity step that separates patches (0 = off)"),
       integer("min_segment_patches", &P::min_segment_patches, "smaller segments join a neighbour"),
       boolean("stack_split", &P::stack_split, "split groups at horizontal surfaces things stand on"),
       dbl("stack_step_height", &P::stack_step_height, "rise above a surface that counts as standing on it"),

@@ -167,6 +167,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       builder.setNeighbourDistance(static_cast<float>(p.cluster_tolerance));
       builder.setDistancePerMetre(static_cast<float>(p.cluster_tolerance_per_metre));
       builder.setViewpoint(viewpoint);
+      builder.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
       graph = builder.build(cloud, above);
       patch_size = static_cast<float>(p.patch_block_pixels) * 0.002f;  // ~2 mm per pixel at 1 m
     } else {
@@ -174,6 +175,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       builder.setCellSize(static_cast<float>(p.patch_cell_size));
       builder.setNeighbourDistance(static_cast<float>(p.cluster_tolerance));
       builder.setViewpoint(viewpoint);
+      builder.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
       graph = builder.build(cloud, above);
       patch_size = static_cast<float>(p.patch_cell_size);
     }
@@ -185,6 +187,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     grouper.setSanityCheck(p.sanity_check);
     grouper.setKFactor(p.k_factor);
     grouper.setUsePclLccp(p.use_pcl_lccp);
+    grouper.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
     grouper.setMinSegmentPatches(p.min_segment_patches);
     int count = 0;
     std::vector<int> group = grouper.group(graph, count);

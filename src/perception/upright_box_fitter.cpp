@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,6 +13,7 @@ namespace {
 
 constexpr float kRestingQuantile = 0.02f;
 constexpr std::size_t kOrientationPoints = 2000;
+constexpr double kSliverWidth = 0.02;  // narrower footprints are parts of hidden objects
 
 // The k-th smallest and k-th largest of `values` (k = trim * n), reordering them.
 std::pair<float, float> trimmedRange(std::vector<float>& values, float trim) {
@@ -114,6 +116,66 @@ DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& ind
   return obj;
 }
 
+namespace {
+
+// Corners of an upright box's footprint.
+std::vector<Eigen::Vector2f> corners(const UprightBox& b) {
+  const float c = static_cast<float>(std::cos(b.yaw)), s = static_cast<float>(std::sin(b.yaw));
+  const Eigen::Vector2f u(c, s), v(-s, c), m(static_cast<float>(b.cx), static_cast<float>(b.cy));
+  const float hx = static_cast<float>(b.sx) * 0.5f, hy = static_cast<float>(b.sy) * 0.5f;
+  return {m + hx * u + hy * v, m - hx * u + hy * v, m - hx * u - hy * v, m + hx * u - hy * v};
+}
+
+// Distance between two footprints (0 when they overlap): the nearest corner of one to the
+// other rectangle, both ways.
+float footprintGap(const UprightBox& a, const UprightBox& b) {
+  if (footprintOverlap(a, b) > 0) return 0.0f;
+  auto outside = [](const UprightBox& box, const Eigen::Vector2f& p) {
+    const float c = static_cast<float>(std::cos(box.yaw)), s = static_cast<float>(std::sin(box.yaw));
+    const Eigen::Vector2f d = p - Eigen::Vector2f(static_cast<float>(box.cx), static_cast<float>(box.cy));
+    const float du = std::fabs(c * d.x() + s * d.y()) - static_cast<float>(box.sx) * 0.5f;
+    const float dv = std::fabs(-s * d.x() + c * d.y()) - static_cast<float>(box.sy) * 0.5f;
+    return Eigen::Vector2f(std::max(du, 0.0f), std::max(dv, 0.0f)).norm();
+  };
+  float gap = std::numeric_limits<float>::max();
+  for (const auto& p : corners(a)) gap = std::min(gap, outside(b, p));
+  for (const auto& p : corners(b)) gap = std::min(gap, outside(a, p));
+  return gap;
+}
+
+// A supporter seen only in part (the object on it hides its top) reaches at least under that
+// object: along each of its axes where the upper footprint sticks out on one side only, and
+// the supporter shows only a sliver of it, its extent grows to cover the upper one.
+void growUnder(DetectedObject& lower, const UprightBox& upper, float tolerance) {
+  UprightBox& b = lower.box;
+  const float c = static_cast<float>(std::cos(b.yaw)), s = static_cast<float>(std::sin(b.yaw));
+  const Eigen::Vector2f axis[2] = {Eigen::Vector2f(c, s), Eigen::Vector2f(-s, c)};
+  const Eigen::Vector2f centre(static_cast<float>(b.cx), static_cast<float>(b.cy));
+  const auto up = corners(upper);
+  Eigen::Vector2f shift = Eigen::Vector2f::Zero();
+  for (int a = 0; a < 2; ++a) {
+    const float half = static_cast<float>(a == 0 ? b.sx : b.sy) * 0.5f;
+    float lo = std::numeric_limits<float>::max(), hi = -lo;
+    for (const auto& p : up) {
+      const float t = axis[a].dot(p - centre);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    // Only a supporter seen as a sliver (under half the upper's extent) is taken to be hidden;
+    // one seen wide is seen whole, and the upper one overhangs it.
+    if (2.0f * half >= 0.5f * (hi - lo)) continue;
+    const bool out_low = lo < -half - tolerance, out_high = hi > half + tolerance;
+    if (out_low == out_high) continue;      // inside, or overhanging both sides
+    const float new_lo = out_low ? lo : -half, new_hi = out_high ? hi : half;
+    (a == 0 ? b.sx : b.sy) = new_hi - new_lo;
+    shift += axis[a] * (0.5f * (new_lo + new_hi));
+  }
+  b.cx += shift.x();
+  b.cy += shift.y();
+}
+
+}  // namespace
+
 void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableModel& table) const {
   // Lowest first, so a supporter's own bottom is settled before anything rests on it.
   std::vector<std::size_t> order(objects.size());
@@ -133,7 +195,16 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
       const DetectedObject& lower = objects[j];
       if (lower.top_height > upper.bottom_height + contact_) continue;
       if (lower.top_height >= upper.top_height) continue;
-      if (area <= 0 || footprintOverlap(upper.box, lower.box) < min_overlap_ * area) continue;
+      // Under its footprint; or right beside it with its top where the upper one's foot is,
+      // when one of the two is a sliver, i.e. mostly hidden (a cube whose top a roof hides but
+      // for a strip). Two objects of normal depth side by side are more likely one in front
+      // of the other, both on the table.
+      const bool under = area > 0 && footprintOverlap(upper.box, lower.box) >= min_overlap_ * area;
+      const bool sliver = std::min(std::min(lower.box.sx, lower.box.sy),
+                                   std::min(upper.box.sx, upper.box.sy)) < kSliverWidth;
+      const bool touching = sliver && std::fabs(lower.top_height - upper.bottom_height) <= contact_ &&
+                            footprintGap(upper.box, lower.box) <= contact_;
+      if (!under && !touching) continue;
       if (lower.top_height > best_top) {
         best = static_cast<int>(j);
         best_top = lower.top_height;
@@ -146,6 +217,13 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
         table.surfaceZ(static_cast<float>(upper.box.cx), static_cast<float>(upper.box.cy));
     upper.box.cz = surface + 0.5 * (upper.top_height + bottom);
     upper.box.sz = upper.top_height - bottom;
+  }
+  for (const auto& upper : objects) {
+    if (upper.supported_by < 0) continue;
+    DetectedObject& lower = objects[upper.supported_by];
+    growUnder(lower, upper.box, 0.005f);
+    lower.box.cz = table.surfaceZ(static_cast<float>(lower.box.cx), static_cast<float>(lower.box.cy)) +
+                   0.5 * (lower.top_height + lower.bottom_height);
   }
 }
 

@@ -37,6 +37,9 @@ class ConvexPatchGrouper {
   // skips LCCP's map and boost-graph bookkeeping (3-15 ms a frame, more than the rest of the
   // grouping) and gives the same groups for k = 0.
   void setUsePclLccp(bool on) { use_pcl_ = on; }
+  // Touching patches whose chromaticity differs by more than this do not join, whatever their
+  // shape (0 = colour unused; the PCL path ignores it). For scenes of plain-coloured objects.
+  void setColorThreshold(float threshold) { color_threshold_ = threshold; }
 
   // One group id per patch (0..count-1), or -1 for a patch left out (no normal, touching
   // nothing that has one).
@@ -51,6 +54,7 @@ class ConvexPatchGrouper {
   int k_factor_ = 0;
   int min_segment_patches_ = 2;
   bool use_pcl_ = false;
+  float color_threshold_ = 0.0f;
 
   std::vector<int> groupWithPcl(const PatchGraph& graph, int& count) const;
   std::vector<int> groupDirect(const PatchGraph& graph, int& count) const;

@@ -21,7 +21,15 @@ struct SurfacePatch {
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // faces the sensor
   float curvature = 0.0f;    // smallest eigenvalue / sum: 0 flat, 1/3 isotropic
   bool valid = false;        // enough points for a normal
+  // Mean chromaticity (r, g, b over their sum): what colour, not how lit; brightness (mean
+  // r + g + b) says whether it means anything (dark pixels have no reliable hue).
+  Eigen::Vector3f chroma = Eigen::Vector3f::Constant(1.0f / 3.0f);
+  float brightness = 0.0f;
 };
+
+// Chromaticity distance of two colours, or 0 when either is too dark to tell.
+float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b,
+                     float brightness_b);
 
 struct PatchGraph {
   std::vector<SurfacePatch> patches;
@@ -42,10 +50,14 @@ class OrganizedPatchBuilder {
   void setDistancePerMetre(float metres) { per_metre_ = metres; }
   // Sensor position in the cloud's frame: normals are turned towards it, range is measured from it.
   void setViewpoint(const Eigen::Vector3f& viewpoint) { viewpoint_ = viewpoint; }
+  // Neighbouring pixels whose chromaticity differs by more than this are not one patch, so a
+  // patch never straddles the border of two differently coloured objects (0 = colour unused).
+  void setColorThreshold(float threshold) { color_threshold_ = threshold; }
   // `points`: the cloud indices to build patches from (the object candidates).
   PatchGraph build(const Cloud& cloud, const pcl::Indices& points) const;
 
  private:
+  float color_threshold_ = 0.0f;
   int block_ = 8;
   float max_distance_ = 0.01f;
   float per_metre_ = 0.0f;
@@ -59,9 +71,11 @@ class VoxelPatchBuilder {
   void setCellSize(float metres) { cell_ = metres; }                    // default 0.02
   void setNeighbourDistance(float metres) { max_distance_ = metres; }   // default 0.01
   void setViewpoint(const Eigen::Vector3f& viewpoint) { viewpoint_ = viewpoint; }
+  void setColorThreshold(float threshold) { color_threshold_ = threshold; }  // as above
   PatchGraph build(const Cloud& cloud, const pcl::Indices& points) const;
 
  private:
+  float color_threshold_ = 0.0f;
   float cell_ = 0.02f;
   float max_distance_ = 0.01f;
   Eigen::Vector3f viewpoint_ = Eigen::Vector3f::Zero();

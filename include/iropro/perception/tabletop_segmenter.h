@@ -50,6 +50,9 @@ struct TabletopParams {
   int k_factor = 0;                // PCL LCCP only
   bool use_pcl_lccp = false;       // PCL's LCCPSegmentation instead of the same criteria inline
   int min_segment_patches = 2;
+  // Chromaticity difference that separates touching patches (0 = colour unused): the work
+  // cell's blocks are plain red, blue and green; printed boxes would fall apart with it.
+  double color_threshold = 0.15;
   // Refinements of the convex grouping (see segment_refinement.h).
   bool stack_split = true;
   double stack_step_height = 0.02;
@@ -63,7 +66,7 @@ struct TabletopParams {
   bool crease_refinement = true;
   // Boxes.
   double box_trim_fraction = 0.0;
-  double table_snap_height = 0.04;
+  double table_snap_height = 0.035;
   double support_min_overlap = 0.2;
   double support_contact_tolerance = 0.02;
 };

@@ -18,7 +18,7 @@ class UprightBoxFitter {
   // default 0: the exact extremes).
   void setTrimFraction(float fraction) { trim_ = fraction < 0 ? 0 : (fraction > 0.2f ? 0.2f : fraction); }
   // A bottom lower than this above the table is taken to stand on the table: the points within
-  // the object min height of the table were never seen as object points (default 0.04).
+  // the object min height of the table were never seen as object points (default 0.035).
   void setTableSnapHeight(float metres) { snap_ = metres; }
   void setUseColor(bool on) { use_color_ = on; }
   // Fits the box of `indices` (base-frame points) over `table`.
@@ -26,13 +26,14 @@ class UprightBoxFitter {
 
  private:
   float trim_ = 0.0f;
-  float snap_ = 0.04f;
+  float snap_ = 0.035f;
   bool use_color_ = true;
 };
 
 // Sets bottoms: an object whose lowest point is above the snap height rests on the object below
 // its footprint whose top is nearest under that point, or, with none, on the table (it is then
-// hidden at its foot, and the table is the better guess for its bottom).
+// hidden at its foot, and the table is the better guess for its bottom). A supporter seen only
+// as a sliver beside the object (its top hidden by it) is grown to reach under the object.
 class SupportResolver {
  public:
   // Fraction of the upper footprint that must overlap the lower one (default 0.2).
@@ -45,7 +46,7 @@ class SupportResolver {
  private:
   float min_overlap_ = 0.2f;
   float contact_ = 0.02f;
-  float snap_ = 0.04f;
+  float snap_ = 0.035f;
 };
 
 // Footprint overlap area of two upright boxes (square metres).
