@@ -1,6 +1,6 @@
 # Perception unit tests (no ROS master): synthetic ray-cast scenes, bad input, settings, the
 # recorded clouds of test/data/clouds, and the ROS message conversion.
-set(IROPRO_PERCEPTION_TESTS test_synthetic_scenes)
+set(IROPRO_PERCEPTION_TESTS test_synthetic_scenes test_bad_input test_recorded_clouds)
 foreach(t ${IROPRO_PERCEPTION_TESTS})
   catkin_add_gtest(${t} ${t}.cpp)
   if(TARGET ${t})
