@@ -370,6 +370,59 @@ int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph,
   return merged;
 }
 
+int ContainerMerger::merge(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
+                           std::vector<int>& group, int count) const {
+  if (count < 2) return count;
+  // Per group: the weighted mean signed convexity of its inner connections, its patch count,
+  // its top.
+  std::vector<double> convexity(count, 0.0), weight(count, 0.0);
+  std::vector<int> patches(count, 0);
+  std::vector<float> top(count, -std::numeric_limits<float>::max());
+  for (std::size_t i = 0; i < graph.patches.size(); ++i) {
+    if (group[i] < 0) continue;
+    ++patches[group[i]];
+    for (const auto idx : graph.patches[i].indices)
+      top[group[i]] = std::max(top[group[i]], table.heightOf(cloud[idx].getVector3fMap()));
+  }
+  std::map<std::pair<int, int>, int> touch;
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const int i = graph.edges[k].first, j = graph.edges[k].second;
+    const int a = group[i], b = group[j];
+    if (a < 0 || b < 0) continue;
+    if (a != b) {
+      touch[{std::min(a, b), std::max(a, b)}] += graph.edge_weights[k];
+      continue;
+    }
+    const SurfacePatch& p = graph.patches[i];
+    const SurfacePatch& q = graph.patches[j];
+    if (!p.valid || !q.valid) continue;
+    const Eigen::Vector3f d = p.centroid - q.centroid;
+    const float len = d.norm();
+    if (len <= 0) continue;
+    // Positive where the surface bends away from the viewer (convex), negative where it
+    // bends towards it (concave, the inside of a container seen from above).
+    convexity[a] += (p.normal - q.normal).dot(d) / len * graph.edge_weights[k];
+    weight[a] += graph.edge_weights[k];
+  }
+  GroupSets sets(count);
+  for (int g = 0; g < count; ++g) {
+    if (patches[g] < min_patches_ || weight[g] <= 0) continue;
+    if (convexity[g] / weight[g] > -min_concavity_) continue;
+    int best = -1, best_weight = 0;
+    for (const auto& kv : touch) {
+      const int other = kv.first.first == g ? kv.first.second
+                                            : (kv.first.second == g ? kv.first.first : -1);
+      if (other < 0 || std::fabs(top[other] - top[g]) > top_tolerance_) continue;
+      if (kv.second > best_weight) {
+        best = other;
+        best_weight = kv.second;
+      }
+    }
+    if (best >= 0) sets.unite(g, best);
+  }
+  return applyUnion(sets, group, count);
+}
+
 std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& cloud,
                                                                 const PatchGraph& graph,
                                                                 const std::vector<int>& group) const {

@@ -76,6 +76,8 @@ const std::vector<ParamInfo>& tabletopParamList() {
       dbl("occlusion_max_angle_deg", &P::occlusion_max_angle_deg, "largest angle between the pieces"),
       dbl("occlusion_max_distance", &P::occlusion_max_distance, "largest offset between their planes"),
       integer("occlusion_min_face_points", &P::occlusion_min_face_points, "points of a piece's face"),
+      boolean("container_merge", &P::container_merge, "concave insides join the outside at their rim"),
+      dbl("container_min_concavity", &P::container_min_concavity, "mean concavity of an inside"),
       boolean("absorb_fragments", &P::absorb_fragments, "small groups join the group they touch most"),
       boolean("crease_refinement", &P::crease_refinement, "seam points go to the nearest face plane"),
       dbl("box_trim_fraction", &P::box_trim_fraction, "points ignored at each end of an extent"),

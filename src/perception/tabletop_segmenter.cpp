@@ -209,6 +209,12 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       count = merger.merge(cloud, graph, viewpoint, group, count);
       clock.mark("occlusion_merge");
     }
+    if (p.container_merge) {
+      ContainerMerger merger;
+      merger.setMinConcavity(static_cast<float>(p.container_min_concavity));
+      count = merger.merge(cloud, graph, out.table, group, count);
+      clock.mark("container_merge");
+    }
     if (p.absorb_fragments) {
       count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points));
       clock.mark("absorb");

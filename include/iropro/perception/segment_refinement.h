@@ -76,6 +76,25 @@ class OcclusionMerger {
   float max_curvature_ = 0.02f;
 };
 
+// The inside of a cup, a bowl or an open pot is a concave surface facing the camera: convexity
+// cuts it from the outside at the rim. A group whose own patches join mostly at concave angles
+// is such an inside, and goes back to the group it touches most whose top is at its height.
+class ContainerMerger {
+ public:
+  // Mean concavity of a group's inner connections (unit-free: normal difference along the
+  // joining line) beyond which it is an inside (default 0.04).
+  void setMinConcavity(float value) { min_concavity_ = value; }
+  void setTopTolerance(float metres) { top_tolerance_ = metres; }   // default 0.03
+  void setMinPatches(int n) { min_patches_ = n; }                    // default 4
+  int merge(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
+            std::vector<int>& group, int count) const;
+
+ private:
+  float min_concavity_ = 0.04f;
+  float top_tolerance_ = 0.03f;
+  int min_patches_ = 4;
+};
+
 // Where two groups meet, the patches along the seam straddle the crease and carry points of
 // both (a patch is ~8 pixels wide). Each point of such a patch goes to the group whose nearby
 // flat patch's plane it lies closest to, which puts the boundary on the crease itself.

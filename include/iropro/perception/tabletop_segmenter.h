@@ -62,6 +62,8 @@ struct TabletopParams {
   double occlusion_max_angle_deg = 10.0;
   double occlusion_max_distance = 0.015;
   int occlusion_min_face_points = 100;
+  bool container_merge = true;
+  double container_min_concavity = 0.04;
   bool absorb_fragments = true;
   bool crease_refinement = true;
   // Boxes.
