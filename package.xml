@@ -32,6 +32,8 @@
   <depend>tf2_eigen</depend>
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
+  <depend>yaml-cpp</depend>
+  <depend>libopencv-dev</depend>
 
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>

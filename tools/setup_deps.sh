@@ -25,7 +25,7 @@ APT_PKGS=(
   libtf2-eigen-dev libeigen3-dev liborocos-kdl-dev python3-pykdl libkdl-parser-dev liburdf-dev
   ros-robot-state-publisher
   # perception
-  libpcl-dev libpcl-conversions-dev libpcl-ros-dev libopencv-dev python3-opencv
+  libpcl-dev libpcl-conversions-dev libpcl-ros-dev libopencv-dev python3-opencv libyaml-cpp-dev
   # GUI
   rviz python3-interactive-markers libinteractive-markers-dev
   # python side

@@ -85,7 +85,7 @@ Eigen::Matrix3f opticalToLink() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // failures come back as statuses
   std::string path, frame = "optical", params_file, label_field, image_path;
   std::vector<std::string> param_settings;
   bool json = false, have_pose = false, have_transform = false, have_viewpoint = false;

@@ -230,7 +230,8 @@ class TabletopSegmentationNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "tabletop_segmentation");
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // no per-frame field warnings
+  // PCL reports what the pipeline handles itself (no plane, missing colour fields) on every frame.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   iropro::perception::TabletopSegmentationNode node;
   if (!node.start()) return 1;
   // Two threads: a service call waiting for a cloud must not block the cloud callback.
