@@ -235,23 +235,25 @@ std::vector<pcl::Indices> EuclideanGrouper::group(const Cloud& cloud,
                                                   const pcl::Indices& points) const {
   std::vector<pcl::Indices> out;
   if (points.empty()) return out;
-  Cloud::ConstPtr input(&cloud, [](const Cloud*) {});
-  pcl::IndicesPtr subset(new pcl::Indices(points));
+  // Clusters of voxel centroids (half the tolerance wide), then every point with its voxel.
+  const VoxelBins bins = binPoints(cloud, points, 0.5f * tolerance_);
+  Cloud::ConstPtr input(&bins.centroids, [](const Cloud*) {});
   pcl::search::KdTree<PointT>::Ptr tree(new pcl::search::KdTree<PointT>(false));
-  tree->setInputCloud(input, subset);
+  tree->setInputCloud(input);
   pcl::EuclideanClusterExtraction<PointT> ec;
   ec.setClusterTolerance(tolerance_);
   ec.setMinClusterSize(1);
   ec.setMaxClusterSize(std::numeric_limits<pcl::uindex_t>::max());
   ec.setSearchMethod(tree);
   ec.setInputCloud(input);
-  ec.setIndices(subset);
   std::vector<pcl::PointIndices> clusters;
   ec.extract(clusters);
   out.reserve(clusters.size());
-  for (auto& c : clusters) {
-    std::sort(c.indices.begin(), c.indices.end());
-    out.push_back(std::move(c.indices));
+  for (const auto& c : clusters) {
+    pcl::Indices members;
+    for (const auto v : c.indices) members.insert(members.end(), bins.members[v].begin(), bins.members[v].end());
+    std::sort(members.begin(), members.end());
+    out.push_back(std::move(members));
   }
   return out;
 }

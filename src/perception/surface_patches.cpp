@@ -189,10 +189,57 @@ PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& 
   return graph;
 }
 
+VoxelBins binPoints(const Cloud& cloud, const pcl::Indices& points, float voxel) {
+  VoxelBins bins;
+  if (points.empty() || !(voxel > 0)) return bins;
+  struct Keyed { std::int64_t key; pcl::index_t index; };
+  std::vector<Keyed> keyed;
+  keyed.reserve(points.size());
+  const float inv = 1.0f / voxel;
+  for (const auto i : points) {
+    const auto& p = cloud[i];
+    // 21 bits per axis: +-1 million voxels, a kilometre at 1 mm.
+    const std::int64_t x = static_cast<std::int64_t>(std::floor(p.x * inv)) + (1 << 20);
+    const std::int64_t y = static_cast<std::int64_t>(std::floor(p.y * inv)) + (1 << 20);
+    const std::int64_t z = static_cast<std::int64_t>(std::floor(p.z * inv)) + (1 << 20);
+    keyed.push_back({(x << 42) | (y << 21) | z, i});
+  }
+  std::sort(keyed.begin(), keyed.end(),
+            [](const Keyed& a, const Keyed& b) { return a.key < b.key || (a.key == b.key && a.index < b.index); });
+  for (std::size_t k = 0; k < keyed.size();) {
+    std::size_t end = k;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    Eigen::Vector3f rgb = Eigen::Vector3f::Zero();
+    pcl::Indices members;
+    while (end < keyed.size() && keyed[end].key == keyed[k].key) {
+      const auto& p = cloud[keyed[end].index];
+      sum += p.getVector3fMap();
+      rgb += Eigen::Vector3f(p.r, p.g, p.b);
+      members.push_back(keyed[end].index);
+      ++end;
+    }
+    const float n = static_cast<float>(end - k);
+    PointT c;
+    c.getVector3fMap() = sum / n;
+    c.r = static_cast<std::uint8_t>(rgb.x() / n);
+    c.g = static_cast<std::uint8_t>(rgb.y() / n);
+    c.b = static_cast<std::uint8_t>(rgb.z() / n);
+    c.a = 255;
+    bins.centroids.push_back(c);
+    bins.members.push_back(std::move(members));
+    k = end;
+  }
+  bins.centroids.width = static_cast<std::uint32_t>(bins.centroids.size());
+  bins.centroids.height = 1;
+  return bins;
+}
+
 PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& points) const {
   PatchGraph graph;
-  const int n = static_cast<int>(points.size());
-  if (n == 0) return graph;
+  if (points.empty()) return graph;
+  const VoxelBins bins = binPoints(cloud, points, 0.5f * max_distance_);
+  const Cloud& nodes = bins.centroids;
+  const int n = static_cast<int>(nodes.size());
 
   auto cellOf = [&](const PointT& p) {
     return Eigen::Vector3i(static_cast<int>(std::floor(p.x / cell_)),
@@ -200,35 +247,23 @@ PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& poin
                            static_cast<int>(std::floor(p.z / cell_)));
   };
   std::vector<Eigen::Vector3i> cells(n);
-  for (int k = 0; k < n; ++k) cells[k] = cellOf(cloud[points[k]]);
+  for (int k = 0; k < n; ++k) cells[k] = cellOf(nodes[k]);
 
-  // Neighbours within the distance, found once; the search sees only the candidate points.
-  Cloud::ConstPtr input(&cloud, [](const Cloud*) {});
-  pcl::IndicesConstPtr subset(new pcl::Indices(points));
+  Cloud::ConstPtr input(&nodes, [](const Cloud*) {});
   pcl::search::KdTree<PointT> tree(false);
-  tree.setInputCloud(input, subset);
-  // kd-tree results are cloud indices; a sorted copy maps them back to positions in `points`.
-  std::vector<std::pair<pcl::index_t, int>> order(n);
-  for (int k = 0; k < n; ++k) order[k] = {points[k], k};
-  std::sort(order.begin(), order.end());
-  auto positionOf = [&](pcl::index_t idx) {
-    auto it = std::lower_bound(order.begin(), order.end(), std::make_pair(idx, -1));
-    return (it != order.end() && it->first == idx) ? it->second : -1;
-  };
-
+  tree.setInputCloud(input);
   DisjointSets sets(n);
   std::vector<std::pair<int, int>> crossing;
   pcl::Indices found;
   std::vector<float> distances;
   for (int k = 0; k < n; ++k) {
-    tree.radiusSearch(cloud[points[k]], max_distance_, found, distances);
-    for (const auto idx : found) {
-      const int s = positionOf(idx);
+    tree.radiusSearch(nodes[k], max_distance_, found, distances);
+    for (const auto s : found) {
       if (s <= k) continue;
       if (cells[s] == cells[k]) {
         if (color_threshold_ > 0.0f) {
           float bk, bs;
-          const Eigen::Vector3f ck = chromaOf(cloud[points[k]], bk), cs = chromaOf(cloud[idx], bs);
+          const Eigen::Vector3f ck = chromaOf(nodes[k], bk), cs = chromaOf(nodes[s], bs);
           if (chromaDistance(ck, bk, cs, bs) > color_threshold_) {
             crossing.emplace_back(k, s);
             continue;
@@ -249,7 +284,8 @@ PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& poin
       graph.patches.emplace_back();
     }
     patch_of[k] = root_patch[r];
-    graph.patches[patch_of[k]].indices.push_back(points[k]);
+    auto& dst = graph.patches[patch_of[k]].indices;
+    dst.insert(dst.end(), bins.members[k].begin(), bins.members[k].end());
   }
   std::vector<std::uint64_t> keys;
   for (const auto& c : crossing)

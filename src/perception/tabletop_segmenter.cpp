@@ -156,7 +156,12 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   if (above.empty()) return finish(Status::NO_OBJECTS, table_text + ", nothing on it");
 
   // 5. Objects.
-  const bool convex = p.clustering == "convex" || (p.clustering == "auto" && cloud.isOrganized());
+  // "auto": convexity needs normals turned towards a real viewpoint. An organized cloud always
+  // has one (its sensor); an unorganized one only if its sensor origin is above the table (a
+  // cloud saved in a world frame often carries the origin as its "sensor").
+  const bool viewpoint_above = out.table.heightOf(viewpoint) > 0.1f;
+  const bool convex = p.clustering == "convex" ||
+                      (p.clustering == "auto" && (cloud.isOrganized() || viewpoint_above));
   std::vector<pcl::Indices> groups;
   if (convex) {
     PatchGraph graph;

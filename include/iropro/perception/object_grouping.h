@@ -67,6 +67,8 @@ std::vector<pcl::Indices> pointsOfGroups(
     const PatchGraph& graph, const std::vector<int>& group, int count,
     const std::vector<std::pair<pcl::index_t, int>>& moves = {});
 
+// Distance clustering runs on voxel centroids half the tolerance wide (see VoxelBins), so a
+// dense cloud costs what a thinned one does.
 class EuclideanGrouper {
  public:
   void setTolerance(float metres) { tolerance_ = metres; }  // default 0.01

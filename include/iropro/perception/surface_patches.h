@@ -65,7 +65,8 @@ class OrganizedPatchBuilder {
 };
 
 // Patches of an unorganized cloud: points of one cubic cell of a grid that are connected
-// (within the neighbour distance); cells touch where such connections cross them.
+// (within the neighbour distance); cells touch where such connections cross them. Connectivity
+// is decided between voxels of half the neighbour distance (see VoxelBins).
 class VoxelPatchBuilder {
  public:
   void setCellSize(float metres) { cell_ = metres; }                    // default 0.02
@@ -80,6 +81,15 @@ class VoxelPatchBuilder {
   float max_distance_ = 0.01f;
   Eigen::Vector3f viewpoint_ = Eigen::Vector3f::Zero();
 };
+
+// Points binned into cubic voxels. The voxel centroids stand in for the points in neighbour
+// searches: a dense unorganized cloud has ~25 points per 1 cm voxel of surface, and searching
+// among the points themselves costs a hundred times more for the same answer at that scale.
+struct VoxelBins {
+  Cloud centroids;                   // one point per occupied voxel (mean position and colour)
+  std::vector<pcl::Indices> members;  // the cloud indices in each voxel
+};
+VoxelBins binPoints(const Cloud& cloud, const pcl::Indices& points, float voxel);
 
 // Fills centroid, normal and curvature of a patch from its points.
 void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint,

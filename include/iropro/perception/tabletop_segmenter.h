@@ -34,8 +34,8 @@ struct TabletopParams {
   double object_min_height = 0.025;
   double object_max_height = 0.5;
   double hull_margin = 0.0;
-  // Grouping: "convex" (patches + LCCP), "euclidean", or "auto" (convex for organized clouds,
-  // euclidean for unorganized ones, whose viewpoint is often unknown).
+  // Grouping: "convex" (patches + LCCP), "euclidean", or "auto" (convex for organized clouds and
+  // for unorganized ones whose sensor origin is above the table, euclidean otherwise).
   std::string clustering = "auto";
   double cluster_tolerance = 0.01;
   double cluster_tolerance_per_metre = 0.0;
