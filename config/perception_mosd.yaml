@@ -9,6 +9,7 @@ crop_y_max: 2.0
 crop_z_min: -0.3
 crop_z_max: 1.5
 object_max_height: 0.6
-cluster_min_points: 300
+cluster_min_points: 1000     # mOSD objects have 1800+ points; smaller groups are pieces of them
 cluster_max_points: 150000
 color_threshold: 0.0          # printed boxes: colour edges are everywhere, not between objects
+plane_inlier_distance: 0.015 # Kinect at ~1 m: a tighter band keeps flat books and DVDs off the table
