@@ -47,6 +47,7 @@
     <param name="sanity_check" value="false"/>                <!-- LCCP's sanity criterion -->
     <param name="k_factor" value="0"/>                        <!-- LCCP's extended convexity (use_pcl_lccp only) -->
     <param name="use_pcl_lccp" value="false"/>                <!-- group with PCL's LCCPSegmentation (slower) -->
+    <param name="color_threshold" value="0.15"/>              <!-- chromaticity step that separates patches (0 = off) -->
     <param name="min_segment_patches" value="2"/>             <!-- smaller segments join a neighbour -->
     <param name="stack_split" value="true"/>                  <!-- split groups at horizontal surfaces things stand on -->
     <param name="stack_step_height" value="0.02"/>            <!-- rise above a surface that counts as standing on it -->
@@ -56,10 +57,13 @@
     <param name="occlusion_max_angle_deg" value="10.0"/>      <!-- largest angle between the pieces -->
     <param name="occlusion_max_distance" value="0.015"/>      <!-- largest offset between their planes -->
     <param name="occlusion_min_face_points" value="100"/>     <!-- points of a piece's face -->
+    <param name="container_merge" value="true"/>              <!-- concave insides join the outside at their rim -->
+    <param name="container_min_concavity" value="0.04"/>      <!-- mean concavity of an inside -->
     <param name="absorb_fragments" value="true"/>             <!-- small groups join the group they touch most -->
     <param name="crease_refinement" value="true"/>            <!-- seam points go to the nearest face plane -->
+    <param name="reference_width" value="640"/>               <!-- counts are for organized frames this wide (0: as given) -->
     <param name="box_trim_fraction" value="0.0"/>             <!-- points ignored at each end of an extent -->
-    <param name="table_snap_height" value="0.035"/>            <!-- lower bottoms stand on the table, metres -->
+    <param name="table_snap_height" value="0.035"/>           <!-- lower bottoms stand on the table, metres -->
     <param name="support_min_overlap" value="0.2"/>           <!-- footprint overlap to rest on an object -->
     <param name="support_contact_tolerance" value="0.02"/>    <!-- gap between a top and the bottom resting on it, metres -->
     <rosparam if="$(eval params == 'mosd')" command="load" file="$(find iropro)/config/perception_mosd.yaml"/>

@@ -80,6 +80,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
       dbl("container_min_concavity", &P::container_min_concavity, "mean concavity of an inside"),
       boolean("absorb_fragments", &P::absorb_fragments, "small groups join the group they touch most"),
       boolean("crease_refinement", &P::crease_refinement, "seam points go to the nearest face plane"),
+      integer("reference_width", &P::reference_width, "counts are for organized frames this wide (0: as given)"),
       dbl("box_trim_fraction", &P::box_trim_fraction, "points ignored at each end of an extent"),
       dbl("table_snap_height", &P::table_snap_height, "lower bottoms stand on the table, metres"),
       dbl("support_min_overlap", &P::support_min_overlap, "footprint overlap to rest on an object"),
@@ -166,6 +167,7 @@ bool validateTabletopParams(const TabletopParams& p, std::string* error) {
       atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
       atLeast("k_factor", p.k_factor, 0) && atLeast("min_segment_patches", p.min_segment_patches, 0) &&
       atLeast("box_trim_fraction", p.box_trim_fraction, 0) &&
+      atLeast("reference_width", p.reference_width, 0) &&
       positive("patch_cell_size", p.patch_cell_size) &&
       (p.clustering == "convex" || p.clustering == "euclidean" || p.clustering == "auto" ||
        (os << "clustering must be convex, euclidean or auto, got '" << p.clustering << "'", false));

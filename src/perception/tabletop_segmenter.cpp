@@ -80,7 +80,21 @@ void TabletopSegmenter::setParams(const TabletopParams& params) {
 
 SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
                                               bool has_color) const {
-  const TabletopParams& p = params_;
+  // Point counts and the patch size are set for a frame `reference_width` wide; an organized
+  // cloud of another size (a 320x240 simulated camera) gets them scaled to its pixel count.
+  TabletopParams scaled = params_;
+  if (params_.reference_width > 0 && cloud.isOrganized() &&
+      static_cast<int>(cloud.width) != params_.reference_width) {
+    const double s = static_cast<double>(cloud.width) / params_.reference_width;
+    auto count = [&](int n) { return std::max(1, static_cast<int>(std::lround(n * s * s))); };
+    scaled.table_min_points = count(params_.table_min_points);
+    scaled.cluster_min_points = count(params_.cluster_min_points);
+    scaled.cluster_max_points = std::max(scaled.cluster_min_points, count(params_.cluster_max_points));
+    scaled.stack_min_level_points = count(params_.stack_min_level_points);
+    scaled.occlusion_min_face_points = count(params_.occlusion_min_face_points);
+    scaled.patch_block_pixels = std::max(4, static_cast<int>(std::lround(params_.patch_block_pixels * s)));
+  }
+  const TabletopParams& p = scaled;
   SegmentationOutput out;
   StageClock clock(out.stages);
   auto finish = [&](Status status, const std::string& message) {

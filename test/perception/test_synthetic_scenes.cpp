@@ -89,15 +89,25 @@ TEST(SyntheticScenes, YawOfAnObjectIsItsOwn) {
 }
 
 TEST(SyntheticScenes, QuarterResolutionCamera) {
+  // 320x240: the point counts of the work cell's settings (for 640x480) scale with the frame.
   const PinholeCamera cam = PinholeCamera::scaled(320, 240);
   const auto truth = cellObjects();
   Cloud cloud = renderScene(truth, SceneTable(), cam);
-  TabletopParams params;
-  params.table_min_points = 2000;   // a quarter of the pixels
-  params.cluster_min_points = 50;
-  params.patch_block_pixels = 6;
-  const SegmentationOutput out = TabletopSegmenter(params).segment(cloud, cam.opticalToBase());
+  const SegmentationOutput out = TabletopSegmenter().segment(cloud, cam.opticalToBase());
   expectObjects(out, truth, 0.006f);
+}
+
+TEST(SyntheticScenes, QuarterResolutionHouse) {
+  const PinholeCamera cam = PinholeCamera::scaled(320, 240);
+  const float x = 0.70f, y = 0.05f;
+  const std::vector<SceneBox> truth = {baseBlock(x, y, 0.0f), cube(x, y, 0.0f, -0.14f),
+                                       roof(x, y, 0.0f, -0.09f)};
+  Cloud cloud = renderScene(truth, SceneTable(), cam);
+  const SegmentationOutput out = TabletopSegmenter().segment(cloud, cam.opticalToBase());
+  ASSERT_EQ(out.objects.size(), 3u) << describe(out);
+  int on_objects = 0;
+  for (const auto& o : out.objects) on_objects += o.supported_by >= 0;
+  EXPECT_EQ(on_objects, 2) << describe(out);
 }
 
 TEST(SyntheticScenes, HouseStackedOnPositionB) {

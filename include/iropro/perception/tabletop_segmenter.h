@@ -66,6 +66,9 @@ struct TabletopParams {
   double container_min_concavity = 0.04;
   bool absorb_fragments = true;
   bool crease_refinement = true;
+  // Point counts (table, cluster, level and face sizes) and patch_block_pixels are for an
+  // organized frame this wide; other widths scale them (counts by area). 0 = never scale.
+  int reference_width = 640;
   // Boxes.
   double box_trim_fraction = 0.0;
   double table_snap_height = 0.035;
