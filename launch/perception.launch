@@ -36,7 +36,7 @@
     <param name="hull_margin" value="0.0"/>                   <!-- points this far outside the table outline still count -->
     <param name="clustering" value="auto"/>                   <!-- convex | euclidean | auto -->
     <param name="cluster_tolerance" value="0.01"/>            <!-- largest gap inside one object, metres -->
-    <param name="cluster_tolerance_per_metre" value="0.0"/>   <!-- gap allowance added per metre of range (organized clouds) -->
+    <param name="cluster_tolerance_per_metre" value="0.005"/> <!-- gap allowance added per metre of range (organized clouds) -->
     <param name="cluster_min_points" value="100"/>            <!-- smaller clusters are noise -->
     <param name="cluster_max_points" value="8000"/>           <!-- larger clusters are not objects -->
     <param name="patch_block_pixels" value="8"/>              <!-- patch tile size, organized clouds -->

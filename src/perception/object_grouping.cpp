@@ -16,7 +16,7 @@
 namespace iropro {
 namespace perception {
 
-static void attachInvalid(const PatchGraph& graph, std::vector<int>& group);
+static void attachInvalid(const PatchGraph& graph, std::vector<int>& group, float color_threshold);
 
 namespace {
 
@@ -91,7 +91,12 @@ std::vector<int> ConvexPatchGrouper::groupDirect(const PatchGraph& graph, int& c
       merged = false;
       std::vector<int> best(n, -1);
       for (const auto& e : graph.edges) {
-        if (!graph.patches[e.first].valid || !graph.patches[e.second].valid) continue;
+        const SurfacePatch& pa = graph.patches[e.first];
+        const SurfacePatch& pb = graph.patches[e.second];
+        if (!pa.valid || !pb.valid) continue;
+        if (color_threshold_ > 0 &&
+            chromaDistance(pa.chroma, pa.brightness, pb.chroma, pb.brightness) > color_threshold_)
+          continue;  // not even a small segment crosses a colour edge
         const int a = sets.find(e.first), b = sets.find(e.second);
         if (a == b) continue;
         if (size[a] <= min_segment_patches_ && (best[a] < 0 || size[b] > size[best[a]])) best[a] = b;
@@ -124,7 +129,7 @@ std::vector<int> ConvexPatchGrouper::group(const PatchGraph& graph, int& count) 
   count = 0;
   if (n == 0) return std::vector<int>();
   std::vector<int> group = use_pcl_ ? groupWithPcl(graph, count) : groupDirect(graph, count);
-  attachInvalid(graph, group);
+  attachInvalid(graph, group, use_pcl_ ? 0.0f : color_threshold_);
   return group;
 }
 
@@ -176,7 +181,9 @@ std::vector<int> ConvexPatchGrouper::groupWithPcl(const PatchGraph& graph, int& 
 }
 
 // Patches without a normal (a few pixels at an edge) join the group they touch most.
-static void attachInvalid(const PatchGraph& graph, std::vector<int>& group) {
+// (Not across a colour edge, when colour is in use: a few pixels of a red cube's rim are not
+// part of the green roof beside them.)
+static void attachInvalid(const PatchGraph& graph, std::vector<int>& group, float color_threshold) {
   const int n = static_cast<int>(graph.patches.size());
   std::vector<std::vector<std::pair<int, int>>> touching(n);
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
@@ -188,11 +195,16 @@ static void attachInvalid(const PatchGraph& graph, std::vector<int>& group) {
     for (int i = 0; i < n; ++i) {
       if (group[i] >= 0) continue;
       int best = -1, best_weight = 0;
-      for (const auto& t : touching[i])
-        if (group[t.first] >= 0 && t.second > best_weight) {
-          best = group[t.first];
-          best_weight = t.second;
-        }
+      for (const auto& t : touching[i]) {
+        if (group[t.first] < 0 || t.second <= best_weight) continue;
+        const SurfacePatch& a = graph.patches[i];
+        const SurfacePatch& b = graph.patches[t.first];
+        if (color_threshold > 0 &&
+            chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold)
+          continue;
+        best = group[t.first];
+        best_weight = t.second;
+      }
       if (best >= 0) {
         group[i] = best;
         changed = true;

@@ -473,18 +473,40 @@ std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& clo
           nearest = &pl;
         }
       }
-      if (nearest && nearest->group != group[i]) moves.emplace_back(idx, nearest->patch);
+      if (!nearest || nearest->group == group[i]) continue;
+      if (color_threshold_ > 0.0f) {
+        const auto& pt = cloud[idx];
+        const float b = static_cast<float>(pt.r) + pt.g + pt.b;
+        Eigen::Vector3f chroma = Eigen::Vector3f::Constant(1.0f / 3.0f);
+        if (b > 0) chroma = Eigen::Vector3f(pt.r, pt.g, pt.b) / b;
+        const SurfacePatch& target = graph.patches[nearest->patch];
+        if (chromaDistance(chroma, b, target.chroma, target.brightness) > color_threshold_) continue;
+      }
+      moves.emplace_back(idx, nearest->patch);
     }
   }
   return moves;
 }
 
 int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
-                    std::size_t min_points) {
+                    std::size_t min_points, float color_threshold) {
   if (count < 2) return count;
   std::vector<std::size_t> size(count, 0);
-  for (std::size_t i = 0; i < graph.patches.size(); ++i)
-    if (group[i] >= 0) size[group[i]] += graph.patches[i].indices.size();
+  std::vector<Eigen::Vector3f> chroma(count, Eigen::Vector3f::Zero());
+  std::vector<float> brightness(count, 0.0f);
+  for (std::size_t i = 0; i < graph.patches.size(); ++i) {
+    if (group[i] < 0) continue;
+    const SurfacePatch& p = graph.patches[i];
+    const float n = static_cast<float>(p.indices.size());
+    size[group[i]] += p.indices.size();
+    chroma[group[i]] += p.chroma * n;
+    brightness[group[i]] += p.brightness * n;
+  }
+  for (int g = 0; g < count; ++g)
+    if (size[g] > 0) {
+      chroma[g] /= static_cast<float>(size[g]);
+      brightness[g] /= static_cast<float>(size[g]);
+    }
   GroupSets sets(count);
   // Touch weights between groups.
   std::map<std::pair<int, int>, int> touch;
@@ -509,11 +531,14 @@ int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
       else if (b == r) weight[a] += kv.second;
     }
     int best = -1, best_weight = 0;
-    for (const auto& kv : weight)
-      if (kv.second > best_weight) {
-        best = kv.first;
-        best_weight = kv.second;
-      }
+    for (const auto& kv : weight) {
+      if (kv.second <= best_weight) continue;
+      if (color_threshold > 0 && chromaDistance(chroma[g], brightness[g], chroma[kv.first],
+                                                brightness[kv.first]) > color_threshold)
+        continue;
+      best = kv.first;
+      best_weight = kv.second;
+    }
     if (best < 0) continue;
     const std::size_t total = root_size[r] + root_size[best];
     sets.unite(r, best);

@@ -80,8 +80,9 @@ void TabletopSegmenter::setParams(const TabletopParams& params) {
 
 SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
                                               bool has_color) const {
-  // Point counts and the patch size are set for a frame `reference_width` wide; an organized
-  // cloud of another size (a 320x240 simulated camera) gets them scaled to its pixel count.
+  // Point counts, the patch size and the range term of the neighbour distance are set for a
+  // frame `reference_width` wide; an organized cloud of another size (a 320x240 simulated
+  // camera) gets them scaled to its pixel count and spacing.
   TabletopParams scaled = params_;
   if (params_.reference_width > 0 && cloud.isOrganized() &&
       static_cast<int>(cloud.width) != params_.reference_width) {
@@ -93,6 +94,8 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     scaled.stack_min_level_points = count(params_.stack_min_level_points);
     scaled.occlusion_min_face_points = count(params_.occlusion_min_face_points);
     scaled.patch_block_pixels = std::max(4, static_cast<int>(std::lround(params_.patch_block_pixels * s)));
+    // Neighbouring pixels lie farther apart in a coarser image.
+    scaled.cluster_tolerance_per_metre = params_.cluster_tolerance_per_metre / s;
   }
   const TabletopParams& p = scaled;
   SegmentationOutput out;
@@ -235,11 +238,14 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       clock.mark("container_merge");
     }
     if (p.absorb_fragments) {
-      count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points));
+      count = absorbFragments(graph, group, count, static_cast<std::size_t>(p.cluster_min_points),
+                              has_color ? static_cast<float>(p.color_threshold) : 0.0f);
       clock.mark("absorb");
     }
     if (p.crease_refinement) {
-      const auto seam = CreaseRefiner().refine(cloud, graph, group);
+      CreaseRefiner refiner;
+      refiner.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
+      const auto seam = refiner.refine(cloud, graph, group);
       moves.insert(moves.end(), seam.begin(), seam.end());
       clock.mark("crease");
     }
@@ -272,7 +278,13 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   support.setMinOverlap(static_cast<float>(p.support_min_overlap));
   support.setContactTolerance(static_cast<float>(p.support_contact_tolerance));
   support.setTableSnapHeight(static_cast<float>(p.table_snap_height));
-  support.resolve(out.objects, out.table);
+  std::vector<bool> seen_under(out.objects.size(), false);
+  if (cloud.isOrganized()) {
+    const FreeSpaceUnderTest under;
+    for (std::size_t k = 0; k < out.objects.size(); ++k)
+      seen_under[k] = under.seesUnder(cloud, out.objects[k], out.table);
+  }
+  support.resolve(out.objects, out.table, &seen_under);
   // Left to right as the robot sees the table (+y is its left), so names are stable.
   std::vector<std::size_t> order(out.objects.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -176,7 +176,48 @@ void growUnder(DetectedObject& lower, const UprightBox& upper, float tolerance) 
 
 }  // namespace
 
-void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableModel& table) const {
+bool FreeSpaceUnderTest::seesUnder(const Cloud& cloud, const DetectedObject& object,
+                                   const TableModel& table) const {
+  if (!cloud.isOrganized() || object.indices.empty() || object.bottom_height <= 0.0f) return false;
+  const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
+  std::vector<pcl::index_t> own(object.indices.begin(), object.indices.end());
+  std::sort(own.begin(), own.end());
+  auto mine = [&](pcl::index_t i) { return std::binary_search(own.begin(), own.end(), i); };
+  const UprightBox& b = object.box;
+  const float c = static_cast<float>(std::cos(b.yaw)), s = static_cast<float>(std::sin(b.yaw));
+  auto insideFootprint = [&](const PointT& q) {
+    const float dx = q.x - static_cast<float>(b.cx), dy = q.y - static_cast<float>(b.cy);
+    return std::fabs(c * dx + s * dy) < static_cast<float>(b.sx) * 0.5f - 0.003f &&
+           std::fabs(-s * dx + c * dy) < static_cast<float>(b.sy) * 0.5f - 0.003f;
+  };
+  const float foot = object.bottom_height;
+  int boundary = 0, free = 0;
+  const int du[4] = {0, 0, 1, -1}, dv[4] = {1, -1, 0, 0};
+  for (const auto i : object.indices) {
+    const auto& p = cloud[i];
+    if (table.heightOf(p.getVector3fMap()) > foot + 0.01f) continue;
+    ++boundary;
+    const int u = static_cast<int>(i) % width, v = static_cast<int>(i) / width;
+    bool seen = false;
+    for (int d = 0; d < 4 && !seen; ++d) {
+      for (int step = 1; step <= pixels_; ++step) {
+        const int uu = u + du[d] * step, vv = v + dv[d] * step;
+        if (uu < 0 || vv < 0 || uu >= width || vv >= height) break;
+        const pcl::index_t j = static_cast<pcl::index_t>(vv * width + uu);
+        if (mine(j)) continue;
+        const auto& q = cloud[j];
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) break;
+        seen = table.heightOf(q.getVector3fMap()) < foot - 0.01f && insideFootprint(q);
+        break;
+      }
+    }
+    free += seen;
+  }
+  return free >= 3 && free * 20 >= boundary;
+}
+
+void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableModel& table,
+                              const std::vector<bool>* seen_under) const {
   // Lowest first, so a supporter's own bottom is settled before anything rests on it.
   std::vector<std::size_t> order(objects.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -200,8 +241,9 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
       // for a strip). Two objects of normal depth side by side are more likely one in front
       // of the other, both on the table.
       const bool under = area > 0 && footprintOverlap(upper.box, lower.box) >= min_overlap_ * area;
-      const bool sliver = std::min(std::min(lower.box.sx, lower.box.sy),
-                                   std::min(upper.box.sx, upper.box.sy)) < kSliverWidth;
+      const bool floating = seen_under && k < seen_under->size() && (*seen_under)[k];
+      const bool sliver = floating || std::min(std::min(lower.box.sx, lower.box.sy),
+                                               std::min(upper.box.sx, upper.box.sy)) < kSliverWidth;
       const bool touching = sliver && std::fabs(lower.top_height - upper.bottom_height) <= contact_ &&
                             footprintGap(upper.box, lower.box) <= contact_;
       if (!under && !touching) continue;

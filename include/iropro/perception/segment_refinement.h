@@ -101,6 +101,9 @@ class ContainerMerger {
 class CreaseRefiner {
  public:
   void setMaxPlaneDistance(float metres) { max_distance_ = metres; }  // default 0.01
+  // A point does not move to a patch whose colour differs from its own by more than this
+  // (chromaticity; 0 = colour unused): a red cube's top is not a green roof's face.
+  void setColorThreshold(float threshold) { color_threshold_ = threshold; }
   // Point moves (cloud index, patch whose group it joins), for pointsOfGroups.
   std::vector<std::pair<pcl::index_t, int>> refine(const Cloud& cloud, const PatchGraph& graph,
                                                    const std::vector<int>& group) const;
@@ -109,12 +112,14 @@ class CreaseRefiner {
   float max_distance_ = 0.01f;
   float max_curvature_ = 0.01f;
   float min_angle_cos_ = 0.866f;  // planes of two groups compete when 30+ degrees apart
+  float color_threshold_ = 0.0f;
 };
 
 // Groups of fewer than `min_points` points join the group they touch most (they are strips cut
-// off along a crease, not objects). Returns the new count.
+// off along a crease, not objects), unless their colours differ by more than color_threshold
+// (chromaticity of the two groups' points; 0 = colour unused). Returns the new count.
 int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
-                    std::size_t min_points);
+                    std::size_t min_points, float color_threshold = 0.0f);
 
 }  // namespace perception
 }  // namespace iropro

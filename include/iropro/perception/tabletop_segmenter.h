@@ -38,7 +38,7 @@ struct TabletopParams {
   // for unorganized ones whose sensor origin is above the table, euclidean otherwise).
   std::string clustering = "auto";
   double cluster_tolerance = 0.01;
-  double cluster_tolerance_per_metre = 0.0;
+  double cluster_tolerance_per_metre = 0.005;  // organized: pixels seen at a slant lie apart
   int cluster_min_points = 100;
   int cluster_max_points = 8000;
   int patch_block_pixels = 8;
@@ -66,8 +66,9 @@ struct TabletopParams {
   double container_min_concavity = 0.04;
   bool absorb_fragments = true;
   bool crease_refinement = true;
-  // Point counts (table, cluster, level and face sizes) and patch_block_pixels are for an
-  // organized frame this wide; other widths scale them (counts by area). 0 = never scale.
+  // Point counts (table, cluster, level and face sizes), patch_block_pixels and
+  // cluster_tolerance_per_metre are for an organized frame this wide; other widths scale them
+  // (counts by area). 0 = never scale.
   int reference_width = 640;
   // Boxes.
   double box_trim_fraction = 0.0;

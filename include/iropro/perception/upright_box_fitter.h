@@ -41,12 +41,28 @@ class SupportResolver {
   // How far the lower object's top may be above the upper one's lowest point (default 0.02).
   void setContactTolerance(float metres) { contact_ = metres; }
   void setTableSnapHeight(float metres) { snap_ = metres; }
-  void resolve(std::vector<DetectedObject>& objects, const TableModel& table) const;
+  // `seen_under[k]`: the camera sees into the space under object k (FreeSpaceUnderTest), so it
+  // cannot stand on the table: any object touching it at its foot supports it, sliver or not.
+  void resolve(std::vector<DetectedObject>& objects, const TableModel& table,
+               const std::vector<bool>* seen_under = nullptr) const;
 
  private:
   float min_overlap_ = 0.2f;
   float contact_ = 0.02f;
   float snap_ = 0.035f;
+};
+
+// Whether an organized cloud shows what is under an object: pixels next to the object's lowest
+// points that lie inside its footprint and lower than its foot. An object standing on the
+// table hides that space (or something in front of it does); one resting on a narrower object
+// lets the camera see into it (a cube on a base block, under its 1.3 cm overhang).
+class FreeSpaceUnderTest {
+ public:
+  void setSearchPixels(int n) { pixels_ = n; }   // how far from the foot to look (default 4)
+  bool seesUnder(const Cloud& cloud, const DetectedObject& object, const TableModel& table) const;
+
+ private:
+  int pixels_ = 4;
 };
 
 // Footprint overlap area of two upright boxes (square metres).
