@@ -13,3 +13,4 @@ cluster_min_points: 1000     # mOSD objects have 1800+ points; smaller groups ar
 cluster_max_points: 150000
 color_threshold: 0.0          # printed boxes: colour edges are everywhere, not between objects
 plane_inlier_distance: 0.015 # Kinect at ~1 m: a tighter band keeps flat books and DVDs off the table
+support_grow_hidden: false  # unknown objects: a thin box under a wide one may really be thin

@@ -66,6 +66,7 @@
     <param name="table_snap_height" value="0.035"/>           <!-- lower bottoms stand on the table, metres -->
     <param name="support_min_overlap" value="0.2"/>           <!-- footprint overlap to rest on an object -->
     <param name="support_contact_tolerance" value="0.02"/>    <!-- gap between a top and the bottom resting on it, metres -->
+    <param name="support_grow_hidden" value="true"/>          <!-- a supporter seen as a sliver reaches under what it carries -->
     <rosparam if="$(eval params == 'mosd')" command="load" file="$(find iropro)/config/perception_mosd.yaml"/>
   </node>
 </launch>

@@ -49,6 +49,7 @@ std::vector<LabelledObject> labelledObjects(const Cloud& cloud,
   support.setMinOverlap(static_cast<float>(params.support_min_overlap));
   support.setContactTolerance(static_cast<float>(params.support_contact_tolerance));
   support.setTableSnapHeight(static_cast<float>(params.table_snap_height));
+  support.setGrowHidden(params.support_grow_hidden);
   support.resolve(boxes, table);
   for (std::size_t k = 0; k < out.size(); ++k) out[k].object = boxes[k];
   return out;

@@ -86,6 +86,8 @@ const std::vector<ParamInfo>& tabletopParamList() {
       dbl("support_min_overlap", &P::support_min_overlap, "footprint overlap to rest on an object"),
       dbl("support_contact_tolerance", &P::support_contact_tolerance,
           "gap between a top and the bottom resting on it, metres"),
+      boolean("support_grow_hidden", &P::support_grow_hidden,
+              "a supporter seen as a sliver reaches under what it carries"),
   };
   return list;
 }

@@ -278,6 +278,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   support.setMinOverlap(static_cast<float>(p.support_min_overlap));
   support.setContactTolerance(static_cast<float>(p.support_contact_tolerance));
   support.setTableSnapHeight(static_cast<float>(p.table_snap_height));
+  support.setGrowHidden(p.support_grow_hidden);
   std::vector<bool> seen_under(out.objects.size(), false);
   if (cloud.isOrganized()) {
     const FreeSpaceUnderTest under;

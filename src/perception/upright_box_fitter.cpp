@@ -240,12 +240,18 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
       // when one of the two is a sliver, i.e. mostly hidden (a cube whose top a roof hides but
       // for a strip). Two objects of normal depth side by side are more likely one in front
       // of the other, both on the table.
-      const bool under = area > 0 && footprintOverlap(upper.box, lower.box) >= min_overlap_ * area;
+      // (Of the smaller footprint: a pillar under a wide box is wholly under it.) Where the
+      // lower top is just at the upper foot, a small overlap will do: a box lying across the
+      // edge of another.
+      const double smaller = std::min(area, lower.box.sx * lower.box.sy);
+      const double overlap = footprintOverlap(upper.box, lower.box);
+      const bool in_contact = std::fabs(lower.top_height - upper.bottom_height) <= contact_;
+      const bool under = smaller > 0 && (overlap >= min_overlap_ * smaller ||
+                                         (in_contact && overlap >= 0.05 * smaller));
       const bool floating = seen_under && k < seen_under->size() && (*seen_under)[k];
       const bool sliver = floating || std::min(std::min(lower.box.sx, lower.box.sy),
                                                std::min(upper.box.sx, upper.box.sy)) < kSliverWidth;
-      const bool touching = sliver && std::fabs(lower.top_height - upper.bottom_height) <= contact_ &&
-                            footprintGap(upper.box, lower.box) <= contact_;
+      const bool touching = sliver && in_contact && footprintGap(upper.box, lower.box) <= contact_;
       if (!under && !touching) continue;
       if (lower.top_height > best_top) {
         best = static_cast<int>(j);
@@ -261,7 +267,7 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
     upper.box.sz = upper.top_height - bottom;
   }
   for (const auto& upper : objects) {
-    if (upper.supported_by < 0) continue;
+    if (!grow_hidden_ || upper.supported_by < 0) continue;
     DetectedObject& lower = objects[upper.supported_by];
     growUnder(lower, upper.box, 0.005f);
     lower.box.cz = table.surfaceZ(static_cast<float>(lower.box.cx), static_cast<float>(lower.box.cy)) +

@@ -97,18 +97,21 @@ TEST(RecordedClouds, StackedThreeLayers) { expectCountAndSizes(segmentFile("test
 TEST(RecordedClouds, OccludedInTwoPieces) { expectCountAndSizes(segmentFile("test26.pcd", mosdParams()), 0.01); }
 
 TEST(RecordedClouds, StackedObjectsRestOnTheirSupport) {
-  // test16: two boxes stand on a flat box; both rest on it, it rests on the table.
+  // test16, a tower: a flat box on the table, a thin box standing on it, a box lying across
+  // the thin one's top. Each rests on the one below, and its height is its own.
   const Recorded r = segmentFile("test16.pcd", mosdParams());
   ASSERT_EQ(r.out.objects.size(), 3u);
-  int on_table = 0, flat = -1;
-  for (std::size_t k = 0; k < 3; ++k)
-    if (r.out.objects[k].supported_by < 0) {
-      ++on_table;
-      flat = static_cast<int>(k);
-    }
-  ASSERT_EQ(on_table, 1);
-  for (std::size_t k = 0; k < 3; ++k)
-    if (static_cast<int>(k) != flat) EXPECT_EQ(r.out.objects[k].supported_by, flat);
+  std::vector<const DetectedObject*> by_top;
+  for (const auto& o : r.out.objects) by_top.push_back(&o);
+  std::sort(by_top.begin(), by_top.end(), [](const DetectedObject* a, const DetectedObject* b) {
+    return a->top_height < b->top_height;
+  });
+  auto index = [&](const DetectedObject* o) { return static_cast<int>(o - r.out.objects.data()); };
+  EXPECT_EQ(by_top[0]->supported_by, -1);
+  EXPECT_EQ(by_top[1]->supported_by, index(by_top[0]));
+  EXPECT_EQ(by_top[2]->supported_by, index(by_top[1]));
+  EXPECT_NEAR(by_top[2]->bottom_height, by_top[1]->top_height, 1e-6);
+  EXPECT_LT(by_top[2]->box.sz, 0.12);  // the lying box, not a 30 cm column
 }
 
 TEST(RecordedClouds, EuclideanClusteringMergesTheStacks) {

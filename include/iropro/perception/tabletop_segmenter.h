@@ -75,6 +75,7 @@ struct TabletopParams {
   double table_snap_height = 0.035;
   double support_min_overlap = 0.2;
   double support_contact_tolerance = 0.02;
+  bool support_grow_hidden = true;
 };
 
 // A parameter's name, kind and where it lives, for reading them from ROS or a command line.

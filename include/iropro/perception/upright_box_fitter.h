@@ -36,11 +36,14 @@ class UprightBoxFitter {
 // as a sliver beside the object (its top hidden by it) is grown to reach under the object.
 class SupportResolver {
  public:
-  // Fraction of the upper footprint that must overlap the lower one (default 0.2).
+  // Fraction of the smaller footprint that the two must share (default 0.2).
   void setMinOverlap(float fraction) { min_overlap_ = fraction; }
   // How far the lower object's top may be above the upper one's lowest point (default 0.02).
   void setContactTolerance(float metres) { contact_ = metres; }
   void setTableSnapHeight(float metres) { snap_ = metres; }
+  // Grow a supporter seen as a sliver to reach under what it carries (default true). Right for
+  // the cell's blocks (a cube whose top a roof hides), wrong for a real pillar under a wide box.
+  void setGrowHidden(bool on) { grow_hidden_ = on; }
   // `seen_under[k]`: the camera sees into the space under object k (FreeSpaceUnderTest), so it
   // cannot stand on the table: any object touching it at its foot supports it, sliver or not.
   void resolve(std::vector<DetectedObject>& objects, const TableModel& table,
@@ -50,6 +53,7 @@ class SupportResolver {
   float min_overlap_ = 0.2f;
   float contact_ = 0.02f;
   float snap_ = 0.035f;
+  bool grow_hidden_ = true;
 };
 
 // Whether an organized cloud shows what is under an object: pixels next to the object's lowest
