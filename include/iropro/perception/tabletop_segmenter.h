@@ -1,7 +1,10 @@
 // The whole tabletop pipeline, one stage per module:
-//   cloud -> base frame (in place) -> crop box -> table plane (HorizontalPlaneFinder) -> table
-//   outline (TableModelBuilder) -> points above it (AboveTableSelector) -> objects (patches +
-//   ConvexPatchGrouper, or EuclideanGrouper) -> boxes (UprightBoxFitter, SupportResolver).
+//   cloud -> base frame and crop box (in place, one pass) -> table plane (HorizontalPlaneFinder)
+//   -> table outline (TableModelBuilder) -> points above it (AboveTableSelector) -> objects:
+//   patches (Organized/VoxelPatchBuilder) grouped by convexity (ConvexPatchGrouper), refined
+//   (StackSplitter, OcclusionMerger, ContainerMerger, absorbFragments, CreaseRefiner), or plain
+//   distance clustering (EuclideanGrouper) -> boxes (UprightBoxFitter) -> what rests on what
+//   (FreeSpaceUnderTest, SupportResolver).
 // The node and segment_pcd are thin shells around TabletopSegmenter; both read its parameters
 // by the names listed by tabletopParamList().
 #pragma once
