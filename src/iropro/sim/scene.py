@@ -12,7 +12,9 @@ from typing import Dict, List, Optional, Sequence, Tuple
 from .. import yamlio
 
 ENTRY_FIELDS = {"name", "type", "at", "x", "y", "on", "yaw"}
-TOP_FIELDS = {"objects"}
+BOARD_FIELDS = {"name", "center", "size", "thickness", "yaw"}
+SUPPLY_FIELDS = {"type", "at", "x", "y", "count", "prefix"}
+TOP_FIELDS = {"objects", "boards", "supply"}
 # Gaps that placement leaves so that nothing starts in contact-penetration (metres).
 DROP_GAP = 0.0005
 # Footprints may touch; they overlap when they intersect deeper than this (metres).
@@ -47,10 +49,53 @@ class PlacedObject:
         return self.position[2] + self.size[2] / 2.0
 
 
+@dataclass(frozen=True)
+class Board:
+    """A fixed plank lying on the table (a shelf board): objects placed over it rest on it."""
+    name: str
+    center: Tuple[float, float]
+    size: Tuple[float, float]        # x, y extent (in the board's yaw)
+    thickness: float
+    yaw: float
+    bottom: float                    # the table top it lies on
+
+    @property
+    def top(self) -> float:
+        return self.bottom + self.thickness
+
+    def local(self, x: float, y: float) -> Tuple[float, float]:
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        dx, dy = x - self.center[0], y - self.center[1]
+        return c * dx + s * dy, -s * dx + c * dy
+
+    def covers(self, x: float, y: float, slack: float = 0.0) -> bool:
+        u, v = self.local(x, y)
+        return abs(u) <= self.size[0] / 2.0 + slack and abs(v) <= self.size[1] / 2.0 + slack
+
+
+@dataclass(frozen=True)
+class Supply:
+    """Where objects are fed: while objects are left, a new one appears at the spot as soon as
+    the previous one has been taken away (the thesis's "always picked up from the same
+    location", 6.2.6). The first one stands there when the scene loads."""
+    type: str
+    position: Tuple[float, float, float]    # box centre of an object standing at the spot
+    size: Tuple[float, float, float]
+    count: int                              # objects fed in all, the first included
+    prefix: str
+
+    def name(self, k: int) -> str:
+        """The k-th object fed (1-based)."""
+        return f"{self.prefix}{k}"
+
+
 class Scene:
-    def __init__(self, objects: Sequence[PlacedObject], source="<scene>"):
+    def __init__(self, objects: Sequence[PlacedObject], source="<scene>",
+                 boards: Sequence[Board] = (), supply: Optional[Supply] = None):
         self.objects = list(objects)
         self.source = source
+        self.boards = list(boards)
+        self.supply = supply
 
     def __iter__(self):
         return iter(self.objects)
@@ -82,6 +127,7 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
     raw = data.get("objects") or []
     if not isinstance(raw, list):
         raise doc.error("objects", "must be a list of objects (each '- name: ...')")
+    boards = _boards(doc, data.get("boards") or [], cell)
 
     entries: Dict[str, Tuple[int, dict]] = {}
     for i, entry in enumerate(raw):
@@ -154,7 +200,14 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
                 x = _number(doc, entry["x"], f"{f}.x", name)
                 y = _number(doc, entry["y"], f"{f}.y", name)
                 support = "table"
-            position = (x, y, cell.table.height + DROP_GAP + size[2] / 2.0)
+            floor = cell.table.height
+            board = _board_under(doc, f, name, x, y, yaw, size, boards)
+            if board is not None:
+                if "at" in entry:
+                    raise doc.error(f"{f}.at", f"object '{name}': table position {pos_name} is "
+                                               f"under board '{board.name}'")
+                floor, support = board.top, board.name
+            position = (x, y, floor + DROP_GAP + size[2] / 2.0)
         obj = PlacedObject(name, kind, position, yaw, size, support, line)
         if "on" not in entry:
             _check_on_table(doc, f, obj, cell)
@@ -165,6 +218,7 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
         place(name)
 
     objects = [placed[n] for n in entries]      # file order
+    supply = _supply(doc, data.get("supply"), cell, boards, objects, set(entries))
     for a_i, a in enumerate(objects):
         for b in objects[a_i + 1:]:
             if _overlap(a, b):
@@ -172,7 +226,115 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
                 i = entries[second.name][0]
                 raise doc.error(f"objects[{i}]", f"object '{second.name}' overlaps object "
                                                  f"'{first.name}' (line {first.line})")
-    return Scene(objects, doc.source)
+    return Scene(objects, doc.source, boards, supply)
+
+
+def _boards(doc, raw, cell) -> List[Board]:
+    if not isinstance(raw, list):
+        raise doc.error("boards", "must be a list of boards (each '- name: ...')")
+    out: List[Board] = []
+    for i, b in enumerate(raw):
+        f = f"boards[{i}]"
+        if not isinstance(b, dict):
+            raise doc.error(f, f"must be a mapping with name, center, size, thickness, got {b!r}")
+        name = b.get("name")
+        for key in b:
+            if key not in BOARD_FIELDS:
+                raise doc.error(f"{f}.{key}", f"board '{name}': unknown field '{key}' "
+                                              f"(known: {', '.join(sorted(BOARD_FIELDS))})")
+        if not isinstance(name, str) or not name.strip():
+            raise doc.error(f"{f}.name", "every board needs a name (a string)")
+        if name in cell.positions or any(o.name == name for o in out):
+            raise doc.error(f"{f}.name", f"board '{name}': the name is taken")
+        for key in ("center", "size", "thickness"):
+            if key not in b:
+                raise doc.error(f"{f}.{key}" if key != "center" else f, f"board '{name}': "
+                                                                        f"'{key}' is missing")
+        center = _pair(doc, b["center"], f"{f}.center", name)
+        size = _pair(doc, b["size"], f"{f}.size", name)
+        if min(size) <= 0:
+            raise doc.error(f"{f}.size", f"board '{name}': sizes must be positive, got {size}")
+        thickness = _number(doc, b["thickness"], f"{f}.thickness", name)
+        if thickness <= 0:
+            raise doc.error(f"{f}.thickness", f"board '{name}': must be positive, got {thickness}")
+        yaw = _number(doc, b.get("yaw", 0.0), f"{f}.yaw", name)
+        board = Board(name, center, size, thickness, yaw, cell.table.height)
+        corners = PlacedObject(name, "board", (center[0], center[1], 0.0), yaw,
+                               (size[0], size[1], thickness), "table")
+        _check_on_table(doc, f, corners, cell, what="board")
+        out.append(board)
+    return out
+
+
+def _pair(doc, value, field, name):
+    if not isinstance(value, list) or len(value) != 2:
+        raise doc.error(field, f"board '{name}': must be a list of 2 numbers, got {value!r}")
+    return tuple(_number(doc, v, f"{field}[{k}]", name) for k, v in enumerate(value))
+
+
+def _board_under(doc, field, name, x, y, yaw, size, boards) -> Optional[Board]:
+    """The board an object at x, y stands on (None: the table); one across an edge is refused."""
+    probe = PlacedObject(name, "", (x, y, 0.0), yaw, size, "")
+    for b in boards:
+        inside = [b.covers(cx, cy, 1e-6) for cx, cy in probe.corners()]
+        if all(inside):
+            return b
+        if any(inside) or b.covers(x, y):
+            raise doc.error(field, f"object '{name}' stands across the edge of board "
+                                   f"'{b.name}': put it wholly on the board or wholly off it")
+    return None
+
+
+def _supply(doc, raw, cell, boards, objects, names) -> Optional[Supply]:
+    if raw is None:
+        return None
+    f = "supply"
+    if not isinstance(raw, dict):
+        raise doc.error(f, f"must be a mapping with type, at (or x, y) and count, got {raw!r}")
+    for key in raw:
+        if key not in SUPPLY_FIELDS:
+            raise doc.error(f"{f}.{key}", f"supply: unknown field '{key}' "
+                                          f"(known: {', '.join(sorted(SUPPLY_FIELDS))})")
+    kind = raw.get("type")
+    if kind not in cell.object_types:
+        raise doc.error(f"{f}.type", f"supply: unknown type {kind!r} "
+                                     f"(known: {', '.join(cell.object_types)})")
+    where = [k for k in ("at",) if k in raw] + (["x/y"] if ("x" in raw or "y" in raw) else [])
+    if len(where) != 1:
+        raise doc.error(f, "supply: give exactly one of 'at: <position>' or 'x:' and 'y:'")
+    if "at" in raw:
+        if raw["at"] not in cell.positions:
+            raise doc.error(f"{f}.at", f"supply: unknown table position {raw['at']!r} "
+                                       f"(known: {', '.join(cell.positions)})")
+        x, y = cell.positions[raw["at"]]
+    else:
+        if "x" not in raw or "y" not in raw:
+            raise doc.error(f, "supply: x and y go together")
+        x = _number(doc, raw["x"], f"{f}.x", "supply")
+        y = _number(doc, raw["y"], f"{f}.y", "supply")
+    count = raw.get("count", 1)
+    if isinstance(count, bool) or not isinstance(count, int) or count < 1:
+        raise doc.error(f"{f}.count", f"supply: count must be a whole number >= 1, got {count!r}")
+    prefix = raw.get("prefix", kind)
+    if not isinstance(prefix, str) or not prefix.strip() or not prefix[0].isalpha():
+        raise doc.error(f"{f}.prefix", f"supply: prefix must be a word, got {prefix!r}")
+    size = tuple(cell.object_types[kind].size)
+    probe = PlacedObject(f"{prefix}1", kind, (x, y, cell.table.height + DROP_GAP + size[2] / 2.0),
+                         0.0, size, "table")
+    _check_on_table(doc, f, probe, cell)
+    for b in boards:
+        if any(b.covers(cx, cy) for cx, cy in probe.corners()):
+            raise doc.error(f, f"supply: the spot is on board '{b.name}'; feed objects from "
+                               f"the table")
+    for k in range(1, count + 1):
+        if f"{prefix}{k}" in names:
+            raise doc.error(f"{f}.prefix", f"supply: '{prefix}{k}' (the name of fed object "
+                                           f"{k}) is already an object of the scene")
+    for o in objects:
+        if _overlap(o, probe):
+            raise doc.error(f, f"supply: object '{o.name}' (line {o.line}) stands on the "
+                               f"supply spot")
+    return Supply(kind, probe.position, size, count, prefix)
 
 
 def _number(doc, value, field, name):
@@ -181,13 +343,13 @@ def _number(doc, value, field, name):
     return float(value)
 
 
-def _check_on_table(doc, field, obj: PlacedObject, cell):
+def _check_on_table(doc, field, obj: PlacedObject, cell, what="object"):
     t = cell.table
     x0, x1 = t.center[0] - t.size[0] / 2.0, t.center[0] + t.size[0] / 2.0
     y0, y1 = t.center[1] - t.size[1] / 2.0, t.center[1] + t.size[1] / 2.0
     for cx, cy in obj.corners():
         if not (x0 <= cx <= x1 and y0 <= cy <= y1):
-            raise doc.error(field, f"object '{obj.name}' is off the table: its corner "
+            raise doc.error(field, f"{what} '{obj.name}' is off the table: its corner "
                                    f"({cx:.3f}, {cy:.3f}) lies outside x {x0:.2f}..{x1:.2f}, "
                                    f"y {y0:.2f}..{y1:.2f}")
 

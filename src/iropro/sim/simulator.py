@@ -51,6 +51,7 @@ class Simulator:
         self._setpoint: Dict[str, np.ndarray] = {}
         self._setpoint_v: Dict[str, np.ndarray] = {}
         self.scene = scene_mod.Scene([])
+        self.feeder = None
         self.reset_robot()
         if scene is not None:
             self.load_scene(scene)
@@ -99,9 +100,15 @@ class Simulator:
         for g in self.grippers.values():
             g.forget()
         self.world.remove_objects()
+        self.world.remove_boards()
+        for b in scene.boards:
+            self.world.add_board(b.name, b.center, b.size, b.thickness, b.yaw, b.bottom)
         for obj in scene:
             self.world.add_object(obj.name, obj.type, obj.position, obj.yaw)
         self.scene = scene
+        self.feeder = Feeder(self.world, scene.supply) if scene.supply is not None else None
+        if self.feeder is not None:
+            self.feeder.feed()
         self.advance(0.3)
 
     def reset(self):
@@ -126,6 +133,8 @@ class Simulator:
             self.robot.command_arm(arm, self._setpoint[arm], self._setpoint_v[arm])
             self.grippers[arm].step()
         self.world.step()
+        if self.feeder is not None:
+            self.feeder.step(self.world.time)
 
     def advance(self, seconds):
         for _ in range(max(0, int(round(seconds / self.world.dt)))):
@@ -247,3 +256,47 @@ class Simulator:
         if arm not in ARMS:
             raise ValueError(f"unknown arm {arm!r} (left or right)")
         return arm
+
+
+class Feeder:
+    """Feeds a scene's supply spot: the next object appears once the last one has been taken
+    (lifted or moved off the spot) and nothing stands over the spot, until `count` are fed.
+    Checked every `period` s of simulated time, so it costs nothing per physics step."""
+
+    def __init__(self, world, supply, period: float = 0.1, clear_height: float = 0.08):
+        self.world = world
+        self.supply = supply
+        self.period = period
+        self.clear_height = clear_height
+        self.fed = 0
+        self._next_check = 0.0
+
+    @property
+    def left(self) -> int:
+        return self.supply.count - self.fed
+
+    def feed(self) -> str:
+        self.fed += 1
+        name = self.supply.name(self.fed)
+        self.world.add_object(name, self.supply.type, self.supply.position, 0.0)
+        log.debug("supply: fed %s (%d left)", name, self.left)
+        return name
+
+    def spot_free(self) -> bool:
+        sx, sy, sz = self.supply.position
+        hx, hy, hz = (v / 2.0 for v in self.supply.size)
+        for name in self.world.objects:
+            pos, _ = self.world.object_pose(name)
+            size = self.world.objects[name].size
+            reach = max(size[0], size[1]) / 2.0
+            if abs(pos[0] - sx) < hx + reach and abs(pos[1] - sy) < hy + reach and \
+                    pos[2] - size[2] / 2.0 < sz + hz + self.clear_height:
+                return False
+        return True
+
+    def step(self, now: float) -> None:
+        if now < self._next_check or self.left <= 0:
+            return
+        self._next_check = now + self.period
+        if self.spot_free():
+            self.feed()

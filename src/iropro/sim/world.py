@@ -33,6 +33,7 @@ FINGER_FRICTION = 1.0
 ARM_FORCE_FACTOR = 4.0
 OBJECT_MARGIN = 0.0005            # m, see add_object
 FINGER_FORCE = 20.0               # N, the URDF effort of the claw fingers
+BOARD_COLOR = (0.72, 0.58, 0.40)  # light wood
 FINGER_SPEED = 0.05               # m/s per finger: 0 -> 100 % in about 0.4 s
 
 
@@ -250,6 +251,7 @@ class World:
             self._object_urdf[name] = self._write(f"{name}.urdf",
                                                   model.object_urdf(name, t.size, t.color, mesh))
         self.objects: Dict[str, SimObject] = {}
+        self.boards: Dict[str, int] = {}
 
     def _load_egl(self):
         import pkgutil
@@ -290,6 +292,24 @@ class World:
         obj = SimObject(name, type_name, body, tuple(t.size), tuple(t.color))
         self.objects[name] = obj
         return obj
+
+    def add_board(self, name, center, size, thickness, yaw, bottom) -> int:
+        """A fixed plank (a shelf board) lying on the table: static, so it never slides."""
+        half = [size[0] / 2.0, size[1] / 2.0, thickness / 2.0]
+        shape = self.p.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
+        visual = self.p.createVisualShape(pybullet.GEOM_BOX, halfExtents=half,
+                                          rgbaColor=list(BOARD_COLOR) + [1.0])
+        body = self.p.createMultiBody(0.0, shape, visual,
+                                      [center[0], center[1], bottom + thickness / 2.0],
+                                      self.p.getQuaternionFromEuler((0, 0, yaw)))
+        self.p.changeDynamics(body, -1, lateralFriction=TABLE_FRICTION)
+        self.boards[name] = body
+        return body
+
+    def remove_boards(self):
+        for body in self.boards.values():
+            self.p.removeBody(body)
+        self.boards = {}
 
     def remove_objects(self):
         for obj in self.objects.values():
