@@ -1,0 +1,240 @@
+"""The text panels: the open action, the problem, the plan, hints and status, in plain English.
+
+Each panel is a list of lines, each with a colour that says how things went (plan found green,
+no plan red, refused red, warnings orange, running yellow), so a user sees the outcome before
+reading it. markers.py turns panels into TEXT_VIEW_FACING markers; nothing here needs ROS.
+"""
+from __future__ import annotations
+
+import textwrap
+from dataclasses import dataclass, field
+from typing import List, Optional, Sequence, Tuple
+
+from ..domain import ActionModel, KEYFRAME_POSE, Problem, Vocabulary
+from .view import (OUTCOME_GOAL_TRUE, OUTCOME_NO_PLAN, OUTCOME_PLAN_FOUND, CoreView, Display,
+                   parameter_label, step_label)
+
+Color = Tuple[float, float, float]
+TITLE: Color = (0.55, 0.85, 1.0)
+TEXT: Color = (0.95, 0.95, 0.95)
+DIM: Color = (0.72, 0.72, 0.72)
+GOOD: Color = (0.35, 0.95, 0.4)
+BAD: Color = (1.0, 0.38, 0.32)
+WARN: Color = (1.0, 0.72, 0.25)
+BUSY: Color = (1.0, 0.93, 0.3)
+
+OUTCOME_COLORS = {OUTCOME_PLAN_FOUND: GOOD, OUTCOME_GOAL_TRUE: TITLE, OUTCOME_NO_PLAN: BAD}
+LEVEL_COLORS = {"info": TEXT, "ok": GOOD, "refused": BAD, "warning": WARN, "busy": BUSY}
+WIDTH = 64              # characters per line before wrapping
+MAX_LINES = 16          # per panel; the rest is summarised in one line
+
+
+@dataclass
+class Line:
+    text: str
+    color: Color = TEXT
+    scale: float = 1.0          # relative text height (titles are larger)
+
+
+@dataclass
+class Panel:
+    name: str                   # status, action, problem, plan, hints, detail
+    lines: List[Line] = field(default_factory=list)
+    focused: bool = False
+
+    def add(self, text: str, color: Color = TEXT, scale: float = 1.0, indent: str = "") -> None:
+        for i, part in enumerate(textwrap.wrap(text, WIDTH - len(indent)) or [""]):
+            self.lines.append(Line((indent if i == 0 else indent + "  ") + part, color, scale))
+
+    def title(self, text: str, color: Color = TITLE) -> None:
+        self.lines.append(Line(text, color, 1.3))
+
+    def clip(self, limit: int = MAX_LINES) -> "Panel":
+        if len(self.lines) > limit:
+            hidden = len(self.lines) - (limit - 1)
+            self.lines = self.lines[:limit - 1] + [Line(f"... and {hidden} more lines "
+                                                        f"(View > {self.name})", DIM)]
+        return self
+
+    @property
+    def text(self) -> str:
+        return "\n".join(l.text for l in self.lines)
+
+
+# --------------------------------------------------------------------------------------------
+def status_panel(view: CoreView, display: Display) -> Panel:
+    p = Panel("status")
+    who = f"user {display.user}" if display.user else "iRoPro"
+    p.title(who + (f"  -  session {display.session}" if display.session else ""))
+    a = view.action.name if view.action and view.action.name else "none"
+    pr = view.problem.name if view.problem and view.problem.name else "none"
+    ref = display.reference or "nearest landmark"
+    arms = ", ".join(f"{arm} {'relaxed' if r else 'held'}" for arm, r in
+                     sorted(display.relaxed.items()))
+    p.add(f"open: action {a}, problem {pr}", DIM)
+    p.add(f"poses saved relative to {ref}; arms: {arms}", DIM)
+    s = display.status
+    p.add(s.text, LEVEL_COLORS.get(s.level, TEXT), 1.1)
+    for d in s.details[:4]:
+        p.add(d, WARN if s.level in ("ok", "warning", "info") else LEVEL_COLORS.get(s.level, TEXT),
+              indent="  ")
+    if len(s.details) > 4:
+        p.add(f"... {len(s.details) - 4} more", DIM, indent="  ")
+    if display.busy:
+        p.add(f"busy: {display.busy} (Problems > Stop the robot halts it)", BUSY)
+    return p
+
+
+def action_panel(view: CoreView, display: Display, vocabulary: Vocabulary, cell=None) -> Panel:
+    p = Panel("action model", focused=display.focus in ("action model", "demonstration"))
+    a = view.action
+    if a is None or not a.name:
+        p.title("Action: none open")
+        p.add("Actions > New action, or Actions > Open", DIM)
+        return p
+    gripper = cell.arms[a.arm].gripper if cell is not None and a.arm in cell.arms else ""
+    p.title(f"Action {a.name}  ({a.arm} arm" + (f", {gripper})" if gripper else ")"))
+    params = ", ".join(f"{parameter_label(x.name)} ({x.type})" for x in a.parameters)
+    p.add("parameters: " + (params or "none yet (demonstrate, then generate)"))
+    p.add("WHEN (preconditions):", TITLE)
+    if not a.preconditions:
+        p.add("always (no preconditions)", DIM, indent="  ")
+    for lit in a.preconditions:
+        p.add(vocabulary.english(lit), indent="  ")
+    p.add("THEN (effects):", TITLE)
+    if not a.effects:
+        p.add("nothing changes (no effects): the planner will never use it", WARN, indent="  ")
+    for lit in a.effects:
+        p.add(vocabulary.english(lit), BAD if lit.negated else GOOD, indent="  ")
+    poses = sum(1 for k in a.keyframes if k.kind == KEYFRAME_POSE)
+    p.add(f"motion: {poses} poses, {len(a.keyframes) - poses} gripper steps", DIM)
+    bound = [l for l in view.action_lines if l.startswith("demonstrated with")]
+    if bound:
+        p.add(bound[0], DIM)
+    if display.focus == "demonstration":
+        demonstration_lines(p, a, view)
+    return p.clip(24 if p.focused else MAX_LINES)
+
+
+def demonstration_lines(p: Panel, a: ActionModel, view: CoreView) -> None:
+    p.add("DEMONSTRATION:", TITLE)
+    for line in view.demo_lines:
+        p.add(line, indent="  ")
+    for i, k in enumerate(a.keyframes, 1):
+        if k.kind == KEYFRAME_POSE:
+            p.add(f"{i}. pose relative to {parameter_label(k.reference)}", DIM, indent="  ")
+        else:
+            p.add(f"{i}. gripper {k.gripper_command}", DIM, indent="  ")
+
+
+def problem_panel(view: CoreView, display: Display, vocabulary: Vocabulary) -> Panel:
+    p = Panel("problem", focused=display.focus == "problem")
+    pr = view.problem
+    if pr is None or not pr.name:
+        p.title("Problem: none open")
+        p.add("Problems > New problem, or Problems > Open", DIM)
+        return p
+    p.title(f"Problem {pr.name}")
+    objs = ", ".join(f"{n} ({t})" for n, t in pr.objects.items() if t != "position")
+    p.add("objects: " + (objs or "none: Problems > Detect initial state"))
+    static = [f for f in pr.init if f.name in ("flat", "thin", "stackable")]
+    shown = pr.init if p.focused else [f for f in pr.init if f not in static]
+    p.add("INITIALLY:", TITLE)
+    p.add("; ".join(vocabulary.english(f) for f in shown) or "nothing", indent="  ")
+    if static and not p.focused:
+        p.add(f"and {len(static)} facts about shapes (View > problem shows them)", DIM,
+              indent="  ")
+    p.add("GOAL:", TITLE)
+    if not pr.goal:
+        p.add("no goal yet: Problems > Goal > Add a goal fact", WARN, indent="  ")
+    for g in pr.goal:
+        p.add(vocabulary.english(g), indent="  ")
+    return p.clip(24 if p.focused else MAX_LINES)
+
+
+def plan_panel(view: CoreView, display: Display) -> Panel:
+    p = Panel("plan", focused=display.focus == "plan")
+    pr = view.problem.name if view.problem and view.problem.name else ""
+    plan = view.plan_for(pr) if pr else view.plan
+    prog = view.progress
+    if plan is None:
+        p.title("Plan: none yet" + (f" for {pr}" if pr else ""), DIM)
+        p.add("Problems > Solve", DIM)
+        return p
+    n = len(plan.steps)
+    color = OUTCOME_COLORS.get(plan.outcome, BAD)
+    head = plan.outcome or "not solved"
+    if plan.outcome == OUTCOME_PLAN_FOUND:
+        head += f", {n} step{'s' if n != 1 else ''}"
+    p.title(f"Plan for {plan.problem}: {head}", color)
+    if plan.message and plan.outcome != OUTCOME_PLAN_FOUND:
+        p.add(plan.message, color)
+    running = prog.problem.lower() == plan.problem.lower() and prog.state != "idle"
+    for i, s in enumerate(plan.steps):
+        label = step_label(i, s)
+        if running and (i < prog.steps_done or (prog.state == "succeeded")):
+            p.add(label + "   - done", GOOD)
+        elif running and prog.state == "running" and i == prog.step:
+            p.add(">> " + label + f"   (keyframe {prog.keyframe + 1}/{prog.keyframes_total})",
+                  BUSY)
+        elif running and prog.state in ("failed", "stopped") and i == prog.steps_done:
+            p.add(label + f"   - {prog.state}", BAD)
+        else:
+            p.add(label)
+    for h in plan.hints[:3]:
+        p.add("hint: " + h, WARN)
+    if running:
+        if prog.state == "running":
+            p.add(f"executing: {prog.text}", BUSY)
+        elif prog.state == "succeeded":
+            p.add(f"executed: {prog.message}", GOOD)
+        else:
+            p.add(f"execution {prog.state}: {prog.message}", BAD)
+    return p.clip(24 if p.focused else MAX_LINES)
+
+
+def hints_panel(view: CoreView, display: Display) -> Optional[Panel]:
+    pr = view.problem.name if view.problem and view.problem.name else ""
+    if not view.hint_lines or view.hints_for.lower() != pr.lower():
+        return None
+    p = Panel("hints", focused=False)
+    p.title(f"Hints for {view.hints_for}", WARN)
+    for line in view.hint_lines:
+        p.add(line, WARN if not line.startswith(("problem ", "initially", "goal", "when",
+                                                 "then")) else DIM)
+    return p.clip(20)
+
+
+def perception_panel(view: CoreView, display: Display,
+                     vocabulary: Vocabulary) -> Optional[Panel]:
+    if display.focus != "perception":
+        return None
+    p = Panel("perception", focused=True)
+    p.title("What the robot sees")
+    if view.world is None:
+        p.add("nothing detected yet: Actions > Demonstration > Detect, or Problems > Detect",
+              DIM)
+        return p
+    objs = [lm for lm in view.world.landmarks.values() if lm.kind == "object"]
+    p.add(", ".join(f"{lm.name} ({lm.type})" for lm in objs) or "no objects")
+    for line in view.world_lines or _facts_with_reasons(view, vocabulary):
+        p.add(line, DIM, indent="  ")
+    return p.clip(24)
+
+
+def _facts_with_reasons(view: CoreView, vocabulary: Vocabulary) -> List[str]:
+    w = view.world
+    out = []
+    for f in w.facts:
+        r = w.reason(f)
+        out.append(vocabulary.english(f) + (f"  ({r})" if r else ""))
+    return out
+
+
+def all_panels(view: CoreView, display: Display, vocabulary: Vocabulary, cell=None) -> List[Panel]:
+    out = [status_panel(view, display), action_panel(view, display, vocabulary, cell),
+           problem_panel(view, display, vocabulary), plan_panel(view, display)]
+    for extra in (hints_panel(view, display), perception_panel(view, display, vocabulary)):
+        if extra is not None:
+            out.append(extra)
+    return out

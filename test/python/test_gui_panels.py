@@ -1,0 +1,141 @@
+"""Text panels (English, coloured by outcome) and the marker messages that carry them."""
+import math
+
+from core_helpers import CELL
+from test_gui_menu import swap_problem, thesis_move
+
+from iropro.domain import Landmark, PlanStep
+from iropro.gui import markers, panels
+from iropro.gui.view import CoreView, Display, PlanView, Progress, Status
+from visualization_msgs.msg import InteractiveMarkerControl as C
+from visualization_msgs.msg import Marker
+
+VOCAB = CELL.vocabulary()
+STEPS = [PlanStep("move", ("obj1", "posA", "posC"), "move obj1 from posA to posC"),
+         PlanStep("move", ("obj2", "posB", "posA"), "move obj2 from posB to posA"),
+         PlanStep("move", ("obj1", "posC", "posB"), "move obj1 from posC to posB")]
+
+
+def view(plan=None, progress=None):
+    return CoreView(action=thesis_move(), action_names=["move"], problem=swap_problem(),
+                    problem_names=["swap"], plan=plan, progress=progress or Progress())
+
+
+def test_the_action_panel_reads_as_english():
+    p = panels.action_panel(view(), Display(), VOCAB, CELL)
+    text = p.text
+    assert p.lines[0].text == "Action move  (right arm, suction)"
+    assert "parameters: obj (base), from (position), to (position)" in text
+    assert "  obj is on from" in text and "  to is not clear" in text
+    deleted = [l for l in p.lines if l.text.strip() == "obj is not on from"][0]
+    added = [l for l in p.lines if l.text.strip() == "obj is on to"][0]
+    assert deleted.color == panels.BAD and added.color == panels.GOOD
+
+
+def test_plan_colours_by_outcome():
+    found = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS)), Display())
+    assert found.lines[0].color == panels.GOOD
+    assert found.lines[0].text == "Plan for swap: plan found, 3 steps"
+    assert [l.text for l in found.lines[1:4]] == ["1. move obj1 from posA to posC",
+                                                  "2. move obj2 from posB to posA",
+                                                  "3. move obj1 from posC to posB"]
+    none = panels.plan_panel(view(PlanView("swap", "no plan", "goal unreachable",
+                                           hints=["generalise to"])), Display())
+    assert none.lines[0].color == panels.BAD and "no plan" in none.lines[0].text
+    assert any(l.text == "hint: generalise to" and l.color == panels.WARN for l in none.lines)
+    true = panels.plan_panel(view(PlanView("swap", "goal already true")), Display())
+    assert true.lines[0].color == panels.TITLE
+    other = panels.plan_panel(view(PlanView("other", "plan found", steps=STEPS)), Display())
+    assert other.lines[0].text.startswith("Plan: none yet for swap")
+
+
+def test_execution_progress_step_by_step():
+    prog = Progress("swap", "running", 1, 3, 3, 8, "step 2/3 (move obj2 from posB to posA) - "
+                                                   "keyframe 4/8", "", 1)
+    p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), prog), Display())
+    lines = {l.text: l.color for l in p.lines}
+    assert lines["1. move obj1 from posA to posC   - done"] == panels.GOOD
+    assert lines[">> 2. move obj2 from posB to posA   (keyframe 4/8)"] == panels.BUSY
+    assert lines["3. move obj1 from posC to posB"] == panels.TEXT
+    failed = Progress("swap", "failed", 1, 3, 7, 8, "", "after step 2/3: obj2 is not on posA",
+                      1)
+    p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), failed), Display())
+    lines = {l.text: l.color for l in p.lines}
+    assert lines["2. move obj2 from posB to posA   - failed"] == panels.BAD
+    assert any(t.startswith("execution failed: after step 2/3") for t in lines)
+
+
+def test_status_panel_shows_user_outcome_and_warnings():
+    d = Display(user="User6", status=Status("not done: no action named 'move'", "refused",
+                                            ["a warning"]))
+    p = panels.status_panel(CoreView(), d)
+    assert p.lines[0].text == "user User6"
+    bad = [l for l in p.lines if l.text.startswith("not done")][0]
+    assert bad.color == panels.BAD
+    good = panels.status_panel(CoreView(), Display(status=Status("saved", "ok")))
+    assert [l.color for l in good.lines if l.text == "saved"] == [panels.GOOD]
+
+
+def test_long_panels_wrap_and_clip():
+    p = panels.Panel("hints")
+    p.add("word " * 60)
+    assert len(p.lines) > 1 and all(len(l.text) <= panels.WIDTH + 2 for l in p.lines)
+    for i in range(40):
+        p.add(f"line {i}")
+    p.clip(10)
+    assert len(p.lines) == 10 and p.lines[-1].text.startswith("... and")
+
+
+def test_hints_and_perception_panels_appear_when_there_is_something():
+    v = view()
+    assert panels.hints_panel(v, Display()) is None
+    v.hint_lines, v.hints_for = ["no action makes 'obj1 is on obj2' true"], "swap"
+    assert "obj1 is on obj2" in panels.hints_panel(v, Display()).text
+    assert panels.perception_panel(v, Display(), VOCAB) is None
+    assert "nothing detected" in panels.perception_panel(v, Display(focus="perception"),
+                                                         VOCAB).text
+
+
+# ---- marker messages ----------------------------------------------------------------------
+def _unit(q):
+    return abs(math.sqrt(q.x ** 2 + q.y ** 2 + q.z ** 2 + q.w ** 2) - 1.0) < 1e-9
+
+
+def test_gripper_marker_is_a_6dof_handle_with_a_menu_body():
+    im = markers.gripper_marker("right", "suction", (0.6, -0.3, 0.1), (1, 0, 0, 0))
+    assert im.name == "gripper_right" and im.header.frame_id == "base"
+    modes = sorted((c.name, c.interaction_mode) for c in im.controls)
+    assert ("body", C.MENU) in modes
+    assert sum(1 for _, m in modes if m == C.MOVE_AXIS) == 3
+    assert sum(1 for _, m in modes if m == C.ROTATE_AXIS) == 3
+    assert all(_unit(c.orientation) for c in im.controls if c.name != "body")
+    assert _unit(im.pose.orientation)
+
+
+def test_object_marker_in_its_type_colour_with_name_and_type():
+    lm = Landmark("obj1", "object", "cube", (0.66, -0.33, -0.15), (0, 0, 0.38, 0.92),
+                  (0.066, 0.066, 0.05))
+    im = markers.object_marker(lm, CELL.object_types["cube"].color)
+    box, label = im.controls[0].markers
+    assert box.type == Marker.CUBE and (box.color.r, box.color.g, box.color.b) == \
+        CELL.object_types["cube"].color
+    assert label.type == Marker.TEXT_VIEW_FACING and label.text == "obj1 (cube)"
+    assert _unit(im.pose.orientation)
+    assert markers.marker_kind(im.name) == ("object", "obj1")
+    assert markers.marker_kind("gripper_left") == ("gripper", "left")
+    assert markers.marker_kind("main_menu") == ("main", "")
+
+
+def test_panel_markers_one_per_line_after_a_deleteall():
+    ps = panels.all_panels(view(PlanView("swap", "plan found", steps=STEPS)), Display(), VOCAB,
+                           CELL)
+    arr = markers.panel_markers(ps, markers.PanelLayout())
+    assert arr.markers[0].action == Marker.DELETEALL
+    lines = arr.markers[1:]
+    assert len(lines) == sum(len(p.lines) for p in ps)
+    assert all(m.type == Marker.TEXT_VIEW_FACING and m.header.frame_id == "base" for m in lines)
+    plan = [m for m in lines if m.ns == "plan"]
+    assert plan[0].text == "Plan for swap: plan found, 3 steps"
+    assert (plan[0].color.r, plan[0].color.g, plan[0].color.b) == panels.GOOD
+    assert all(a.pose.position.z > b.pose.position.z for a, b in zip(plan, plan[1:]))
+    assert len({(m.ns, m.id) for m in lines}) == len(lines)
