@@ -10,6 +10,7 @@ held arm) only spare the user a call that would store a useless result or move n
 """
 from __future__ import annotations
 
+import threading
 from typing import Callable, Optional
 
 from ..domain import ActionModel, Problem, WorldState
@@ -20,8 +21,7 @@ from .view import CoreView, Display, PlanView, Progress, ShelfView, Status, VIEW
 # Core services whose reply describes a detection (facts with their reasons)
 DETECTING = ("detect_world", "detect_conditions", "start_demo", "stop_demo",
              "detect_initial_state")
-DEMONSTRATING = ("detect_conditions", "start_demo", "stop_demo", "save_pose", "gripper",
-                 "generate_action")
+DEMONSTRATING = ("detect_conditions", "start_demo", "stop_demo")
 # what takes long enough that the user should see "busy" (the node runs them in its worker)
 SLOW = ("replay", "solve", "start_demo", "stop_demo", "detect_conditions",
         "detect_initial_state", "detect_world", "replay_demo")
@@ -42,10 +42,15 @@ class GuiController:
         self.display = display or Display()
         self.check_perception = check_perception
         self.refresher = refresher           # the node re-reads the core's latched topics
+        self.on_status: Callable[[Status], None] = lambda s: None
+        self._ctx = threading.local()        # the click being handled, per thread
 
     # ---- the status line ----------------------------------------------------------------------
-    def say(self, text: str, level: str = "info", details=()) -> None:
-        self.display.status = Status(text, level, list(details))
+    def say(self, text: str, level: str = "info", details=(), source: Optional[str] = None) -> None:
+        if source is None:
+            source = getattr(self._ctx, "source", "")
+        self.display.status = Status(text, level, list(details), source)
+        self.on_status(self.display.status)
 
     def _said(self, reply: Reply, done: str = "") -> None:
         if reply.success:
@@ -83,13 +88,18 @@ class GuiController:
                 setattr(self.view, attr, list(r.names))
 
     # ---- commands -----------------------------------------------------------------------------
-    def run(self, cmd: Command) -> None:
-        handler = getattr(self, "_" + cmd.kind, None)
-        if handler is None:
-            self.say(f"the GUI does not know the command '{cmd.kind}' (nothing was changed)",
-                     "refused")
-            return
-        handler(cmd)
+    def run(self, cmd: Command, source: str = "") -> None:
+        """Do one command; source (what was clicked) goes with every status it causes."""
+        self._ctx.source = source
+        try:
+            handler = getattr(self, "_" + cmd.kind, None)
+            if handler is None:
+                self.say(f"the GUI does not know the command '{cmd.kind}' (nothing was "
+                         f"changed)", "refused")
+                return
+            handler(cmd)
+        finally:
+            self._ctx.source = ""
 
     def _core(self, cmd: Command) -> None:
         service = cmd.service
@@ -134,6 +144,8 @@ class GuiController:
                 else "perception"
         if service == "detect_initial_state":
             self.display.focus = "problem"
+        if service in ("generate_action", "open_action", "add_action", "copy_action"):
+            self.display.focus = "action model"
 
     # solving and execution: checked first, so nothing useless is stored or sent
     def _solve(self, cmd: Command) -> None:
@@ -190,10 +202,12 @@ class GuiController:
             self.say("a plan is already executing: wait for it or stop it", "refused")
             return
 
+        source = getattr(self._ctx, "source", "")
+
         def done(success: bool, message: str) -> None:
             self.display.busy = ""
             self.say(("executed: " if success else "execution stopped: ") + message,
-                     "ok" if success else "refused")
+                     "ok" if success else "refused", source=source)
             self.changed()
 
         before = (self.display.busy, self.view.progress)
@@ -236,7 +250,8 @@ class GuiController:
         if self.display.relaxed.get(arm, False):
             return False
         self.say(f"the {arm} arm is held, so dragging does not move it: right-click its "
-                 f"gripper > Relax arm first (the marker went back to the gripper)", "refused")
+                 f"gripper > Relax arm first (the marker went back to the gripper)", "refused",
+                 source=f"drag/{arm}")
         return True
 
     # GUI-only commands

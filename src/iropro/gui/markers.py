@@ -128,7 +128,7 @@ def gripper_marker(arm: str, gripper: str, position, orientation, frame: str = "
     return im
 
 
-def object_marker(lm: Landmark, rgb, label_height: float = 0.03) -> InteractiveMarker:
+def object_marker(lm: Landmark, rgb, label_height: float = 0.045) -> InteractiveMarker:
     """The detected box in its type's colour, named, with the object menu."""
     im = InteractiveMarker()
     im.header.frame_id = lm.frame or "base"
@@ -144,7 +144,7 @@ def object_marker(lm: Landmark, rgb, label_height: float = 0.03) -> InteractiveM
     return im
 
 
-def position_marker(lm: Landmark, label_height: float = 0.028) -> InteractiveMarker:
+def position_marker(lm: Landmark, label_height: float = 0.04) -> InteractiveMarker:
     """A table position: a flat pad with its name beside it."""
     im = InteractiveMarker()
     im.header.frame_id = lm.frame or "base"
@@ -181,16 +181,16 @@ class PanelLayout:
     downwards; text faces the viewer wherever the camera is."""
 
     frame: str = "base"
-    text_height: float = 0.045
-    line_spacing: float = 1.35
-    focus_scale: float = 1.25
+    text_height: float = 0.05
+    line_spacing: float = 1.3
+    focus_scale: float = 1.15
     anchors: Dict[str, Tuple[float, float, float]] = field(default_factory=lambda: {
-        "status": (0.0, 0.0, 1.45),
-        "action model": (0.0, 1.45, 1.05),
-        "problem": (0.0, -1.45, 1.05),
-        "plan": (0.0, -1.45, 0.35),
-        "hints": (0.0, 1.45, 0.2),
-        "perception": (0.0, 1.45, 0.2),
+        "status": (0.0, 0.0, 1.5),
+        "action model": (-0.1, -1.5, 1.2),
+        "problem": (-0.1, 1.5, 1.2),
+        "plan": (-0.1, 1.5, 0.3),
+        "hints": (-0.1, -1.5, 0.15),
+        "perception": (-0.1, -1.5, 0.15),
     })
 
 

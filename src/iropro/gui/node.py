@@ -62,18 +62,18 @@ class GuiNode:
         self.core_ns = p("core_namespace", "/iropro_core").rstrip("/")
         self.shelf_ns = p("shelf_namespace", "/shelf").rstrip("/")
         self.teach_prefix = p("teach_topic_prefix", "/sim/teach_target").rstrip("/")
-        self.menu_position = tuple(p("menu_position", [0.35, -0.75, 0.25]))
+        self.menu_position = tuple(p("menu_position", [0.85, -0.85, -0.12]))
         self.pose_rate = float(p("pose_rate", 5.0))
         self.reach_timeout = float(p("reach_timeout", 3.0))
         self.reach_tolerance = float(p("reach_tolerance", 0.02))
         self.layout = markers.PanelLayout(frame=self.frame,
-                                          text_height=float(p("text_height", 0.045)))
+                                          text_height=float(p("text_height", 0.05)))
         anchors = p("panel_anchors", {})
         for name, xyz in (anchors or {}).items():
             self.layout.anchors[name.replace("_", " ")] = tuple(xyz)
 
         self.client = RosCoreClient(self.core_ns, self.shelf_ns,
-                                    timeout=float(p("service_timeout", 120.0)))
+                                    wait=float(p("service_wait", 2.0)))
         self.controller = GuiController(self.client, check_perception=bool(
             p("check_perception", True)), refresher=self._resubscribe, changed=self.touch)
         d = self.controller.display
@@ -87,6 +87,11 @@ class GuiNode:
         self.server = InteractiveMarkerServer(self.server_name)
         self.pub_panels = rospy.Publisher(f"/{self.server_name}/panels", MarkerArray,
                                           queue_size=1, latch=True)
+        self.pub_status = rospy.Publisher(f"/{self.server_name}/status", M.GuiStatus,
+                                          queue_size=20, latch=True)
+        self.status_number = 0
+        self.pending_status: List = []
+        self.controller.on_status = self._publish_status
         self.pub_teach = {a: rospy.Publisher(f"{self.teach_prefix}/{a}", PoseStamped,
                                              queue_size=1) for a in ARMS}
         self.tf = tf2_ros.Buffer()
@@ -111,6 +116,17 @@ class GuiNode:
                       "/%s/panels, driving %s", self.server_name, self.server_name,
                       self.server_name, self.core_ns)
 
+    def _publish_status(self, status):
+        """Queued, and sent after the redraw that shows it: whoever hears a status can rely on
+        the menus and panels being up to date with it."""
+        with self.lock:
+            self.status_number += 1
+            m = M.GuiStatus(number=self.status_number, level=status.level, text=status.text,
+                            details=list(status.details), source=status.source)
+            self.pending_status.append(m)
+        rospy.loginfo("gui status [%s]: %s", status.level, status.text)
+        self.touch()
+
     # ---- subscriptions --------------------------------------------------------------------------
     def _subscribe(self):
         ns = self.core_ns
@@ -134,8 +150,8 @@ class GuiNode:
         for s in self.subscribers:
             s.unregister()
         with self.lock:
-            self.server.clear()
-            self.server.applyChanges()
+            # markers are sent again in full, but not erased first: a fresh marker context
+            # would drop rviz's clicks for a second (the server's two-clients rule)
             self.applied.clear()
             self.objects.clear()
             self.gripper_shown.clear()
@@ -202,41 +218,43 @@ class GuiNode:
         return h
 
     def _selected(self, marker_name, cmd, feedback):
+        source = f"{marker_name}/{feedback.menu_entry_id}"
         if cmd is None:
             self.controller.say("that menu entry is a submenu or has gone: open the menu "
-                                "again (nothing was changed)", "refused")
+                                "again (nothing was changed)", "refused", source=source)
             self.touch()
             return
         rospy.loginfo("gui: %s > %s", marker_name, cmd.key)
         if cmd.kind in IMMEDIATE:
-            self.controller.run(cmd)
+            self.controller.run(cmd, source)
             self.touch()
             return
         with self.lock:
             if self.busy:
                 self.controller.say(f"busy with {self.busy}: wait for it, or Problems > Stop "
-                                    f"the robot (nothing was changed)", "refused")
+                                    f"the robot (nothing was changed)", "refused",
+                                    source=source)
                 self.touch()
                 return
-            self.busy = cmd.key
+            self.busy = cmd.service or cmd.kind
         if is_slow(cmd):
             self.controller.display.busy = f"{cmd.service or cmd.kind} ..."
-            self.controller.say(f"working: {cmd.service or cmd.kind}", "busy")
+            self.controller.say(f"working: {cmd.service or cmd.kind}", "busy", source=source)
             self.touch()
-        self.jobs.put(cmd)
+        self.jobs.put((cmd, source))
 
     def _work(self):
         while not rospy.is_shutdown():
             try:
-                cmd = self.jobs.get(timeout=0.5)
+                cmd, source = self.jobs.get(timeout=0.5)
             except queue.Empty:
                 continue
             try:
-                self.controller.run(cmd)
+                self.controller.run(cmd, source)
             except Exception as exc:           # noqa: BLE001  (a GUI bug must not kill the GUI)
                 rospy.logerr("gui: %s failed: %s", cmd.key, exc)
                 self.controller.say(f"internal error in the GUI while doing {cmd.kind}: {exc}",
-                                    "refused")
+                                    "refused", source=source)
             finally:
                 with self.lock:
                     self.busy = ""
@@ -324,6 +342,10 @@ class GuiNode:
             if key != self.last_panels:
                 self.last_panels = key
                 self.pub_panels.publish(markers.panel_markers(shown, self.layout))
+            statuses, self.pending_status = self.pending_status, []
+        for m in statuses:
+            m.header.stamp = rospy.Time.now()
+            self.pub_status.publish(m)
 
     def _set_menu(self, marker_name: str, tree: menu.MenuNode):
         h = self._handler(marker_name)
@@ -397,7 +419,7 @@ class GuiNode:
                     self.controller.say(
                         f"the {arm} gripper stopped {off * 100:.1f} cm from where it was "
                         f"dragged: the arm cannot reach there (or is not relaxed); the marker "
-                        f"shows where the gripper is", "warning")
+                        f"shows where the gripper is", "warning", source=f"reach/{arm}")
                     self.touch()
                 else:
                     continue                  # on its way: leave the marker at the target
@@ -417,10 +439,12 @@ class GuiNode:
                 t = self.cell.object_types.get(lm.type)
                 rgb = t.color if t is not None else markers.UNKNOWN_COLOR
                 want[markers.object_name(lm.name)] = (lm, rgb)
-        for name in list(self.objects):
+        shown = [n for n in list(self.server.marker_contexts) + list(self.objects)
+                 if markers.marker_kind(n)[0] == "object"]
+        for name in dict.fromkeys(shown):
             if name not in want:
                 self.server.erase(name)
-                self.objects.pop(name)
+                self.objects.pop(name, None)
                 self.applied.pop(name, None)
         for name, (lm, rgb) in want.items():
             look = (lm.type, tuple(round(v, 4) for v in lm.position),

@@ -25,7 +25,7 @@ BUSY: Color = (1.0, 0.93, 0.3)
 
 OUTCOME_COLORS = {OUTCOME_PLAN_FOUND: GOOD, OUTCOME_GOAL_TRUE: TITLE, OUTCOME_NO_PLAN: BAD}
 LEVEL_COLORS = {"info": TEXT, "ok": GOOD, "refused": BAD, "warning": WARN, "busy": BUSY}
-WIDTH = 64              # characters per line before wrapping
+WIDTH = 56              # characters per line before wrapping
 MAX_LINES = 16          # per panel; the rest is summarised in one line
 
 
@@ -137,19 +137,35 @@ def problem_panel(view: CoreView, display: Display, vocabulary: Vocabulary) -> P
     p.title(f"Problem {pr.name}")
     objs = ", ".join(f"{n} ({t})" for n, t in pr.objects.items() if t != "position")
     p.add("objects: " + (objs or "none: Problems > Detect initial state"))
-    static = [f for f in pr.init if f.name in ("flat", "thin", "stackable")]
-    shown = pr.init if p.focused else [f for f in pr.init if f not in static]
     p.add("INITIALLY:", TITLE)
-    p.add("; ".join(vocabulary.english(f) for f in shown) or "nothing", indent="  ")
-    if static and not p.focused:
-        p.add(f"and {len(static)} facts about shapes (View > problem shows them)", DIM,
-              indent="  ")
+    for line in state_summary(vocabulary, pr.init, full=p.focused):
+        p.add(line, indent="  ")
     p.add("GOAL:", TITLE)
     if not pr.goal:
         p.add("no goal yet: Problems > Goal > Add a goal fact", WARN, indent="  ")
     for g in pr.goal:
         p.add(vocabulary.english(g), indent="  ")
     return p.clip(24 if p.focused else MAX_LINES)
+
+
+def state_summary(vocabulary: Vocabulary, facts, full: bool = False) -> List[str]:
+    """A state in a few lines: what is on what one per line, then who is clear / flat / thin;
+    the many "stackable" facts are counted unless full."""
+    facts = list(facts)
+    out = [vocabulary.english(f) for f in facts if f.name == "on"]
+    by_name: dict = {}
+    for f in facts:
+        if f.name != "on" and len(f.args) == 1:
+            by_name.setdefault(f.name, []).append(f.args[0])
+    for name, args in by_name.items():
+        words = args[0] if len(args) == 1 else ", ".join(args[:-1]) + " and " + args[-1]
+        out.append(f"{words} {'is' if len(args) == 1 else 'are'} {name}")
+    stack = [f for f in facts if f.name not in ("on",) and len(f.args) != 1]
+    if stack and full:
+        out += [vocabulary.english(f) for f in stack]
+    elif stack:
+        out.append(f"and {len(stack)} facts about what may stand on what (View > problem)")
+    return out or ["nothing"]
 
 
 def plan_panel(view: CoreView, display: Display) -> Panel:

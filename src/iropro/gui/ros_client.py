@@ -69,11 +69,10 @@ def shelf_view(m) -> ShelfView:
 
 class RosCoreClient(CoreClient):
     def __init__(self, core_ns: str = "/iropro_core", shelf_ns: str = "/shelf",
-                 timeout: float = 120.0, wait: float = 2.0):
+                 wait: float = 2.0):
         self.core_ns = core_ns.rstrip("/")
         self.shelf_ns = shelf_ns.rstrip("/")
-        self.timeout = timeout
-        self.wait = wait
+        self.wait = wait                # how long a service may be missing before "not running"
         self.types = service_types(self.core_ns)
         self._proxies: Dict[str, rospy.ServiceProxy] = {}
         self._lock = threading.Lock()

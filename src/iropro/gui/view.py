@@ -98,6 +98,7 @@ class Status:
     text: str = "ready: right-click the iRoPro menu beside the robot"
     level: str = "info"             # info, ok, refused, warning, busy
     details: List[str] = field(default_factory=list)
+    source: str = ""                # the click that caused it ("<marker>/<entry id>")
 
 
 @dataclass

@@ -1,0 +1,24 @@
+<launch>
+  <!-- The rviz teaching interface (docs/GUI.md): an interactive-marker server on /iropro_gui
+       (rviz: InteractiveMarkers display, update topic /iropro_gui/update) and text panels on
+       /iropro_gui/panels (MarkerArray). It drives only iropro_core's services and action. -->
+  <arg name="user" default=""/>                   <!-- shown in the status panel (empty: $USER) -->
+  <arg name="check_perception" default="true"/>   <!-- execution compares the scene after each step -->
+  <arg name="workcell_file" default=""/>          <!-- empty: config/workcell.yaml -->
+  <node pkg="iropro" type="gui_node" name="gui" output="screen">
+    <param name="server_name" value="iropro_gui"/>          <!-- topics /iropro_gui/update, /feedback, /panels -->
+    <param name="core_namespace" value="/iropro_core"/>
+    <param name="shelf_namespace" value="/shelf"/>
+    <param name="teach_topic_prefix" value="/sim/teach_target"/>   <!-- + /left, /right: drags of a relaxed arm -->
+    <param name="frame" value="base"/>
+    <param name="workcell_file" value="$(arg workcell_file)"/>
+    <param name="user" value="$(arg user)"/>
+    <param name="check_perception" value="$(arg check_perception)"/>
+    <rosparam param="menu_position">[0.85, -0.85, -0.12]</rosparam>   <!-- the menu button, in base -->
+    <param name="text_height" value="0.05"/>     <!-- panel text, metres -->
+    <param name="pose_rate" value="5.0"/>         <!-- Hz: gripper markers follow the real grippers -->
+    <param name="reach_timeout" value="3.0"/>     <!-- s without progress before "cannot reach there" -->
+    <param name="reach_tolerance" value="0.02"/>  <!-- m: a dragged gripper counts as arrived -->
+    <param name="service_wait" value="2.0"/>      <!-- s a core service may be missing before "not running" -->
+  </node>
+</launch>
