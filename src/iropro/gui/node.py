@@ -82,6 +82,7 @@ class GuiNode:
 
         self.lock = threading.RLock()
         self.dirty = threading.Event()
+        self.names_stale = threading.Event()
         self.jobs: "queue.Queue" = queue.Queue()
         self.busy = ""
         self.server = InteractiveMarkerServer(self.server_name)
@@ -162,10 +163,12 @@ class GuiNode:
 
     def _on_action(self, m):
         self.controller.on_action(rosmsg.action_from_msg(m) if m.name else None)
+        self.names_stale.set()        # renamed, added or deleted by someone: read the names
         self.touch()
 
     def _on_problem(self, m):
         self.controller.on_problem(rosmsg.problem_from_msg(m) if m.name else None)
+        self.names_stale.set()
         self.touch()
 
     def _on_plan(self, m):
@@ -248,6 +251,10 @@ class GuiNode:
             try:
                 cmd, source = self.jobs.get(timeout=0.5)
             except queue.Empty:
+                if self.names_stale.is_set():
+                    self.names_stale.clear()
+                    self.controller.refresh_names()
+                    self.touch()
                 continue
             try:
                 self.controller.run(cmd, source)
