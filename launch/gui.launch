@@ -14,8 +14,8 @@
     <param name="workcell_file" value="$(arg workcell_file)"/>
     <param name="user" value="$(arg user)"/>
     <param name="check_perception" value="$(arg check_perception)"/>
-    <rosparam param="menu_position">[0.85, -0.85, -0.12]</rosparam>   <!-- the menu button, in base -->
-    <param name="text_height" value="0.05"/>     <!-- panel text, metres -->
+    <rosparam param="menu_position">[0.6, -1.55, 0.38]</rosparam>   <!-- the menu button, in base -->
+    <param name="text_height" value="0.052"/>     <!-- panel text, metres -->
     <param name="pose_rate" value="5.0"/>         <!-- Hz: gripper markers follow the real grippers -->
     <param name="reach_timeout" value="3.0"/>     <!-- s without progress before "cannot reach there" -->
     <param name="reach_tolerance" value="0.02"/>  <!-- m: a dragged gripper counts as arrived -->

@@ -68,9 +68,13 @@ class GuiDriver:
         deadline = time.time() + timeout
         while time.time() < deadline:
             with self.lock:
-                if all(n in self.markers and self.markers[n].menu_entries for n in names) \
-                        and self.pub.get_num_connections() > 0:
-                    return
+                ready = all(n in self.markers and self.markers[n].menu_entries
+                            for n in names) and self.pub.get_num_connections() > 0
+            if ready:
+                # interactive_markers' server drops a new client's feedback for 1 s (ROS time)
+                # after a marker is created; rviz's first clicks would be lost the same way
+                rospy.sleep(1.2)
+                return
             time.sleep(0.1)
         raise AssertionError(f"the GUI did not publish {names} with menus in {timeout} s "
                              f"(have {sorted(self.markers)})")

@@ -181,16 +181,16 @@ class PanelLayout:
     downwards; text faces the viewer wherever the camera is."""
 
     frame: str = "base"
-    text_height: float = 0.05
-    line_spacing: float = 1.3
+    text_height: float = 0.052
+    line_spacing: float = 1.28
     focus_scale: float = 1.15
     anchors: Dict[str, Tuple[float, float, float]] = field(default_factory=lambda: {
         "status": (0.0, 0.0, 1.5),
         "action model": (-0.1, -1.5, 1.2),
         "problem": (-0.1, 1.5, 1.2),
-        "plan": (-0.1, 1.5, 0.3),
-        "hints": (-0.1, -1.5, 0.15),
-        "perception": (-0.1, -1.5, 0.15),
+        "plan": (-0.1, 1.5, 0.26),
+        "hints": (-0.1, 1.5, -0.2),
+        "perception": (0.3, 0.0, 1.1),
     })
 
 

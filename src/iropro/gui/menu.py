@@ -153,7 +153,7 @@ def main_menu(view: CoreView, display: Display, vocabulary: Vocabulary, cell) ->
     v = root.sub("View")
     for name in VIEWS:
         v.add(("[x] " if display.focus == name else "[ ] ") + name, command("view", view=name))
-    root.add("Refresh (read everything from the core again)", command("refresh"))
+    root.add("Refresh", command("refresh"))
     return root
 
 
@@ -178,7 +178,7 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
               explain("no action is open: Actions > New action, or Actions > Open"))
         return
     name = a.name
-    m.add(f"Copy {name} as {names.copy_name(name, existing)}",
+    m.add(f"Copy as {names.copy_name(name, existing)}",
           core("copy_action", action=name, new_name=names.copy_name(name, existing)))
     ren = m.sub(f"Rename {name}")
     for suggestion in names.action_name_suggestions(a, _gripper_word(cell, a.arm), existing):
@@ -265,7 +265,7 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
               explain("no problem is open: Problems > New problem, or Problems > Open"))
         return
     name = p.name
-    m.add(f"Copy {name} as {names.copy_name(name, existing)}",
+    m.add(f"Copy as {names.copy_name(name, existing)}",
           core("copy_problem", problem=name, new_name=names.copy_name(name, existing)))
     ren = m.sub(f"Rename {name}")
     for suggestion in names.problem_name_suggestions(p, existing):
@@ -308,8 +308,7 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
                "(no objects: detect the initial state)")
     m.add(f"Solve {name}", command("solve", problem=name))
     m.add("Show plan", command("show_plan", problem=name))
-    m.add("Show hints (why no plan? the whole model in English)",
-          core("show_hints", problem=name))
+    m.add("Show hints (why no plan?)", core("show_hints", problem=name))
     m.add("Execute plan", command("execute", problem=name))
     m.add("Stop the robot", command("stop"))
 

@@ -62,12 +62,12 @@ class GuiNode:
         self.core_ns = p("core_namespace", "/iropro_core").rstrip("/")
         self.shelf_ns = p("shelf_namespace", "/shelf").rstrip("/")
         self.teach_prefix = p("teach_topic_prefix", "/sim/teach_target").rstrip("/")
-        self.menu_position = tuple(p("menu_position", [0.85, -0.85, -0.12]))
+        self.menu_position = tuple(p("menu_position", [0.6, -1.55, 0.38]))
         self.pose_rate = float(p("pose_rate", 5.0))
         self.reach_timeout = float(p("reach_timeout", 3.0))
         self.reach_tolerance = float(p("reach_tolerance", 0.02))
         self.layout = markers.PanelLayout(frame=self.frame,
-                                          text_height=float(p("text_height", 0.05)))
+                                          text_height=float(p("text_height", 0.052)))
         anchors = p("panel_anchors", {})
         for name, xyz in (anchors or {}).items():
             self.layout.anchors[name.replace("_", " ")] = tuple(xyz)
@@ -85,6 +85,7 @@ class GuiNode:
         self.names_stale = threading.Event()
         self.jobs: "queue.Queue" = queue.Queue()
         self.busy = ""
+        self.busy_source = ""
         self.server = InteractiveMarkerServer(self.server_name)
         self.pub_panels = rospy.Publisher(f"/{self.server_name}/panels", MarkerArray,
                                           queue_size=1, latch=True)
@@ -240,6 +241,7 @@ class GuiNode:
                 self.touch()
                 return
             self.busy = cmd.service or cmd.kind
+            self.busy_source = source
         if is_slow(cmd):
             self.controller.display.busy = f"{cmd.service or cmd.kind} ..."
             self.controller.say(f"working: {cmd.service or cmd.kind}", "busy", source=source)
@@ -264,7 +266,7 @@ class GuiNode:
                                     "refused", source=source)
             finally:
                 with self.lock:
-                    self.busy = ""
+                    self.busy = self.busy_source = ""
                 if cmd.kind != "execute":      # execution ends with its result
                     self.controller.display.busy = ""
                 self.touch()
@@ -349,7 +351,11 @@ class GuiNode:
             if key != self.last_panels:
                 self.last_panels = key
                 self.pub_panels.publish(markers.panel_markers(shown, self.layout))
-            statuses, self.pending_status = self.pending_status, []
+            # a job's final word waits until the job is over, so whoever hears it may click again
+            held = [m for m in self.pending_status
+                    if self.busy and m.source == self.busy_source and m.level != "busy"]
+            statuses = [m for m in self.pending_status if m not in held]
+            self.pending_status = held
         for m in statuses:
             m.header.stamp = rospy.Time.now()
             self.pub_status.publish(m)

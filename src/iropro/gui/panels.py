@@ -218,7 +218,7 @@ def hints_panel(view: CoreView, display: Display) -> Optional[Panel]:
     for line in view.hint_lines:
         p.add(line, WARN if not line.startswith(("problem ", "initially", "goal", "when",
                                                  "then")) else DIM)
-    return p.clip(20)
+    return p.clip(12)
 
 
 def perception_panel(view: CoreView, display: Display,
