@@ -198,7 +198,8 @@ def test_gripper_menus_say_suction_or_claw():
     assert "Suction on (grasp)" in titles and "[ ] Relax arm (drag the gripper to teach)" in titles
     left = menu.gripper_menu("left", CoreView(), d, CELL)
     titles = [c.title for c in left.children]
-    assert "Close gripper (grasp)" in titles and "[x] Relax arm (drag the gripper to teach)" in titles
+    assert "Close gripper (grasp)" in titles
+    assert "[x] Relax arm (drag the gripper to teach)" in titles
     opener = left.find("Open gripper").command
     assert opener.kw == {"service": "gripper", "arm": "left", "gripper_command": "open",
                          "gripper_position": 100.0}

@@ -71,7 +71,8 @@ def by_predicate(literals: Iterable[Predicate]) -> Dict[str, List[Predicate]]:
     return out
 
 
-def parameter_type_choices(vocabulary: Vocabulary, action: ActionModel, parameter: str) -> List[str]:
+def parameter_type_choices(vocabulary: Vocabulary, action: ActionModel,
+                           parameter: str) -> List[str]:
     """Types a parameter can take with every condition that mentions it still well-typed
     (generalising 'to' from position to element keeps 'to is clear' meaningful; making 'obj' a
     position would not, with 'obj is on from'): what the core would accept, general first."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
-from ..domain import ActionModel, Predicate, Problem, UNKNOWN_TYPE, Vocabulary
+from ..domain import ActionModel, Predicate, UNKNOWN_TYPE, Vocabulary
 from . import facts, names
 from .view import VIEWS, CoreView, Display
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass, field
-from typing import List, Optional, Sequence, Tuple
+from typing import List, Optional, Tuple
 
-from ..domain import ActionModel, KEYFRAME_POSE, Problem, Vocabulary
+from ..domain import ActionModel, KEYFRAME_POSE, Vocabulary
 from .view import (OUTCOME_GOAL_TRUE, OUTCOME_NO_PLAN, OUTCOME_PLAN_FOUND, CoreView, Display,
                    parameter_label, step_label)
 
