@@ -139,10 +139,10 @@ class RosCoreClient(CoreClient):
         r = Reply(bool(res.success), res.message)
         if hasattr(res, "proposals") and res.success:
             r.shelf = shelf_view(res.proposals)
-        if name == "confirm" and res.success:
-            r.message = (f"{res.message}: {res.rows} x {res.columns} x {res.stacks}, "
-                         f"{len(res.poses)} places, "
-                         f"{sum(1 for o in res.occupied_by if not o)} still to fill")
+        if name == "confirm" and res.success and "poses" not in res.message:
+            r.message = (f"{res.message}: {res.rows} x {res.columns} x {res.stacks} grid, "
+                         f"{len(res.poses)} poses, "
+                         f"{sum(1 for o in res.occupied_by if not o)} still to place")
         return r
 
     # ---- execution ----------------------------------------------------------------------------
