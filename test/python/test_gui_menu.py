@@ -256,3 +256,22 @@ def test_view_menu_marks_the_shown_view(title):
     d = Display(focus="action model")
     root = main(CoreView(), d)
     assert root.find("View", title) is not None
+
+
+def test_object_menu_changes_type_only_in_an_open_problem_that_has_it():
+    from iropro.domain import WorldState
+    w = WorldState([], [])
+    v = CoreView(world=w)
+    root = menu.object_menu("obj1", "base", v, Display(), VOCAB)
+    change = root.find("Change type")
+    assert change.command.kind == "explain" and not change.children
+    v.problem = swap_problem()
+    root = menu.object_menu("obj1", "base", v, Display(reference="obj1"), VOCAB)
+    types = root.find("Change type in swap")
+    assert [c.command for c in types.children] == [
+        menu.core("change_object_type", target="swap", name="obj1", type=t)
+        for t in ("object", "cube", "roof")]
+    assert root.find("[x] Use as reference").command == menu.command("reference", name="obj1")
+    assert root.find("Stop using it").command == menu.command("reference", name="")
+    pos = menu.position_menu("posA", Display())
+    assert pos.find("Use as reference").command == menu.command("reference", name="posA")
