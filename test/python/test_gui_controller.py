@@ -213,3 +213,15 @@ def test_show_hints_and_no_plan_in_red(gui):
     click(controller, "Problems", "Show hints")
     hints = panels.hints_panel(controller.view, controller.display)
     assert hints is not None and "to's type" in hints.text
+
+
+def test_replay_runs_the_demonstration_on_the_scene_as_it_is_now(gui):
+    controller, client, world = gui
+    teach_by_dragging(controller, client, world)
+    world.boxes["b0"][1:3] = list(CELL.positions["posA"])     # the user puts the base back
+    controller.display.relaxed["right"] = True
+    click(controller, "Actions", "Demonstration", "Replay action1")
+    assert controller.display.status.level == "ok", controller.display.status.text
+    assert world.where()["b0"] == ("base", "posC", 0.0)
+    assert controller.display.relaxed == {"left": False, "right": False}   # the core held them
+    assert ("replay_demo", {"action": "action1"}) in client.calls
