@@ -152,12 +152,19 @@ class GuiDriver:
             setattr(fb, k, v)
         self.pub.publish(fb)
 
-    def click_id(self, marker, entry_id, timeout=120.0):
-        """Select a menu entry by id (as rviz does) and wait for what the GUI says about it."""
-        source = f"{marker}/{entry_id}"
+    def send(self, marker, *path):
+        """Select a menu entry (as rviz does) without waiting: (source, statuses seen)."""
+        entry_id = self.entry_id(marker, *path)
+        return self.send_id(marker, entry_id)
+
+    def send_id(self, marker, entry_id):
         with self.lock:
             seen = len(self.statuses)
         self._feedback(marker, InteractiveMarkerFeedback.MENU_SELECT, menu_entry_id=entry_id)
+        return f"{marker}/{entry_id}", seen
+
+    def answer(self, source, seen, timeout=120.0):
+        """The GUI's final word (not "busy") about a click sent with send()."""
         deadline = time.time() + timeout
         while time.time() < deadline:
             with self.lock:
@@ -168,6 +175,10 @@ class GuiDriver:
             time.sleep(0.05)
         raise AssertionError(f"no answer from the GUI to {source} in {timeout} s (last status: "
                              f"{self.status().text if self.status() else None})")
+
+    def click_id(self, marker, entry_id, timeout=120.0):
+        """Select a menu entry by id and wait for what the GUI says about it."""
+        return self.answer(*self.send_id(marker, entry_id), timeout=timeout)
 
     def click(self, marker, *path, timeout=120.0):
         return self.click_id(marker, self.entry_id(marker, *path), timeout)

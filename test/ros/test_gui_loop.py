@@ -8,9 +8,12 @@ services), and the final goal in the simulator's ground truth:
 1. teach a move of a base from posA to posC by dragging the suction arm's marker;
 2. generate it, add "obj is clear", generalise obj to object (the thesis's corrections);
 3. a problem: detect the initial state, goal "the base is on posB", solve (one step);
-4. execute; the base is on posB in /sim/get_ground_truth, the plan panel says done.
+4. execute; the base is on posB in /sim/get_ground_truth, the plan panel says done;
+5. back to posA from where the execution left it (the robot's world model), and Stop while the
+   robot is on its way: the execution ends preempted, the panel says stopped.
 """
 import math
+import time
 import unittest
 
 import rospy
@@ -20,7 +23,8 @@ from gui_loop import CELL, User
 
 from iropro.domain import Predicate
 from iropro.gui import panels
-from iropro.msg import PlanResult, Problem
+from actionlib_msgs.msg import GoalStatus
+from iropro.msg import ExecutePlanActionResult, PlanResult, Problem
 from iropro.rosmsg import action_from_msg, landmark_from_msg
 from iropro.srv import ActionCommand, GetLandmarks, LoadScene
 
@@ -43,7 +47,7 @@ class GuiLoopTest(unittest.TestCase):
                    scene_yaml="objects:\n  - {name: b1, type: base, at: posA}\n")
         assert res.success, res.message
 
-    def test_teach_fix_solve_execute(self):
+    def test_1_teach_fix_solve_execute(self):
         d, user = self.d, self.user
         # 1. teaching by dragging
         stop = user.teach_move("posC")
@@ -99,6 +103,37 @@ class GuiLoopTest(unittest.TestCase):
                         f"the base is at {p}, not on posB")
         rospy.sleep(1.0)
         self.assertIn(f"1. action1 {obj} from posC to posB   - done", d.panel("plan"))
+
+    def test_2_stop_while_executing(self):
+        d, user = self.d, self.user
+        prob = rospy.wait_for_message("/iropro_core/current_problem", Problem, timeout=10)
+        self.assertEqual(prob.name, "problem1", "test 1 did not leave its problem open")
+        obj = prob.goal[0].args[0]
+        user.ok(d.main("Problems", "Detect initial state",
+                       "from where the last execution left things"))
+        user.ok(d.main("Problems", "Goal", f"{obj} is on posB", "remove"))
+        user.ok(d.main("Problems", "Goal", "Add a goal fact", "...", f"{obj} is on posA"))
+        self.assertIn("plan found", user.ok(d.main("Problems", "Solve problem1")).text)
+        results = []
+        rospy.Subscriber("/iropro_core/execute/result", ExecutePlanActionResult, results.append)
+        source, seen = d.send("main_menu", "Problems", "Execute plan")
+        deadline = time.time() + 60
+        while not any(line.startswith(">> 1.") for line in d.panel("plan")):
+            self.assertLess(time.time(), deadline, f"no progress shown: {d.panel('plan')}")
+            time.sleep(0.1)
+        stop = d.main("Problems", "Stop the robot")
+        self.assertEqual(stop.level, "ok", stop.text)
+        end = d.answer(source, seen, timeout=120)
+        self.assertEqual(end.level, "refused", end.text)
+        self.assertTrue(end.text.startswith("execution stopped"), end.text)
+        deadline = time.time() + 10
+        while not results:
+            self.assertLess(time.time(), deadline, "no result from the execute action")
+            time.sleep(0.1)
+        self.assertEqual(results[-1].status.status, GoalStatus.PREEMPTED)
+        time.sleep(0.5)
+        self.assertTrue(any(line.endswith("- stopped") for line in d.panel("plan")),
+                        d.panel("plan"))
 
 
 if __name__ == "__main__":
