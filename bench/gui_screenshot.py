@@ -212,7 +212,7 @@ def shoot(args, tmp):
     from iropro.gui import markers
     rect = render_area()
     view = rviz_view(os.path.join(ROOT, "rviz", "iropro.rviz"))
-    menu_at = rospy.get_param("/gui/menu_position", [0.6, -1.55, 0.38])
+    menu_at = rospy.get_param("/gui/menu_position", [0.6, -1.55, 0.25])
     x, y = project(menu_at, view, rect)
     env = dict(os.environ)
     subprocess.run(["xdotool", "mousemove", str(x), str(y), "click", "3"], env=env, check=True)

@@ -14,8 +14,10 @@
     <param name="workcell_file" value="$(arg workcell_file)"/>
     <param name="user" value="$(arg user)"/>
     <param name="check_perception" value="$(arg check_perception)"/>
-    <rosparam param="menu_position">[0.6, -1.55, 0.38]</rosparam>   <!-- the menu button, in base -->
+    <rosparam param="menu_position">[0.6, -1.55, 0.25]</rosparam>   <!-- the menu button, in base -->
     <param name="text_height" value="0.052"/>     <!-- panel text, metres -->
+    <!-- the top of each panel column in base: status (top), action side (left), problem and plan (right) -->
+    <rosparam param="panel_columns">{top: [0.0, 0.0, 1.5], left: [-0.1, -1.6, 1.2], right: [-0.1, 1.6, 1.2]}</rosparam>
     <param name="pose_rate" value="5.0"/>         <!-- Hz: gripper markers follow the real grippers -->
     <param name="reach_timeout" value="3.0"/>     <!-- s without progress before "cannot reach there" -->
     <param name="reach_tolerance" value="0.02"/>  <!-- m: a dragged gripper counts as arrived -->

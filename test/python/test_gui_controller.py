@@ -211,8 +211,9 @@ def test_show_hints_and_no_plan_in_red(gui):
     title = panels.plan_panel(controller.view, controller.display).lines[0]
     assert title.color == panels.BAD and "no plan" in title.text
     click(controller, "Problems", "Show hints")
-    hints = panels.hints_panel(controller.view, controller.display)
-    assert hints is not None and "to's type" in hints.text
+    assert controller.view.hint_lines and controller.view.hints_for == "problem1"
+    text = panels.plan_panel(controller.view, controller.display).text
+    assert "to's type" in text and "WHY (hints):" in text
 
 
 def test_replay_runs_the_demonstration_on_the_scene_as_it_is_now(gui):

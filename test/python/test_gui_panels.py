@@ -42,7 +42,7 @@ def test_plan_colours_by_outcome():
     none = panels.plan_panel(view(PlanView("swap", "no plan", "goal unreachable",
                                            hints=["generalise to"])), Display())
     assert none.lines[0].color == panels.BAD and "no plan" in none.lines[0].text
-    assert any(l.text == "hint: generalise to" and l.color == panels.WARN for l in none.lines)
+    assert any(l.text == "  generalise to" and l.color == panels.WARN for l in none.lines)
     true = panels.plan_panel(view(PlanView("swap", "goal already true")), Display())
     assert true.lines[0].color == panels.TITLE
     other = panels.plan_panel(view(PlanView("other", "plan found", steps=STEPS)), Display())
@@ -86,14 +86,38 @@ def test_long_panels_wrap_and_clip():
     assert len(p.lines) == 10 and p.lines[-1].text.startswith("... and")
 
 
-def test_hints_and_perception_panels_appear_when_there_is_something():
-    v = view()
-    assert panels.hints_panel(v, Display()) is None
+def test_show_hints_replace_the_solves_hints_and_perception_says_why():
+    v = view(PlanView("swap", "no plan", hints=["from the solve"]))
+    assert "from the solve" in panels.plan_panel(v, Display()).text
     v.hint_lines, v.hints_for = ["no action makes 'obj1 is on obj2' true"], "swap"
-    assert "obj1 is on obj2" in panels.hints_panel(v, Display()).text
-    assert panels.perception_panel(v, Display(), VOCAB) is None
-    assert "nothing detected" in panels.perception_panel(v, Display(focus="perception"),
-                                                         VOCAB).text
+    text = panels.plan_panel(v, Display()).text
+    assert "obj1 is on obj2" in text and "from the solve" not in text
+    assert "nothing detected" in panels.perception_panel(v, Display(), VOCAB).text
+    from iropro.domain import Predicate, WorldState
+    lm = Landmark("obj1", "object", "base", (0.66, -0.33, -0.15))
+    pad = Landmark("posA", "position", "position", (0.66, -0.33, -0.18))
+    on = Predicate("on", ("obj1", "posA"))
+    v.world = WorldState([lm, pad], [on, Predicate("clear", ("obj1",))],
+                         {on: "its centre is 0.004 m from posA"})
+    v.world_notes = ["obj1: box 0.040 x 0.040 x 0.110 m is within 0.002 m of a base"]
+    p = panels.perception_panel(v, Display(focus="perception"), VOCAB)
+    assert "obj1 is on posA (its centre is 0.004 m from posA)" in p.text
+    assert "obj1: box 0.040 x 0.040 x 0.110 m is within 0.002 m of a base" in \
+        " ".join(p.text.split())
+    names = [x.name for x in panels.all_panels(v, Display(focus="perception"), VOCAB, CELL)]
+    assert names == ["status", "perception", "problem", "plan"]
+
+
+def test_columns_stack_panels_so_they_never_overlap():
+    long_problem = swap_problem()
+    long_problem.goal = [long_problem.init[0]] * 12
+    v = CoreView(action=thesis_move(), problem=long_problem,
+                 plan=PlanView("swap", "plan found", steps=STEPS))
+    ps = panels.all_panels(v, Display(), VOCAB, CELL)
+    arr = markers.panel_markers(ps, markers.PanelLayout())
+    prob = [m.pose.position.z for m in arr.markers if m.ns == "problem"]
+    plan = [m.pose.position.z for m in arr.markers if m.ns == "plan"]
+    assert max(plan) < min(prob) - 0.05
 
 
 # ---- marker messages ----------------------------------------------------------------------

@@ -132,15 +132,18 @@ class GuiController:
         v = self.view
         if reply.action is not None and reply.action.name and reply.description:
             v.action_lines = list(reply.description)
-        if service in DETECTING:
-            v.world_lines = list(reply.description) + list(reply.notes)
+        if service in DETECTING and reply.notes:
+            v.world_notes = list(reply.notes)
         if service in DEMONSTRATING and reply.description:
             v.demo_lines = list(reply.description)
         if service == "show_hints":
-            v.hint_lines = list(reply.description)
+            # the hints themselves (the reply's description goes on with the whole model)
+            v.hint_lines = list(reply.plan.hints) if reply.plan is not None else \
+                list(reply.description)
             v.hints_for = cmd.get("problem", "")
-        if service in ("detect_conditions", "start_demo", "stop_demo"):
-            self.display.focus = "demonstration" if service != "detect_conditions" \
+            self.display.focus = "plan"
+        if service in ("detect_conditions", "start_demo", "stop_demo", "detect_world"):
+            self.display.focus = "demonstration" if service in ("start_demo", "stop_demo") \
                 else "perception"
         if service == "detect_initial_state":
             self.display.focus = "problem"

@@ -177,21 +177,23 @@ def main_menu_marker(position, frame: str = "base", title: str = "iRoPro menu",
 # ---- text panels ----------------------------------------------------------------------------
 @dataclass
 class PanelLayout:
-    """Where each panel's first line goes (in `frame`), and how big text is. Panels grow
-    downwards; text faces the viewer wherever the camera is."""
+    """Where panels go (in `frame`) and how big text is. Each column has a top; its panels are
+    stacked downwards one after the other, so a longer panel pushes the next one down instead
+    of running into it. Text faces the viewer wherever the camera is."""
 
     frame: str = "base"
     text_height: float = 0.052
     line_spacing: float = 1.28
-    focus_scale: float = 1.15
-    anchors: Dict[str, Tuple[float, float, float]] = field(default_factory=lambda: {
-        "status": (0.0, 0.0, 1.5),
-        "action model": (-0.1, -1.5, 1.2),
-        "problem": (-0.1, 1.5, 1.2),
-        "plan": (-0.1, 1.5, 0.26),
-        "hints": (-0.1, 1.5, -0.2),
-        "perception": (0.3, 0.0, 1.1),
+    focus_scale: float = 1.1
+    gap: float = 0.06
+    columns: Dict[str, Tuple[float, float, float]] = field(default_factory=lambda: {
+        "top": (0.0, 0.0, 1.5),          # the status line, above the robot
+        "left": (-0.1, -1.6, 1.2),       # the action side: action model / perception
+        "right": (-0.1, 1.6, 1.2),       # the problem and its plan
     })
+    column_of: Dict[str, str] = field(default_factory=lambda: {
+        "status": "top", "action model": "left", "perception": "left",
+        "problem": "right", "plan": "right"})
 
 
 def panel_markers(panels: Sequence[Panel], layout: PanelLayout, stamp=None) -> MarkerArray:
@@ -202,11 +204,12 @@ def panel_markers(panels: Sequence[Panel], layout: PanelLayout, stamp=None) -> M
     clear.action = Marker.DELETEALL
     clear.header.frame_id = layout.frame
     out.markers.append(clear)
+    tops = {name: list(xyz) for name, xyz in layout.columns.items()}
     for panel in panels:
-        anchor = layout.anchors.get(panel.name)
-        if anchor is None:
+        col = tops.get(layout.column_of.get(panel.name, ""))
+        if col is None:
             continue
-        x, y, z = anchor
+        x, y, z = col
         size = layout.text_height * (layout.focus_scale if panel.focused else 1.0)
         for i, line in enumerate(panel.lines):
             h = size * line.scale
@@ -219,4 +222,5 @@ def panel_markers(panels: Sequence[Panel], layout: PanelLayout, stamp=None) -> M
             m.action = Marker.ADD
             out.markers.append(m)
             z -= h * layout.line_spacing
+        col[2] = z - layout.gap
     return out

@@ -48,6 +48,22 @@ class Drag:
     last: tuple              # gripper position then
 
 
+class ParamError(ValueError):
+    """A ~param the node cannot use (the message names it)."""
+
+
+def vector_param(name, default, n=3, value=None):
+    """~name as n finite numbers, or ParamError naming it."""
+    v = rospy.get_param("~" + name, default) if value is None else value
+    try:
+        out = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        out = ()
+    if len(out) != n or not all(math.isfinite(x) for x in out):
+        raise ParamError(f"~{name} must be {n} numbers (x, y, z in base), got {v!r}")
+    return out
+
+
 def _dist(a, b) -> float:
     return math.sqrt(sum((x - y) ** 2 for x, y in zip(a, b)))
 
@@ -62,15 +78,20 @@ class GuiNode:
         self.core_ns = p("core_namespace", "/iropro_core").rstrip("/")
         self.shelf_ns = p("shelf_namespace", "/shelf").rstrip("/")
         self.teach_prefix = p("teach_topic_prefix", "/sim/teach_target").rstrip("/")
-        self.menu_position = tuple(p("menu_position", [0.6, -1.55, 0.38]))
+        self.menu_position = vector_param("menu_position", [0.6, -1.55, 0.25])
         self.pose_rate = float(p("pose_rate", 5.0))
         self.reach_timeout = float(p("reach_timeout", 3.0))
         self.reach_tolerance = float(p("reach_tolerance", 0.02))
         self.layout = markers.PanelLayout(frame=self.frame,
                                           text_height=float(p("text_height", 0.052)))
-        anchors = p("panel_anchors", {})
-        for name, xyz in (anchors or {}).items():
-            self.layout.anchors[name.replace("_", " ")] = tuple(xyz)
+        columns = p("panel_columns", {}) or {}
+        if not isinstance(columns, dict):
+            raise ParamError(f"~panel_columns must map column names (top, left, right) to "
+                             f"[x, y, z], got {columns!r}")
+        for name, xyz in columns.items():
+            if name not in self.layout.columns:
+                raise ParamError(f"~panel_columns: unknown column '{name}' (top, left, right)")
+            self.layout.columns[name] = vector_param(f"panel_columns/{name}", xyz, value=xyz)
 
         self.client = RosCoreClient(self.core_ns, self.shelf_ns,
                                     wait=float(p("service_wait", 2.0)))
@@ -479,7 +500,7 @@ def main():
     rospy.init_node("gui")
     try:
         GuiNode()
-    except yamlio.InputError as exc:
+    except (yamlio.InputError, ParamError) as exc:
         rospy.logfatal("gui: %s", exc)
         raise SystemExit(1)
     rospy.spin()

@@ -25,7 +25,7 @@ BUSY: Color = (1.0, 0.93, 0.3)
 
 OUTCOME_COLORS = {OUTCOME_PLAN_FOUND: GOOD, OUTCOME_GOAL_TRUE: TITLE, OUTCOME_NO_PLAN: BAD}
 LEVEL_COLORS = {"info": TEXT, "ok": GOOD, "refused": BAD, "warning": WARN, "busy": BUSY}
-WIDTH = 56              # characters per line before wrapping
+WIDTH = 52              # characters per line before wrapping
 MAX_LINES = 16          # per panel; the rest is summarised in one line
 
 
@@ -169,6 +169,8 @@ def state_summary(vocabulary: Vocabulary, facts, full: bool = False) -> List[str
 
 
 def plan_panel(view: CoreView, display: Display) -> Panel:
+    """The last plan of the open problem, its execution step by step, and why there is no
+    plan (the hints of the last Show hints, else those the solve gave)."""
     p = Panel("plan", focused=display.focus == "plan")
     pr = view.problem.name if view.problem and view.problem.name else ""
     plan = view.plan_for(pr) if pr else view.plan
@@ -197,8 +199,6 @@ def plan_panel(view: CoreView, display: Display) -> Panel:
             p.add(label + f"   - {prog.state}", BAD)
         else:
             p.add(label)
-    for h in plan.hints[:3]:
-        p.add("hint: " + h, WARN)
     if running:
         if prog.state == "running":
             p.add(f"executing: {prog.text}", BUSY)
@@ -206,51 +206,44 @@ def plan_panel(view: CoreView, display: Display) -> Panel:
             p.add(f"executed: {prog.message}", GOOD)
         else:
             p.add(f"execution {prog.state}: {prog.message}", BAD)
-    return p.clip(24 if p.focused else MAX_LINES)
+    hints = view.hint_lines if view.hints_for.lower() == plan.problem.lower() else plan.hints
+    if hints:
+        p.add("WHY (hints):" if plan.outcome != OUTCOME_PLAN_FOUND else "HINTS:", WARN)
+        for h in hints:
+            p.add(h, WARN, indent="  ")
+    elif plan.outcome not in (OUTCOME_PLAN_FOUND, OUTCOME_GOAL_TRUE, ""):
+        p.add("Problems > Show hints says why", DIM)
+    return p.clip(24 if p.focused else 13)
 
 
-def hints_panel(view: CoreView, display: Display) -> Optional[Panel]:
-    pr = view.problem.name if view.problem and view.problem.name else ""
-    if not view.hint_lines or view.hints_for.lower() != pr.lower():
-        return None
-    p = Panel("hints", focused=False)
-    p.title(f"Hints for {view.hints_for}", WARN)
-    for line in view.hint_lines:
-        p.add(line, WARN if not line.startswith(("problem ", "initially", "goal", "when",
-                                                 "then")) else DIM)
-    return p.clip(12)
-
-
-def perception_panel(view: CoreView, display: Display,
-                     vocabulary: Vocabulary) -> Optional[Panel]:
-    if display.focus != "perception":
-        return None
+def perception_panel(view: CoreView, display: Display, vocabulary: Vocabulary) -> Panel:
+    """What the last detection saw, and why: each object's type and place, in English."""
     p = Panel("perception", focused=True)
     p.title("What the robot sees")
     if view.world is None:
         p.add("nothing detected yet: Actions > Demonstration > Detect, or Problems > Detect",
               DIM)
         return p
-    objs = [lm for lm in view.world.landmarks.values() if lm.kind == "object"]
-    p.add(", ".join(f"{lm.name} ({lm.type})" for lm in objs) or "no objects")
-    for line in view.world_lines or _facts_with_reasons(view, vocabulary):
-        p.add(line, DIM, indent="  ")
-    return p.clip(24)
-
-
-def _facts_with_reasons(view: CoreView, vocabulary: Vocabulary) -> List[str]:
     w = view.world
-    out = []
+    objs = [lm for lm in w.landmarks.values() if lm.kind == "object"]
+    p.add(", ".join(f"{lm.name} ({lm.type})" for lm in objs) or "no objects")
+    notes = {n.split(":", 1)[0]: n.split(":", 1)[1].strip() for n in view.world_notes if ":" in n}
+    for lm in objs:
+        if lm.name in notes:
+            p.add(f"{lm.name}: {notes[lm.name]}", DIM, indent="  ")
     for f in w.facts:
-        r = w.reason(f)
-        out.append(vocabulary.english(f) + (f"  ({r})" if r else ""))
-    return out
+        if f.name == "on":
+            r = w.reason(f)
+            p.add(vocabulary.english(f) + (f" ({r})" if r else ""), indent="  ")
+    for line in state_summary(vocabulary, [f for f in w.facts if f.name != "on"]):
+        p.add(line, DIM, indent="  ")
+    return p.clip(15)
 
 
 def all_panels(view: CoreView, display: Display, vocabulary: Vocabulary, cell=None) -> List[Panel]:
-    out = [status_panel(view, display), action_panel(view, display, vocabulary, cell),
-           problem_panel(view, display, vocabulary), plan_panel(view, display)]
-    for extra in (hints_panel(view, display), perception_panel(view, display, vocabulary)):
-        if extra is not None:
-            out.append(extra)
-    return out
+    """Status on top; the action side (action model, or what perception saw) on the left; the
+    problem and its plan on the right (markers.PanelLayout stacks each column)."""
+    left = perception_panel(view, display, vocabulary) if display.focus == "perception" \
+        else action_panel(view, display, vocabulary, cell)
+    return [status_panel(view, display), left, problem_panel(view, display, vocabulary),
+            plan_panel(view, display)]

@@ -79,10 +79,10 @@ class CoreView:
     problem: Optional[Problem] = None
     problem_names: List[str] = field(default_factory=list)
     plan: Optional[PlanView] = None
-    hint_lines: List[str] = field(default_factory=list)       # the last show_hints
+    hint_lines: List[str] = field(default_factory=list)       # the last Show hints
     hints_for: str = ""                                       # the problem they are about
     world: Optional[WorldState] = None
-    world_lines: List[str] = field(default_factory=list)      # facts with reasons, notes
+    world_notes: List[str] = field(default_factory=list)      # "obj1: why its type and place"
     demo_lines: List[str] = field(default_factory=list)       # the last demonstration reply
     shelf: Optional[ShelfView] = None
     progress: Progress = field(default_factory=Progress)
