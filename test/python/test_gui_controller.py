@@ -213,7 +213,7 @@ def test_show_hints_and_no_plan_in_red(gui):
     click(controller, "Problems", "Show hints")
     assert controller.view.hint_lines and controller.view.hints_for == "problem1"
     text = panels.plan_panel(controller.view, controller.display).text
-    assert "to's type" in text and "WHY (hints):" in text
+    assert "to's type" in " ".join(text.split()) and "WHY (hints):" in text
 
 
 def test_replay_runs_the_demonstration_on_the_scene_as_it_is_now(gui):

@@ -25,7 +25,7 @@ def test_the_action_panel_reads_as_english():
     p = panels.action_panel(view(), Display(), VOCAB, CELL)
     text = p.text
     assert p.lines[0].text == "Action move  (right arm, suction)"
-    assert "parameters: obj (base), from (position), to (position)" in text
+    assert "works on: obj (base), from (position), to (position)" in text
     assert "  obj is on from" in text and "  to is not clear" in text
     deleted = [l for l in p.lines if l.text.strip() == "obj is not on from"][0]
     added = [l for l in p.lines if l.text.strip() == "obj is on to"][0]

@@ -95,7 +95,7 @@ def action_panel(view: CoreView, display: Display, vocabulary: Vocabulary, cell=
     gripper = cell.arms[a.arm].gripper if cell is not None and a.arm in cell.arms else ""
     p.title(f"Action {a.name}  ({a.arm} arm" + (f", {gripper})" if gripper else ")"))
     params = ", ".join(f"{parameter_label(x.name)} ({x.type})" for x in a.parameters)
-    p.add("parameters: " + (params or "none yet (demonstrate, then generate)"))
+    p.add("works on: " + (params or "nothing yet (demonstrate, then generate)"))
     p.add("WHEN (preconditions):", TITLE)
     if not a.preconditions:
         p.add("always (no preconditions)", DIM, indent="  ")
