@@ -56,3 +56,12 @@ def test_every_core_service_the_menus_use_has_a_type():
             srv_type._request_class(**cmd.request())       # the fields exist and type-check
         if cmd.kind == "shelf":
             ros_client.SHELF_TYPES[cmd.service]._request_class(**cmd.request())
+
+
+def test_bad_position_params_are_refused_by_name():
+    import pytest
+    from iropro.gui.node import ParamError, vector_param
+    assert vector_param("menu_position", None, value=[0.6, -1.5, "0.3"]) == (0.6, -1.5, 0.3)
+    for bad in ([0.6, -1.5], "left", [0.1, float("nan"), 0.2], None):
+        with pytest.raises(ParamError, match=r"~menu_position must be 3 numbers"):
+            vector_param("menu_position", None, value=bad if bad is not None else 5)
