@@ -1,0 +1,84 @@
+#pragma once
+// The planner as one call: PDDL text in, an outcome out. Parse, ground (relaxed reachability may
+// already prove the task unsolvable), then FF's strategy: enforced hill-climbing with helpful
+// operators, and if that gives up, a complete greedy best-first search. Every way of not finding a
+// plan is a distinct outcome, and the ones that mean "no plan" carry hint material.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "iropro/planner/grounder.h"
+#include "iropro/planner/search_engine.h"
+
+namespace iropro {
+namespace planner {
+
+/// Numbered as in srv/Plan.srv.
+enum class PlanOutcome : uint8_t {
+  kPlanFound = 0,
+  kEmptyPlan = 1,    ///< the goal holds in the initial state
+  kUnsolvable = 2,   ///< proved: relaxed reachability, or a complete search ran out of states
+  kTimeLimit = 3,
+  kMemoryLimit = 4,
+  kParseError = 5,   ///< message says file, line, column and what was expected
+};
+const char* outcomeName(PlanOutcome outcome);
+
+struct PlanStep {
+  std::string action;             ///< the domain's spelling
+  std::vector<std::string> args;  ///< the problem's spelling
+  /// "(move-grip obj1 posA posB)"
+  std::string pddl() const;
+};
+
+struct PlannerOptions {
+  double time_limit_s = 0;          ///< <= 0: none
+  std::size_t memory_limit_mb = 0;  ///< 0: none (resident set size of the whole process)
+  bool enforced_hill_climbing = true;
+  bool helpful_pruning = true;       ///< EHC looks at helpful operators only (FF's default)
+  bool added_goal_deletion = true;   ///< EHC's goal-ordering pruning (FF's default)
+  bool goal_agenda = true;           ///< EHC reaches ordered groups of goals one after another
+  uint64_t plateau_limit = 20000;    ///< EHC hands over after a plateau this large (0 = never)
+  bool best_first_fallback = true;   ///< the complete search after EHC gives up
+};
+
+struct PlannerResult {
+  PlanOutcome outcome = PlanOutcome::kParseError;
+  std::vector<PlanStep> steps;
+  std::string message;
+  std::vector<std::string> warnings;
+  std::vector<std::string> unreachable_goals;
+  std::vector<std::string> impossible_actions;
+  double seconds = 0;
+  double parse_seconds = 0, ground_seconds = 0, search_seconds = 0;
+  SearchStatistics search;
+  GroundingStatistics grounding;
+  std::string solved_by;  ///< which stage settled the outcome
+};
+
+class Planner {
+ public:
+  explicit Planner(PlannerOptions options = {}) : options_(options) {}
+  void setProgressCallback(ProgressCallback cb) { progress_ = std::move(cb); }
+
+  /// Never throws for bad input: errors come back as kParseError (or a limit outcome).
+  PlannerResult solve(std::string_view domain_text, const std::string& domain_source, std::string_view problem_text,
+                      const std::string& problem_source) const;
+
+ private:
+  void report(const std::string& line) const {
+    if (progress_) progress_(line);
+  }
+  void search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const;
+
+  PlannerOptions options_;
+  ProgressCallback progress_;
+};
+
+/// The plan in IPC format: one "(action args...)" per line.
+std::string formatPlan(const std::vector<PlanStep>& steps);
+
+}  // namespace planner
+}  // namespace iropro

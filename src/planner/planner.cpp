@@ -1,0 +1,210 @@
+#include "iropro/planner/planner.h"
+
+#include <chrono>
+#include <cstdio>
+#include <new>
+
+#include "iropro/planner/enforced_hill_climbing.h"
+#include "iropro/planner/ff_heuristic.h"
+#include "iropro/planner/goal_agenda.h"
+#include "iropro/planner/greedy_best_first_search.h"
+#include "iropro/planner/pddl_parser.h"
+
+namespace iropro {
+namespace planner {
+
+const char* outcomeName(PlanOutcome outcome) {
+  switch (outcome) {
+    case PlanOutcome::kPlanFound: return "plan found";
+    case PlanOutcome::kEmptyPlan: return "empty plan";
+    case PlanOutcome::kUnsolvable: return "unsolvable";
+    case PlanOutcome::kTimeLimit: return "time limit";
+    case PlanOutcome::kMemoryLimit: return "memory limit";
+    case PlanOutcome::kParseError: return "parse error";
+  }
+  return "?";
+}
+
+std::string PlanStep::pddl() const {
+  std::string s = "(" + action;
+  for (const std::string& a : args) s += " " + a;
+  return s + ")";
+}
+
+std::string formatPlan(const std::vector<PlanStep>& steps) {
+  std::string out;
+  for (const PlanStep& s : steps) out += s.pddl() + "\n";
+  return out;
+}
+
+namespace {
+double since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+std::string ms(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f ms", seconds * 1000.0);
+  return buf;
+}
+}  // namespace
+
+void Planner::search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const {
+  FFHeuristic h(*task);
+  auto finish = [&](const SearchEngine& engine) {
+    r.search.add(engine.statistics());
+    if (r.search.initial_h < 0) r.search.initial_h = engine.statistics().initial_h;
+  };
+  auto adopt = [&](const std::vector<int>& plan) {
+    for (int op : plan) r.steps.push_back(PlanStep{task->operatorName(op), task->operatorArguments(op)});
+    r.outcome = PlanOutcome::kPlanFound;
+  };
+  if (options_.enforced_hill_climbing) {
+    EnforcedHillClimbing ehc(*task, h, limits);
+    ehc.setProgressCallback(progress_);
+    ehc.setUseAllOperators(!options_.helpful_pruning);
+    ehc.setAddedGoalDeletion(options_.added_goal_deletion);
+    ehc.setPlateauLimit(options_.plateau_limit);
+    if (options_.goal_agenda) {
+      GoalAgenda agenda(*task, &limits);
+      if (agenda.groups().size() > 1) {
+        report("goal agenda: " + std::to_string(agenda.groups().size()) + " stages from " +
+               std::to_string(agenda.orderings()) + " goal orderings" +
+               (agenda.usedMutexes() ? " (h^2 mutexes)" : " (estimated)"));
+        ehc.setGoalAgenda(agenda.groups());
+      }
+    }
+    SearchStatus st;
+    try {
+      st = ehc.search();
+    } catch (...) {
+      finish(ehc);
+      throw;
+    }
+    finish(ehc);
+    if (st == SearchStatus::kSolved) {
+      adopt(ehc.plan());
+      r.solved_by = ehc.name();
+      return;
+    }
+    if (!options_.best_first_fallback) {
+      r.outcome = PlanOutcome::kUnsolvable;
+      r.solved_by = ehc.name();
+      r.message = "enforced hill-climbing gave up and the complete search is switched off: no plan found";
+      return;
+    }
+    report("switching to the complete search");
+  }
+  GreedyBestFirstSearch gbfs(*task, h, limits);
+  gbfs.setProgressCallback(progress_);
+  SearchStatus st;
+  try {
+    st = gbfs.search();
+  } catch (...) {
+    finish(gbfs);
+    throw;
+  }
+  finish(gbfs);
+  r.solved_by = gbfs.name();
+  if (st == SearchStatus::kSolved) {
+    adopt(gbfs.plan());
+    return;
+  }
+  r.outcome = PlanOutcome::kUnsolvable;
+  r.message = "no plan exists: the complete search visited all " + std::to_string(r.search.expanded) +
+              " reachable states that are not dead ends";
+}
+
+PlannerResult Planner::solve(std::string_view domain_text, const std::string& domain_source,
+                             std::string_view problem_text, const std::string& problem_source) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchLimits limits(options_.time_limit_s, options_.memory_limit_mb);
+  PlannerResult r;
+  std::shared_ptr<const GroundTask> task;
+  auto stage = "parsing";
+  try {
+    std::shared_ptr<LiftedTask> lifted;
+    try {
+      lifted = std::make_shared<LiftedTask>(parseTask(domain_text, domain_source, problem_text, problem_source));
+    } catch (const ParseError& e) {
+      r.outcome = PlanOutcome::kParseError;
+      r.message = e.what();
+      r.seconds = since(t0);
+      report(r.message);
+      return r;
+    }
+    r.warnings = lifted->warnings;
+    r.parse_seconds = since(t0);
+    report("parsed domain " + lifted->domain->name + " and problem " + lifted->problem_name + " in " +
+           ms(r.parse_seconds) + ": " + std::to_string(lifted->domain->actions.size()) + " actions, " +
+           std::to_string(lifted->objects.size()) + " objects, " + std::to_string(lifted->init.size()) +
+           " initial facts, " + std::to_string(lifted->goal.size()) + " goal literals");
+    for (const std::string& w : r.warnings) report(w);
+
+    stage = "grounding";
+    const auto tg = std::chrono::steady_clock::now();
+    Grounder grounder(lifted);
+    grounder.setLimits(&limits);
+    GroundingResult g = grounder.ground();
+    r.ground_seconds = since(tg);
+    r.grounding = g.stats;
+    r.unreachable_goals = g.unreachable_goals;
+    r.impossible_actions = g.impossible_actions;
+    report("grounded in " + ms(r.ground_seconds) + ": " + std::to_string(g.stats.reachable_operators) +
+           " reachable actions, " + std::to_string(g.stats.static_predicates) + " static predicates; " +
+           std::to_string(g.stats.facts) + " facts and " + std::to_string(g.stats.operators) +
+           " operators relevant to the goal");
+    for (const std::string& a : r.impossible_actions) report("never applicable: " + a);
+    if (!g.task) {
+      r.outcome = PlanOutcome::kUnsolvable;
+      r.solved_by = "relaxed reachability";
+      r.message = "no plan exists: " + std::to_string(r.unreachable_goals.size()) + " goal fact" +
+                  (r.unreachable_goals.size() == 1 ? " is" : "s are") +
+                  " unreachable even when delete effects are ignored";
+      for (const std::string& u : r.unreachable_goals) report("unreachable goal: " + u);
+      report(r.message);
+      r.seconds = since(t0);
+      return r;
+    }
+    task = g.task;
+    std::vector<StateWord> init = initialState(*task);
+    if (satisfiesGoal(*task, init.data())) {
+      r.outcome = PlanOutcome::kEmptyPlan;
+      r.solved_by = "initial state";
+      r.message = "the goal already holds in the initial state: the plan is empty";
+      r.impossible_actions.clear();
+      report(r.message);
+      r.seconds = since(t0);
+      return r;
+    }
+    stage = "search";
+    const auto ts = std::chrono::steady_clock::now();
+    try {
+      search(task, limits, r);
+    } catch (...) {
+      r.search_seconds = since(ts);
+      throw;
+    }
+    r.search_seconds = since(ts);
+    if (r.outcome == PlanOutcome::kPlanFound) {
+      r.impossible_actions.clear();
+      r.message = "plan found: " + std::to_string(r.steps.size()) + " steps by " + r.solved_by;
+    }
+  } catch (const LimitExceeded& e) {
+    r.outcome = e.kind() == LimitExceeded::kTime ? PlanOutcome::kTimeLimit : PlanOutcome::kMemoryLimit;
+    r.steps.clear();
+    char limit[64];
+    if (e.kind() == LimitExceeded::kTime) std::snprintf(limit, sizeof limit, "time limit of %g s", options_.time_limit_s);
+    else std::snprintf(limit, sizeof limit, "memory limit of %zu MB", options_.memory_limit_mb);
+    r.message = std::string(limit) + " reached during " + stage;
+  } catch (const std::bad_alloc&) {
+    r.outcome = PlanOutcome::kMemoryLimit;
+    r.steps.clear();
+    r.message = std::string("out of memory during ") + stage;
+  }
+  r.seconds = since(t0);
+  report(r.message);
+  return r;
+}
+
+}  // namespace planner
+}  // namespace iropro

@@ -1,0 +1,113 @@
+#!/usr/bin/env python3
+"""The planner node answers /planner/plan: a plan (checked by the validator), an unsolvable task
+with its hint material, a parse error with its location, and a request's own time limit."""
+import os
+import subprocess
+import tempfile
+import unittest
+
+import rospy
+import rostest
+from roslib.packages import find_node
+
+from iropro.srv import Plan, PlanRequest, PlanResponse
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+THESIS = os.path.join(HERE, "..", "data", "thesis")
+
+
+def read(name):
+    with open(os.path.join(THESIS, name)) as f:
+        return f.read()
+
+
+def hanoi(n):
+    objs = " ".join(f"d{i}" for i in range(1, n + 1))
+    init = [f"(smaller {p} d{i})" for i in range(1, n + 1) for p in ("p1", "p2", "p3")]
+    init += [f"(smaller d{j} d{i})" for i in range(1, n + 1) for j in range(i + 1, n + 1)]
+    init += ["(clear p2)", "(clear p3)", "(clear d1)"] + [f"(on d{i} d{i + 1})" for i in range(1, n)]
+    init.append(f"(on d{n} p1)")
+    return (f"(define (problem h) (:domain hanoi) (:objects p1 p2 p3 {objs}) (:init {' '.join(init)}) "
+            f"(:goal (and (on d{n} p3))))")
+
+
+HANOI_DOMAIN = """(define (domain hanoi) (:requirements :strips)
+  (:predicates (clear ?x) (on ?x ?y) (smaller ?x ?y))
+  (:action move :parameters (?disc ?from ?to)
+    :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
+    :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))"""
+
+
+class PlannerServiceTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_planner_service")
+        rospy.wait_for_service("/planner/plan", timeout=30)
+        cls.plan = rospy.ServiceProxy("/planner/plan", Plan)
+
+    def validate(self, domain, problem, steps):
+        tool = find_node("iropro", "iropro_validate_plan")
+        self.assertTrue(tool, "iropro_validate_plan is not built")
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for name, text in (("d.pddl", domain), ("p.pddl", problem), ("plan", "\n".join(s.text for s in steps))):
+                paths.append(os.path.join(tmp, name))
+                with open(paths[-1], "w") as f:
+                    f.write(text)
+            r = subprocess.run([tool[0]] + paths, capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+
+    def test_plan_found_uses_the_problems_spelling(self):
+        domain, problem = read("domain.pddl"), read("swap.pddl")
+        resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, time_limit=0))
+        self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+        self.assertGreaterEqual(len(resp.steps), 3)
+        for s in resp.steps:
+            self.assertIn(s.action, ("move-vacuum", "move-grip", "side-pp"))
+            self.assertEqual(s.text, "(" + " ".join([s.action] + list(s.args)) + ")")
+            for a in s.args:
+                self.assertIn(a, ("obj1", "obj2", "posA", "posB", "posC", "posM"))  # not lower-cased
+        self.validate(domain, problem, resp.steps)
+        # Appendix F's habits come back as warnings, with their place in the text.
+        self.assertIn("problem:13:8: warning: the goal is a list of facts without (and ...); read as their "
+                      "conjunction", resp.warnings)
+        self.assertTrue(any("negated initial fact (not (clear posB)) ignored" in w for w in resp.warnings))
+        self.assertGreater(resp.expanded_states, 0)
+        self.assertGreater(resp.seconds, 0.0)
+
+    def test_unsolvable_comes_with_hint_material(self):
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=read("blocks-world-task2.pddl")))
+        self.assertEqual(resp.outcome, PlanResponse.UNSOLVABLE, resp.message)
+        self.assertEqual(list(resp.unreachable_goals), ["(on obj4 obj3)", "(on obj2 obj4)"])
+        self.assertEqual(len(resp.impossible_actions), 1)
+        self.assertTrue(resp.impossible_actions[0].startswith("side-pp: "), resp.impossible_actions)
+        self.assertEqual(len(resp.steps), 0)
+        self.assertIn("unreachable", resp.message)
+
+    def test_empty_plan(self):
+        problem = ("(define (problem done) (:domain iRoPro) (:objects posA - position obj1 - cube) "
+                   "(:init (on obj1 posA) (clear obj1)) (:goal (and (on obj1 posA))))")
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=problem))
+        self.assertEqual(resp.outcome, PlanResponse.EMPTY_PLAN, resp.message)
+        self.assertEqual(len(resp.steps), 0)
+
+    def test_parse_error_says_where(self):
+        problem = "(define (problem b) (:domain iRoPro)\n  (:objects x - sphere) (:goal (clear x)))"
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=problem))
+        self.assertEqual(resp.outcome, PlanResponse.PARSE_ERROR)
+        self.assertEqual(resp.message, "problem:2:17: error: unknown type 'sphere'")
+        resp = self.plan(PlanRequest(domain_pddl="(define (domain d)", problem_pddl=problem))
+        self.assertEqual(resp.outcome, PlanResponse.PARSE_ERROR)
+        self.assertTrue(resp.message.startswith("domain:1:1: error: unbalanced '('"), resp.message)
+
+    def test_request_time_limit(self):
+        resp = self.plan(PlanRequest(domain_pddl=HANOI_DOMAIN, problem_pddl=hanoi(18), time_limit=0.3))
+        self.assertEqual(resp.outcome, PlanResponse.TIME_LIMIT, resp.message)
+        self.assertLess(resp.seconds, 3.0)
+        # The node is still there afterwards.
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=read("house.pddl")))
+        self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("iropro", "planner_service", PlannerServiceTest)
