@@ -235,10 +235,16 @@ def main():
     load1 = os.getloadavg()
 
     # Per-domain table.
-    lines = ["", "| domain | solved / tasks | FF (issue) | invalid | overlap with baseline.csv | median time ratio vs FF | "
-             "median ours / FF (s) | median memory ratio vs FF | max memory ratio |",
+    sample = "the 199 tasks of baseline.csv" if args.baseline_set else (
+        "first 3 per domain (--quick)" if args.quick else "first ten per domain, then larger until 3 failures in a row")
+    lines = ["", f"Sample: {sample}. FF (issue): FF 2.3's solved/tasks on the issue's sample. baseline.csv: of the "
+             "tasks run here that baseline.csv also has, how many we / FF solved. Time and memory ratios: ours / FF per "
+             "task, over the tasks both solved (median; the memory column also gives the largest ratio).", "",
+             "| domain | solved / tasks | FF (issue) | baseline.csv: ours / FF / tasks | invalid | median time ratio | "
+             "median s ours / FF | median memory ratio | max memory ratio |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     tot_s = tot_t = tot_ff_s = tot_ff_t = tot_bad = 0
+    tot_bo = tot_bf = tot_bt = 0
     all_ratios, all_mem = [], []
     csv_rows = []
     for d in domains:
@@ -246,10 +252,15 @@ def main():
         solved = sum(r["solved"] for r in rows)
         bad = sum(r["valid"] is False for r in rows)
         ratios, mem, ours_t, ff_t = [], [], [], []
+        b_ours = b_ff = b_tasks = 0
         for r in rows:
             b = ff.get((d, r["problem"]))
             csv_rows.append([d, r["problem"], int(r["solved"]), r["valid"], r["length"], f"{r['wall']:.4f}",
                              f"{r['rss']:.1f}", r["rc"]])
+            if b:
+                b_tasks += 1
+                b_ours += int(r["solved"])
+                b_ff += int(b["solved"] == "1")
             if b and b["solved"] == "1" and r["solved"]:
                 fw, fm = float(b["wall_seconds"]), float(b["peak_rss_mb"])
                 ratios.append(r["wall"] / fw)
@@ -266,12 +277,17 @@ def main():
             tot_ff_s += fs
             tot_ff_t += ft
         ff_txt = f"{fs}/{ft}" if fs is not None else "-"
-        verdict = "" if fs is None or solved >= fs else " (fewer)"
-        lines.append(f"| {d} | {solved}/{len(rows)}{verdict} | {ff_txt} | {bad} | {len(ratios)} | {fmt(median(ratios))} | "
+        verdict = "" if fs is None or solved >= fs or args.baseline_set or args.quick else " (fewer)"
+        tot_bo += b_ours
+        tot_bf += b_ff
+        tot_bt += b_tasks
+        lines.append(f"| {d} | {solved}/{len(rows)}{verdict} | {ff_txt} | {b_ours} / {b_ff} / {b_tasks} | {bad} | "
+                     f"{fmt(median(ratios))} | "
                      f"{fmt(median(ours_t), '{:.3f}')} / {fmt(median(ff_t), '{:.3f}')} | {fmt(median(mem))} | "
                      f"{fmt(max(mem) if mem else None)} |")
-    lines.append(f"| **all** | **{tot_s}/{tot_t}** | **{tot_ff_s}/{tot_ff_t}** | {tot_bad} | {len(all_ratios)} | "
-                 f"**{fmt(median(all_ratios))}** | | **{fmt(median(all_mem))}** | {fmt(max(all_mem) if all_mem else None)} |")
+    lines.append(f"| **all** | **{tot_s}/{tot_t}** | **{tot_ff_s}/{tot_ff_t}** | **{tot_bo} / {tot_bf} / {tot_bt}** | "
+                 f"{tot_bad} | **{fmt(median(all_ratios))}** ({len(all_ratios)} tasks) | | **{fmt(median(all_mem))}** | "
+                 f"{fmt(max(all_mem) if all_mem else None)} |")
     print("\n".join(lines))
 
     th = thesis_times(args)

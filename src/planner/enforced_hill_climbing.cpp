@@ -74,7 +74,28 @@ SearchStatus EnforcedHillClimbing::climb(size_t stage, size_t stages) {
   if (stages > 1) report("  " + where + "h = " + std::to_string(h) + " at depth " + std::to_string(plan_.size()));
   while (!stageDone(current_.data())) {
     int better = 0;
-    if (!improve(h, better)) {
+    bool found = improve(h, better);
+    if (!found && !use_all_ && retry_all_ && !plateau_too_large_) {
+      // Every helpful path from here was tried: try once more with all applicable operators and
+      // without added-goal-deletion pruning (either can hide the way out), then carry on as before.
+      use_all_ = true;
+      const bool agd = added_goal_deletion_;
+      added_goal_deletion_ = false;
+      successors_.applicableOperators(current_.data(), current_ops_);
+      found = improve(h, better);
+      use_all_ = false;
+      added_goal_deletion_ = agd;
+      if (found) {
+        ++full_retries_;
+        evaluate(current_.data());  // the heuristic's helpful operators are those of current_ again
+        collectOperators(current_.data(), current_ops_);
+        h = better;
+        report("  h = " + std::to_string(h) + " at depth " + std::to_string(plan_.size()) +
+               " (escaped with all operators)");
+        continue;
+      }
+    }
+    if (!found) {
       report("enforced hill-climbing: " + where +
              (plateau_too_large_ ? "plateau of more than " + std::to_string(plateau_limit_) + " states"
                                  : std::string("no better state reachable")) +

@@ -8,19 +8,15 @@ namespace planner {
 void GreedyBestFirstSearch::BucketQueue::push(int key, Entry e) {
   const size_t k = size_t(key);
   if (k >= buckets_.size()) buckets_.resize(k + 1);
-  buckets_[k].items.push_back(e);
+  buckets_[k].push_back(e);
   if (size_ == 0 || k < min_) min_ = k;
   ++size_;
 }
 
 GreedyBestFirstSearch::Entry GreedyBestFirstSearch::BucketQueue::pop() {
-  while (buckets_[min_].head == buckets_[min_].items.size()) ++min_;
-  Bucket& b = buckets_[min_];
-  Entry e = b.items[b.head++];
-  if (b.head == b.items.size()) {
-    b.items.clear();
-    b.head = 0;
-  }
+  while (buckets_[min_].empty()) ++min_;
+  Entry e = buckets_[min_].front();
+  buckets_[min_].pop_front();
   --size_;
   return e;
 }

@@ -60,6 +60,30 @@ struct PreparedSchema {
   int phase2_instances = 0;
 };
 
+/// fact -> operators lists from operator -> facts lists, for the operators `keep` accepts; with
+/// `unless`, an operator is left out of the list of a fact that is also in its `unless` list.
+template <typename Keep>
+IdLists invertLists(int num_facts, const IdLists& lists, Keep keep, const IdLists* unless = nullptr) {
+  IdLists out;
+  out.start.assign(size_t(num_facts) + 1, 0);
+  auto included = [&](int o, int f) {
+    return !unless || !std::binary_search((*unless)[o].begin(), (*unless)[o].end(), f);
+  };
+  const int n = lists.size();
+  for (int o = 0; o < n; ++o)
+    if (keep(o))
+      for (int f : lists[o])
+        if (included(o, f)) ++out.start[size_t(f) + 1];
+  for (int f = 0; f < num_facts; ++f) out.start[size_t(f) + 1] += out.start[size_t(f)];
+  out.data.assign(size_t(out.start[size_t(num_facts)]), 0);
+  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
+  for (int o = 0; o < n; ++o)
+    if (keep(o))
+      for (int f : lists[o])
+        if (included(o, f)) out.data[size_t(fill[f]++)] = o;
+  return out;
+}
+
 }  // namespace
 
 /// The working state of one grounding run.
@@ -498,49 +522,6 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
     return atom_negfact[atom];
   };
 
-  // Operators over facts (before pruning).
-  IdLists pre, add, del;
-  std::vector<int> lp, la, ld;
-  auto sortUnique = [](std::vector<int>& v) {
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-  };
-  for (int g = 0; g < num_actions; ++g) {
-    const int* key = actions_.get(g);
-    const PreparedSchema& ps = schemas_[key[0]];
-    const int* b = key + 1;
-    lp.clear();
-    la.clear();
-    ld.clear();
-    for (int li : ps.positive) {
-      const LiftedLiteral& l = ps.schema->precondition[li];
-      if (!fluent_[l.predicate]) continue;
-      lp.push_back(atom_fact[groundLiteral(ps, l, b, false)]);
-    }
-    for (int li : ps.negative_fluent) {
-      int id = groundLiteral(ps, ps.schema->precondition[li], b, false);
-      if (id >= 0) lp.push_back(negFact(id));  // an atom never reached is always false: no condition
-    }
-    for (const LiftedLiteral& e : ps.schema->effect) {
-      int id = groundLiteral(ps, e, b, false);
-      if (e.negated) {
-        if (id >= 0) ld.push_back(atom_fact[id]);
-      } else {
-        la.push_back(atom_fact[id]);
-      }
-    }
-    sortUnique(lp);
-    sortUnique(la);
-    sortUnique(ld);
-    // Delete-then-add: an atom both deleted and added stays true.
-    ld.erase(std::remove_if(ld.begin(), ld.end(),
-                            [&](int f) { return std::binary_search(la.begin(), la.end(), f); }),
-             ld.end());
-    pre.add(lp);
-    add.add(la);
-    del.add(ld);
-  }
-
   // The goal; decided parts (static facts, equalities, atoms never reached) are settled here.
   std::vector<int> goal;
   std::vector<std::pair<int, const GroundLiteral*>> goal_facts;  // fact, literal (for messages)
@@ -569,23 +550,75 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
       goal_facts.emplace_back(atom_fact[id], &g);
     }
   }
+  // Complementary facts for the negative preconditions (an atom never reached is always false:
+  // no condition, no complementary fact).
+  for (int g = 0; g < num_actions; ++g) {
+    const int* key = actions_.get(g);
+    const PreparedSchema& ps = schemas_[key[0]];
+    for (int li : ps.negative_fluent) {
+      int id = groundLiteral(ps, ps.schema->precondition[li], key + 1, false);
+      if (id >= 0) negFact(id);
+    }
+  }
   const int num_facts = num_positive + int(negfact_atom.size());
 
-  // Complementary facts follow their atoms: added where the atom is deleted and vice versa.
-  // Rebuild add/del with them (a second pass, now that all of them are known).
-  IdLists add2, del2;
-  for (int o = 0; o < num_actions; ++o) {
-    la.assign(add[o].begin(), add[o].end());
-    ld.assign(del[o].begin(), del[o].end());
-    for (int f : del[o])
-      if (atom_negfact[fact_atom[f]] >= 0) la.push_back(atom_negfact[fact_atom[f]]);
-    for (int f : add[o])
-      if (atom_negfact[fact_atom[f]] >= 0) ld.push_back(atom_negfact[fact_atom[f]]);
-    add2.add(la);
-    del2.add(ld);
+  // Operators over facts, in one pass. A complementary fact follows its atom: added where the
+  // atom is deleted, deleted where it is added. Delete-then-add: an atom both deleted and added
+  // stays true, so it leaves the delete list.
+  IdLists pre, add, del;
+  {
+    size_t pre_items = 0, eff_items = 0;
+    for (const PreparedSchema& ps : schemas_) {
+      pre_items += size_t(ps.phase1_instances) * (ps.positive.size() + ps.negative_fluent.size());
+      eff_items += size_t(ps.phase1_instances) * ps.schema->effect.size();
+    }
+    pre.reserve(size_t(num_actions), pre_items);
+    add.reserve(size_t(num_actions), eff_items);
+    del.reserve(size_t(num_actions), eff_items);
   }
-  add = std::move(add2);
-  del = std::move(del2);
+  std::vector<int> lp, la, ld;
+  auto sortUnique = [](std::vector<int>& v) {
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+  };
+  for (int g = 0; g < num_actions; ++g) {
+    const int* key = actions_.get(g);
+    const PreparedSchema& ps = schemas_[key[0]];
+    const int* b = key + 1;
+    lp.clear();
+    la.clear();
+    ld.clear();
+    for (int li : ps.positive) {
+      const LiftedLiteral& l = ps.schema->precondition[li];
+      if (!fluent_[l.predicate]) continue;
+      lp.push_back(atom_fact[groundLiteral(ps, l, b, false)]);
+    }
+    for (int li : ps.negative_fluent) {
+      int id = groundLiteral(ps, ps.schema->precondition[li], b, false);
+      if (id >= 0) lp.push_back(atom_negfact[id]);
+    }
+    for (const LiftedLiteral& e : ps.schema->effect) {
+      int id = groundLiteral(ps, e, b, false);
+      if (e.negated) {
+        if (id >= 0) ld.push_back(atom_fact[id]);
+      } else {
+        la.push_back(atom_fact[id]);
+      }
+    }
+    sortUnique(lp);
+    sortUnique(la);
+    sortUnique(ld);
+    ld.erase(std::remove_if(ld.begin(), ld.end(), [&](int f) { return std::binary_search(la.begin(), la.end(), f); }),
+             ld.end());
+    const size_t na = la.size(), nd = ld.size();
+    for (size_t i = 0; i < nd; ++i)
+      if (atom_negfact[fact_atom[ld[i]]] >= 0) la.push_back(atom_negfact[fact_atom[ld[i]]]);
+    for (size_t i = 0; i < na; ++i)
+      if (atom_negfact[fact_atom[la[i]]] >= 0) ld.push_back(atom_negfact[fact_atom[la[i]]]);
+    pre.add(lp);
+    add.add(la);
+    del.add(ld);
+  }
   std::vector<char> init_true(num_facts, 0);
   for (int f = 0; f < num_positive; ++f) init_true[f] = in_init_[fact_atom[f]];
   for (size_t k = 0; k < negfact_atom.size(); ++k) init_true[num_positive + int(k)] = !in_init_[negfact_atom[k]];
@@ -595,12 +628,9 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
   std::vector<char> op_reached(num_actions, 0);
   {
     std::vector<int> counter(num_actions);
-    std::vector<std::vector<int>> pre_of(num_facts);
+    IdLists pre_of = invertLists(num_facts, pre, [](int) { return true; });
     std::vector<int> agenda;
-    for (int o = 0; o < num_actions; ++o) {
-      counter[o] = pre[o].size();
-      for (int f : pre[o]) pre_of[f].push_back(o);
-    }
+    for (int o = 0; o < num_actions; ++o) counter[o] = pre[o].size();
     auto reach = [&](int f) {
       if (!fact_reached[f]) {
         fact_reached[f] = 1;
@@ -651,12 +681,8 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
   std::vector<char> relevant_fact(num_facts, 0);
   std::vector<char> relevant_op(num_actions, 0);
   {
-    std::vector<std::vector<int>> achievers(num_facts);
-    for (int o = 0; o < num_actions; ++o) {
-      if (!op_reached[o]) continue;
-      for (int f : add[o])
-        if (!std::binary_search(pre[o].begin(), pre[o].end(), f)) achievers[f].push_back(o);
-    }
+    // Operators that add f without already requiring it.
+    IdLists achievers = invertLists(num_facts, add, [&](int o) { return op_reached[o] != 0; }, &pre);
     std::vector<int> agenda;
     auto need = [&](int f) {
       if (!relevant_fact[f]) {
@@ -693,7 +719,7 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
     const int* a = atoms_.get(atom);
     task->fact_predicate.push_back(a[0]);
     task->fact_negated.push_back(neg ? 1 : 0);
-    task->fact_args.add(std::vector<int>(a + 1, a + atoms_.length(atom)));
+    task->fact_args.add(a + 1, a + atoms_.length(atom));
   }
   auto remap = [&](IdRange r, std::vector<int>& out) {
     out.clear();
@@ -704,7 +730,7 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
     if (!relevant_op[o]) continue;
     const int* key = actions_.get(o);
     task->op_schema.push_back(key[0]);
-    task->op_args.add(std::vector<int>(key + 1, key + actions_.length(o)));
+    task->op_args.add(key + 1, key + actions_.length(o));
     remap(pre[o], lp);
     remap(add[o], la);
     remap(del[o], ld);

@@ -29,6 +29,10 @@ class EnforcedHillClimbing : public SearchEngine {
   /// evaluations; 0 = never (FF's behaviour). A plateau that large is better left to the
   /// complete search, which does not restart its open list at every step.
   void setPlateauLimit(uint64_t evaluations) { plateau_limit_ = evaluations; }
+  /// When the breadth-first search over helpful operators runs out of states, run it once more
+  /// from the same state over all applicable operators and without added-goal-deletion pruning
+  /// before giving up (on by default; FF gives up right away).
+  void setRetryWithAllOperators(bool on) { retry_all_ = on; }
   /// FF's added-goal-deletion pruning (on by default): a successor reached by an operator that
   /// adds a goal fact is dropped when the relaxed plan from it deletes that goal again, since the
   /// goal was then achieved too early. Needs a heuristic that is an FFHeuristic.
@@ -49,6 +53,8 @@ class EnforcedHillClimbing : public SearchEngine {
   bool deletesAddedGoal(int op);
 
   uint64_t plateau_limit_ = 0;
+  bool retry_all_ = true;
+  uint64_t full_retries_ = 0;
   bool plateau_too_large_ = false;
   bool use_all_ = false;
   bool added_goal_deletion_ = true;

@@ -6,6 +6,7 @@
 // one with every successor and one with those reached by a helpful operator; the helpful list gets
 // `preferred_boost` extra turns whenever the best h so far improves.
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include "iropro/planner/search_engine.h"
@@ -30,7 +31,8 @@ class GreedyBestFirstSearch : public SearchEngine {
     uint32_t parent;
     int op;
   };
-  /// FIFO buckets by h.
+  /// FIFO buckets by h. Deques, not vectors: an open list can hold hundreds of millions of
+  /// entries, and a vector doubling at that size needs twice the memory for a moment.
   class BucketQueue {
    public:
     void push(int key, Entry e);
@@ -39,11 +41,7 @@ class GreedyBestFirstSearch : public SearchEngine {
     size_t size() const { return size_; }
 
    private:
-    struct Bucket {
-      std::vector<Entry> items;
-      size_t head = 0;
-    };
-    std::vector<Bucket> buckets_;
+    std::vector<std::deque<Entry>> buckets_;
     size_t min_ = 0;
     size_t size_ = 0;
   };

@@ -35,9 +35,14 @@ struct IdLists {
   std::vector<int> data;
   IdRange operator[](int i) const { return IdRange(data.data() + start[i], data.data() + start[i + 1]); }
   int size() const { return int(start.size()) - 1; }
-  void add(const std::vector<int>& list) {
-    data.insert(data.end(), list.begin(), list.end());
+  void add(const std::vector<int>& list) { add(list.data(), list.data() + list.size()); }
+  void add(const int* b, const int* e) {
+    for (const int* p = b; p != e; ++p) data.push_back(*p);
     start.push_back(int(data.size()));
+  }
+  void reserve(size_t lists, size_t items) {
+    start.reserve(lists + 1);
+    data.reserve(items);
   }
 };
 
