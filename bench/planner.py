@@ -88,6 +88,51 @@ def run_planner(args, domain, problem, time_limit, memory_mb):
         return wall, rss, p.returncode, plan, (lines[0] if lines else "")
 
 
+def run_comparator(args, name, domain, problem, time_limit, memory_mb):
+    """A comparator planner on a private copy of the task (pyperplan writes its plan beside the
+    problem): wall seconds, peak RSS (MB, via GNU time when present), solved, plan text."""
+    import resource
+    import shutil
+    venv = args.comparator_venv
+    with tempfile.TemporaryDirectory(prefix=f"iropro-bench-{name}-") as tmp:
+        d, p = os.path.join(tmp, "domain.pddl"), os.path.join(tmp, "problem.pddl")
+        shutil.copyfile(domain, d)
+        shutil.copyfile(problem, p)
+        plan_file = os.path.join(tmp, "plan")
+        if name == "fd":
+            driver = os.path.join(venv, "lib", f"python{sys.version_info.major}.{sys.version_info.minor}",
+                                  "site-packages", "up_fast_downward", "downward", "fast-downward.py")
+            cmd = [os.path.join(venv, "bin", "python"), driver, "--alias", "lama-first", "--plan-file", plan_file, d, p]
+        else:
+            cmd = [os.path.join(venv, "bin", "pyperplan"), "-H", "hff", "-s", "gbf", d, p]
+            plan_file = p + ".soln"
+        rss_file = os.path.join(tmp, "rss")
+        if os.access("/usr/bin/time", os.X_OK):
+            cmd = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
+
+        def limit():
+            resource.setrlimit(resource.RLIMIT_AS, (memory_mb << 20, memory_mb << 20))
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp, preexec_fn=limit)
+        try:
+            proc.wait(timeout=time_limit)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        wall = time.perf_counter() - t0
+        rss = None
+        try:
+            with open(rss_file) as f:
+                rss = int(f.read().strip().splitlines()[-1]) / 1024.0
+        except (OSError, ValueError, IndexError):
+            pass
+        plan = None
+        if wall < time_limit and os.path.exists(plan_file):
+            with open(plan_file) as f:
+                plan = "\n".join(l for l in f.read().splitlines() if l.strip().startswith("("))
+        return wall, rss, plan
+
+
 def validate(args, domain, problem, plan):
     with tempfile.NamedTemporaryFile("w", suffix=".plan", delete=False) as f:
         f.write(plan)
@@ -146,6 +191,13 @@ def bench_domain(args, pool, name):
             fails = 0 if r["solved"] else fails + 1
         i += len(batch)
     rows = [results[p] for p in order]
+    for name in args.comparators:
+        def cjob(p, name=name):
+            wall, rss, plan = run_comparator(args, name, domain, os.path.join(folder, p), args.time, args.memory)
+            ok = plan is not None and validate(args, domain, os.path.join(folder, p), plan)[0]
+            return p, dict(wall=wall, rss=rss, solved=ok, planned=plan is not None)
+        for p, res in [f.result() for f in [pool.submit(cjob, r["problem"]) for r in rows]]:
+            results[p][name] = res
     for r in rows:
         mark = "ok " if r["solved"] else ("BAD" if r["valid"] is False else "-- ")
         print(f"  {mark} {name:24s} {r['problem']:28s} rc={r['rc']} {r['wall']:8.3f}s {r['rss']:7.1f} MB "
@@ -209,10 +261,15 @@ def main():
     ap.add_argument("--thesis-runs", type=int, default=20)
     ap.add_argument("--repeat-fast", type=int, default=3,
                     help="runs of each problem solved in under 1 s; the median wall time counts")
+    ap.add_argument("--comparators", nargs="*", default=[], choices=["fd", "pyperplan"],
+                    help="also run these on every task (venv from bench/setup_comparators.sh)")
+    ap.add_argument("--comparator-venv", default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
     ap.add_argument("--csv", help="write per-problem rows here (default bench/out/planner-<time>.csv)")
     args = ap.parse_args()
     if args.quick:
         args.first, args.time = 3, min(args.time, 10.0)
+    if args.comparators and not os.path.isdir(args.comparator_venv):
+        sys.exit(f"bench/planner.py: no comparator venv at {args.comparator_venv}; run bench/setup_comparators.sh")
     for tool in (args.planner, args.validator):
         if not os.access(tool, os.X_OK):
             sys.exit(f"bench/planner.py: {tool} is missing; build first (tools/build.sh)")
@@ -289,6 +346,33 @@ def main():
                  f"{tot_bad} | **{fmt(median(all_ratios))}** ({len(all_ratios)} tasks) | | **{fmt(median(all_mem))}** | "
                  f"{fmt(max(all_mem) if all_mem else None)} |")
     print("\n".join(lines))
+
+    if args.comparators:
+        lines.append("")
+        lines.append("Comparators, side by side on the same tasks and limits (fd = Fast Downward lama-first from "
+                     "up-fast-downward, times include its Python driver and translator; pyperplan = gbf with hff). "
+                     "Time ratio: ours / theirs per task both solved, median.")
+        lines.append("")
+        head = "| domain | ours |" + "".join(f" {c} solved | ours / {c} time |" for c in args.comparators)
+        lines.append(head)
+        lines.append("| --- | ---: |" + " ---: | ---: |" * len(args.comparators))
+        agg = {c: [] for c in args.comparators}
+        tot = {c: 0 for c in args.comparators}
+        for d in domains:
+            rows = all_rows[d]
+            cells = f"| {d} | {sum(r['solved'] for r in rows)}/{len(rows)} |"
+            for c in args.comparators:
+                solved = sum(1 for r in rows if r.get(c, {}).get("solved"))
+                tot[c] += solved
+                ratios = [r["wall"] / r[c]["wall"] for r in rows if r["solved"] and r.get(c, {}).get("solved")]
+                agg[c] += ratios
+                cells += f" {solved}/{len(rows)} | {fmt(median(ratios), '{:.3f}')} |"
+            lines.append(cells)
+        cells = f"| **all** | **{tot_s}/{tot_t}** |"
+        for c in args.comparators:
+            cells += f" **{tot[c]}/{tot_t}** | **{fmt(median(agg[c]), '{:.3f}')}** ({len(agg[c])} tasks) |"
+        lines.append(cells)
+        print("\n".join(lines[-(len(domains) + 5):]))
 
     th = thesis_times(args)
     tl = ["", f"Thesis problems through the CLI (test/data/thesis, {args.thesis_runs} runs each, wall time of the "
