@@ -6,15 +6,17 @@ namespace iropro {
 namespace planner {
 
 EnforcedHillClimbing::EnforcedHillClimbing(const GroundTask& task, Heuristic& heuristic, SearchLimits& limits)
-    : SearchEngine(task, heuristic, limits), registry_(task.numFacts()), successors_(task) {
+    : SearchEngine(task, heuristic, limits),
+      registry_(task.numFacts()),
+      successors_(task),
+      ff_(dynamic_cast<const FFHeuristic*>(&heuristic)) {
   is_goal_.assign(size_t(task.numFacts()), 0);
   for (int g : task.goalFacts()) is_goal_[g] = 1;
   deleted_mark_.assign(size_t(task.numFacts()), 0);
 }
 
 bool EnforcedHillClimbing::deletesAddedGoal(int op) {
-  const auto* ff = dynamic_cast<const FFHeuristic*>(&heuristic_);
-  if (!ff) return false;
+  if (!ff_) return false;
   bool adds_goal = false;
   for (int f : task_.adds(op)) adds_goal = adds_goal || is_goal_[f];
   if (!adds_goal) return false;
@@ -22,7 +24,7 @@ bool EnforcedHillClimbing::deletesAddedGoal(int op) {
     std::fill(deleted_mark_.begin(), deleted_mark_.end(), 0u);
     mark_ = 1;
   }
-  for (int o : ff->relaxedPlan())
+  for (int o : ff_->relaxedPlan())
     for (int f : task_.deletes(o)) deleted_mark_[f] = mark_;
   for (int f : task_.adds(op))
     if (is_goal_[f] && deleted_mark_[f] == mark_) return true;
@@ -120,7 +122,6 @@ bool EnforcedHillClimbing::improve(int h_start, int& h_better) {
   ops_start_.push_back(0);
   ops_.insert(ops_.end(), current_ops_.begin(), current_ops_.end());
   ops_start_.push_back(uint32_t(ops_.size()));
-  std::vector<int> succ_ops;
   // Ids are handed out in breadth-first order, so the queue is simply 0, 1, 2, ... and the
   // operators of node i are ops_[ops_start_[i] .. ops_start_[i+1]).
   const uint64_t evaluated_before = stats_.evaluated;
@@ -158,8 +159,8 @@ bool EnforcedHillClimbing::improve(int h_start, int& h_better) {
         ops_start_.push_back(uint32_t(ops_.size()));  // nothing to try from a dead end
         continue;
       }
-      collectOperators(scratch_.data(), succ_ops);
-      ops_.insert(ops_.end(), succ_ops.begin(), succ_ops.end());
+      collectOperators(scratch_.data(), succ_ops_);
+      ops_.insert(ops_.end(), succ_ops_.begin(), succ_ops_.end());
       ops_start_.push_back(uint32_t(ops_.size()));
     }
   }

@@ -1,6 +1,7 @@
 #include "iropro/planner/ff_heuristic.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace iropro {
 namespace planner {
@@ -29,15 +30,15 @@ FFHeuristic::FFHeuristic(const GroundTask& task)
   users_ = pre_of.data;
   facts_.resize(size_t(nf));
   for (int f = 0; f < nf; ++f) facts_[f] = FactNode{0, 0, pre_of.start[f], pre_of.start[f + 1]};
-  ops_.resize(size_t(no));
+  ops_.resize(size_t(no) + 1);  // one more: its add_begin ends the last operator's adds
   add_data_.reserve(task.add.data.size());
   for (int o = 0; o < no; ++o) {
-    OpNode& n = ops_[o];
-    n = OpNode{0, 0, 0, task.preconditions(o).size(), int32_t(add_data_.size()), 0, {0, 0}};
+    if (task.preconditions(o).size() > 32767) throw std::length_error("an operator with more than 32767 preconditions");
+    ops_[o] = OpNode{0, 0, 0, int16_t(task.preconditions(o).size()), int32_t(add_data_.size())};
     for (int a : task.adds(o)) add_data_.push_back(a);
-    n.add_end = int32_t(add_data_.size());
-    if (n.num_pre == 0) no_pre_ops_.push_back(o);
+    if (ops_[o].num_pre == 0) no_pre_ops_.push_back(o);
   }
+  ops_[no] = OpNode{0, 0, 0, 0, int32_t(add_data_.size())};
   is_goal_.assign(size_t(nf), 0);
   setGoal(task.goalFacts());
   goal_stamp_.assign(size_t(nf), 0);
@@ -92,7 +93,7 @@ int FFHeuristic::evaluate(const StateWord* state) {
 
   auto fire = [&](OpNode& op, int level) {
     op.level = level;
-    for (const int* a = adds + op.add_begin, *e = adds + op.add_end; a != e; ++a) {
+    for (const int* a = adds + op.add_begin, *e = adds + (&op + 1)->add_begin; a != e; ++a) {
       FactNode& fn = facts[*a];
       if (fn.stamp == stamp) continue;
       fn.stamp = stamp;

@@ -102,7 +102,7 @@ class GrounderImpl {
   void enumerateFree(PreparedSchema& ps, const JoinOrder& ord, size_t i);
   bool checksPass(const PreparedSchema& ps, const std::vector<int>& checks);
   void emit(PreparedSchema& ps);
-  int groundLiteral(const PreparedSchema& ps, const LiftedLiteral& lit, const int* binding, bool insert);
+  int groundLiteral(const LiftedLiteral& lit, const int* binding, bool insert);
   bool matchTrigger(PreparedSchema& ps, const JoinStep& st, int atom);
   std::string whyImpossible(const PreparedSchema& ps, const std::vector<char>& atom_reached);
   bool literalCanMatch(const PreparedSchema& ps, const LiftedLiteral& lit, const std::vector<char>& atom_reached);
@@ -288,8 +288,7 @@ void GrounderImpl::indexAtom(int id) {
     arg_index_[arg_index_offset_[p] + size_t(k) * size_t(num_objects_) + size_t(a[1 + k])].push_back(id);
 }
 
-int GrounderImpl::groundLiteral(const PreparedSchema& ps, const LiftedLiteral& lit, const int* binding, bool insert) {
-  (void)ps;
+int GrounderImpl::groundLiteral(const LiftedLiteral& lit, const int* binding, bool insert) {
   key_.clear();
   key_.push_back(lit.predicate);
   for (const Term& x : lit.args) key_.push_back(x.is_variable ? binding[x.index] : x.index);
@@ -307,7 +306,7 @@ bool GrounderImpl::checksPass(const PreparedSchema& ps, const std::vector<int>& 
   for (int c : checks) {
     const Constraint& k = ps.constraints[c];
     if (k.kind == Constraint::kNotStatic) {
-      int id = groundLiteral(ps, ps.schema->precondition[k.literal], binding_.data(), false);
+      int id = groundLiteral(ps.schema->precondition[k.literal], binding_.data(), false);
       if (id >= 0 && in_index_[id]) return false;
     } else {
       int va = k.a.is_variable ? binding_[k.a.index] : k.a.index;
@@ -327,7 +326,7 @@ void GrounderImpl::emit(PreparedSchema& ps) {
   ++ps.phase1_instances;
   if (limits_) limits_->check();
   for (const LiftedLiteral& e : ps.schema->effect)
-    if (!e.negated) groundLiteral(ps, e, binding_.data(), true);
+    if (!e.negated) groundLiteral(e, binding_.data(), true);
 }
 
 void GrounderImpl::enumerateFree(PreparedSchema& ps, const JoinOrder& ord, size_t i) {
@@ -350,7 +349,7 @@ void GrounderImpl::join(PreparedSchema& ps, const JoinOrder& ord, size_t depth) 
   const JoinStep& st = ord.steps[depth];
   const LiftedLiteral& lit = ps.schema->precondition[st.literal];
   if (st.fully_bound) {
-    int id = groundLiteral(ps, lit, binding_.data(), false);
+    int id = groundLiteral(lit, binding_.data(), false);
     if (id < 0 || !in_index_[id]) return;
     if (checksPass(ps, st.checks)) join(ps, ord, depth + 1);
     return;
@@ -556,7 +555,7 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
     const int* key = actions_.get(g);
     const PreparedSchema& ps = schemas_[key[0]];
     for (int li : ps.negative_fluent) {
-      int id = groundLiteral(ps, ps.schema->precondition[li], key + 1, false);
+      int id = groundLiteral(ps.schema->precondition[li], key + 1, false);
       if (id >= 0) negFact(id);
     }
   }
@@ -591,14 +590,14 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
     for (int li : ps.positive) {
       const LiftedLiteral& l = ps.schema->precondition[li];
       if (!fluent_[l.predicate]) continue;
-      lp.push_back(atom_fact[groundLiteral(ps, l, b, false)]);
+      lp.push_back(atom_fact[groundLiteral(l, b, false)]);
     }
     for (int li : ps.negative_fluent) {
-      int id = groundLiteral(ps, ps.schema->precondition[li], b, false);
+      int id = groundLiteral(ps.schema->precondition[li], b, false);
       if (id >= 0) lp.push_back(atom_negfact[id]);
     }
     for (const LiftedLiteral& e : ps.schema->effect) {
-      int id = groundLiteral(ps, e, b, false);
+      int id = groundLiteral(e, b, false);
       if (e.negated) {
         if (id >= 0) ld.push_back(atom_fact[id]);
       } else {

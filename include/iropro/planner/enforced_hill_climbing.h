@@ -72,7 +72,8 @@ class EnforcedHillClimbing : public SearchEngine {
   std::vector<int> via_;
   std::vector<uint32_t> ops_start_;  // the node's operators to try: ops_[start[i] .. start[i+1])
   std::vector<int> ops_;
-  std::vector<int> current_ops_;
+  std::vector<int> current_ops_, succ_ops_;
+  const FFHeuristic* ff_;  // the heuristic, when it is h_FF (added-goal deletion needs its relaxed plan)
 };
 
 }  // namespace planner

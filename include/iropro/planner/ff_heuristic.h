@@ -33,16 +33,14 @@ class FFHeuristic : public Heuristic {
   void setComputeHelpful(bool on) { compute_helpful_ = on; }
 
  private:
-  // The hot per-evaluation data of an operator or fact in one place (one cache line holds two
-  // operators or four facts): the graph construction touches each of them a few times.
+  // The hot per-evaluation data of an operator or fact in one place (one cache line holds four
+  // of either): the graph construction touches each of them a few times.
   struct OpNode {
     uint32_t stamp;     // == stamp_: counter and level are valid for this evaluation
-    int32_t counter;    // preconditions not yet reached
     int32_t level;      // layer at which all preconditions are reached
-    int32_t num_pre;
-    int32_t add_begin;  // adds: add_data_[add_begin .. add_end)
-    int32_t add_end;
-    int32_t unused[2];
+    int16_t counter;    // preconditions not yet reached
+    int16_t num_pre;
+    int32_t add_begin;  // adds: add_data_[add_begin .. next operator's add_begin)
   };
   struct FactNode {
     uint32_t stamp;      // == stamp_: level is valid
