@@ -156,6 +156,8 @@ class Reader {
   const std::string& source_;
 };
 
+constexpr size_t kMaxLiterals = 30000;
+
 const char* const kUnsupportedConnectives[] = {"or", "imply", "exists", "forall", "when"};
 
 bool isUnsupportedConnective(const SExpr& head) {
@@ -462,6 +464,10 @@ class DomainReader : public Reader {
     }
     if (pre) conjunction(*pre, ctx, false, a.precondition);
     if (eff) conjunction(*eff, ctx, true, a.effect);
+    // The search keeps per-operator counters in 16 bits.
+    if (a.precondition.size() > kMaxLiterals || a.effect.size() > kMaxLiterals)
+      fail(a.pos, "action " + quoted(a.name) + " has more than " + std::to_string(kMaxLiterals) +
+                      " precondition or effect literals");
     d_.action_index.emplace(key, int(d_.actions.size()));
     d_.actions.push_back(std::move(a));
   }

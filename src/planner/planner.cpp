@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <new>
+#include <stdexcept>
 
 #include "iropro/planner/enforced_hill_climbing.h"
 #include "iropro/planner/ff_heuristic.h"
@@ -200,6 +201,11 @@ PlannerResult Planner::solve(std::string_view domain_text, const std::string& do
     r.outcome = PlanOutcome::kMemoryLimit;
     r.steps.clear();
     r.message = std::string("out of memory during ") + stage;
+  } catch (const std::length_error&) {
+    // A container asked for more elements than it can hold: the task is too big to represent.
+    r.outcome = PlanOutcome::kMemoryLimit;
+    r.steps.clear();
+    r.message = std::string("the task is too large to represent (during ") + stage + ")";
   }
   r.seconds = since(t0);
   report(r.message);

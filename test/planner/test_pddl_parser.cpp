@@ -342,6 +342,13 @@ TEST(PddlParser, ErrorCarriesItsPosition) {
   }
 }
 
+TEST(PddlParser, ActionsWithTooManyLiteralsAreRejected) {
+  std::string dom = "(define (domain d) (:predicates (p)) (:action a :precondition (and";
+  for (int i = 0; i < 30001; ++i) dom += " (p)";
+  dom += ") :effect (p)))";
+  EXPECT_EQ(domainError(dom), "dom.pddl:1:38: error: action 'a' has more than 30000 precondition or effect literals");
+}
+
 TEST(PddlParser, DeepNestingIsAnErrorNotACrash) {
   std::string deep = "(define (domain d) (:predicates (p)) (:action a :effect ";
   for (int i = 0; i < 100000; ++i) deep += "(and ";
