@@ -23,8 +23,13 @@ def test_the_eleven_logs_are_here():
 
 @pytest.mark.parametrize("path", LOGS, ids=os.path.basename)
 def test_every_event_of_a_study_log_is_supported(path):
-    summary, rows = activity.summarize(activity.read_log(path), MAPPER)
+    """The command as the issue states it (replay_activity_log FILE --json), on each log."""
+    out = subprocess.run([sys.executable, SCRIPT, path, "--json"], capture_output=True,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stdout + out.stderr
+    summary = json.loads(out.stdout.strip())
     assert summary["unsupported"] == []
+    _, rows = activity.summarize(activity.read_log(path), MAPPER)
     assert summary["events"] == summary["supported"] == len(rows) > 200
 
 
