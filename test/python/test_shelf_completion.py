@@ -101,11 +101,13 @@ class SettlingExecutor(PlanExecutor):
         self.world = world
 
     def replay(self, keyframes, model, name="demonstration"):
-        held_before = set(model.state.landmarks)
+        before = {n: lm.position for n, lm in model.state.landmarks.items()}
         result = super().replay(keyframes, model, name)
         if result.success:
-            moved = [n for n in held_before if n.startswith("s") and
+            # the cube the hand carried: it was at the supply and is now elsewhere
+            moved = [n for n, p in before.items() if
                      result.model.landmarks[n].kind == KIND_OBJECT and
+                     geometry.xy_distance(p, SUPPLY) < 0.01 and
                      geometry.xy_distance(result.model.landmarks[n].position, SUPPLY) > 0.05]
             for n in moved:
                 self.world.settle(result.model, n)
@@ -242,9 +244,10 @@ def test_with_two_demonstrations_the_nearest_one_is_re_run():
     d1 = place_demonstration(demonstrate((-0.12, -0.06)), "near the front")
     d2 = place_demonstration(demonstrate((0.12, -0.06), placed_name="obj3", lift=0.2),
                              "at the back")
-    world = StandInWorld([d1.placed, d2.placed])
+    # both demonstrations moved "obj1"; on the board they are two cubes
+    world = StandInWorld([cube("obj2", *d1.placed.position), cube("obj3", *d2.placed.position)])
     cells = grid([on_board(0.12, -0.06), on_board(0.024, -0.06), on_board(-0.12, -0.06)],
-                 ["obj2x", "", "obj2y"])
+                 ["obj3", "", "obj2"])
     _, plan, out, _, ex = run(cells, [d1, d2], world)
     assert out.success, out.message
     # cell 2 (x 0.024) is nearer d2's placement: its 0.2 m lift was re-run
@@ -275,7 +278,7 @@ def test_unreachable_cells_are_found_before_moving_and_far_rows_dropped():
     d = place_demonstration(demonstrate((-0.12, -0.06)))
     world = StandInWorld([d.placed])
     ex = SettlingExecutor(world)
-    ex.kinematics["left"].upper[0] = 0.75      # the gantry cannot go past x = 0.75
+    ex.kinematics["left"].upper[0] = 0.74      # the gantry cannot go past x = 0.74
     completer = ShelfCompleter(ex, world.perceive, wait=lambda s: None)
     xs = [-0.12 + k * 0.096 for k in range(4)]     # base x 0.56, 0.656, 0.752, 0.848
     cells = grid([on_board(x, -0.06) for x in xs], ["obj2"])
