@@ -93,3 +93,46 @@ def test_rotated_footprints_are_checked():
         load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0, yaw: 1.5708}\n"
              "  - {name: b, type: cube, x: 0.77, y: 0.0}\n")
     load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0}\n  - {name: b, type: cube, x: 0.77, y: 0.0}\n")
+
+
+# ---- shelf boards and the supply spot (issue 8) -------------------------------------------------
+BOARD = "boards:\n  - {name: shelf, center: [0.68, 0.45], size: [0.38, 0.24], thickness: 0.02}\n"
+
+
+def test_shelf_scene_has_a_board_and_a_supply_at_posC():
+    s = scene.load_file(package_path("config", "scenes", "shelf.yaml"), CELL)
+    (b,) = s.boards
+    assert b.name == "shelf" and b.top == pytest.approx(T + 0.02)
+    assert s.supply.type == "cube" and s.supply.position[:2] == CELL.positions["posC"]
+    assert s.supply.position[2] == pytest.approx(T + scene.DROP_GAP + 0.025)
+    assert s.supply.name(3) == "cube3" and list(s) == []
+
+
+def test_objects_over_a_board_stand_on_it_and_across_its_edge_are_refused():
+    s = load(BOARD + "objects:\n  - {name: a, type: cube, x: 0.6, y: 0.4}\n"
+                     "  - {name: b, type: cube, on: a}\n  - {name: c, type: cube, x: 0.6, y: 0.1}\n")
+    got = {o.name: o for o in s}
+    assert got["a"].support == "shelf" and got["a"].bottom == pytest.approx(T + 0.02 + scene.DROP_GAP)
+    assert got["b"].bottom == pytest.approx(got["a"].top + scene.DROP_GAP)
+    assert got["c"].support == "table"
+    with pytest.raises(InputError, match="across the edge of board 'shelf'"):
+        load(BOARD + "objects:\n  - {name: a, type: cube, x: 0.6, y: 0.33}\n")
+
+
+@pytest.mark.parametrize("text, message", [
+    (BOARD.replace("thickness: 0.02", "thickness: -1"), "must be positive"),
+    (BOARD.replace("name: shelf", "name: posA"), "the name is taken"),
+    (BOARD.replace("center: [0.68, 0.45]", "center: [0.68, 0.55]"), "board 'shelf' is off the table"),
+    (BOARD.replace("}", ", colour: red}"), "unknown field 'colour'"),
+    ("supply: {type: brick, at: posC}", "unknown type"),
+    ("supply: {type: cube, at: posC, count: 0}", "count must be a whole number"),
+    ("supply: {type: cube, at: posC, x: 0.5, y: 0.1}", "exactly one of"),
+    (BOARD + "supply: {type: cube, x: 0.6, y: 0.4}", "the spot is on board 'shelf'"),
+    ("objects:\n  - {name: o, type: cube, at: posC}\nsupply: {type: cube, at: posC}",
+     r"object 'o' \(line 2\) stands on the supply spot"),
+    ("objects:\n  - {name: cube2, type: cube, at: posA}\nsupply: {type: cube, at: posC, count: 3}",
+     "'cube2' .* is already an object"),
+])
+def test_bad_boards_and_supplies_are_refused_by_name(text, message):
+    with pytest.raises(InputError, match=message):
+        load(text)

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from iropro import workcell
+from iropro import package_path, workcell
 from iropro.sim import scene as scene_mod
 from iropro.sim.simulator import Simulator
 
@@ -157,3 +157,34 @@ def test_gripper_commands_are_checked(fresh):
     fresh.advance(0.6)
     assert fresh.gripper_state("left")["position"] == pytest.approx(40.0, abs=1.0)
     assert s["kind"] == "claw" and fresh.gripper_state("right")["kind"] == "suction"
+
+
+def test_supply_refills_once_taken_and_cubes_rest_on_the_shelf_board(fresh):
+    """The shelf scene: the next cube appears at posC only once the last one is lifted away; a
+    cube let go over the board rests on the board's top, a second touching it and a third on it
+    stay where they were put."""
+    fresh.load_scene(scene_mod.load_file(package_path("config", "scenes", "shelf.yaml"), CELL))
+    spot = CELL.positions["posC"]
+    assert [lm.name for lm in fresh.ground_truth()] == ["cube1"]
+    top = fresh.scene.boards[0].top
+    turned = (0.7071068, -0.7071068, 0.0, 0.0)        # down, jaw closing along base x
+    targets = [(0.53, 0.375, top), (0.53, 0.441, top), (0.53, 0.375, top + 0.05)]
+    for k, (x, y, z) in enumerate(targets, start=1):
+        fresh.set_gripper("left", "open")
+        move(fresh, "left", (spot[0], spot[1], TABLE + 0.15), turned)
+        move(fresh, "left", (spot[0], spot[1], CLAW_Z), turned)
+        fresh.set_gripper("left", "close")
+        fresh.advance(0.8)
+        assert len(fresh.ground_truth()) == k             # nothing new while it stands there
+        move(fresh, "left", (spot[0], spot[1], TABLE + 0.2), turned)
+        fresh.advance(0.3)
+        assert len(fresh.ground_truth()) == k + 1         # lifted away: the next one is fed
+        move(fresh, "left", (x, y, z + 0.15), turned)
+        move(fresh, "left", (x, y, z + 0.015), turned)
+        fresh.set_gripper("left", "open")
+        fresh.advance(0.6)
+        move(fresh, "left", (x, y, z + 0.15), turned)
+    fresh.advance(1.0)
+    for k, (x, y, z) in enumerate(targets, start=1):
+        assert np.linalg.norm(pose(fresh, f"cube{k}") - (x, y, z + 0.025)) < 0.003
+    assert np.linalg.norm(pose(fresh, "cube4")[:2] - spot) < 0.001

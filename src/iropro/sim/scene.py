@@ -293,46 +293,46 @@ def _supply(doc, raw, cell, boards, objects, names) -> Optional[Supply]:
         raise doc.error(f, f"must be a mapping with type, at (or x, y) and count, got {raw!r}")
     for key in raw:
         if key not in SUPPLY_FIELDS:
-            raise doc.error(f"{f}.{key}", f"supply: unknown field '{key}' "
+            raise doc.error(f"{f}.{key}", f"unknown field '{key}' "
                                           f"(known: {', '.join(sorted(SUPPLY_FIELDS))})")
     kind = raw.get("type")
     if kind not in cell.object_types:
-        raise doc.error(f"{f}.type", f"supply: unknown type {kind!r} "
+        raise doc.error(f"{f}.type", f"unknown type {kind!r} "
                                      f"(known: {', '.join(cell.object_types)})")
     where = [k for k in ("at",) if k in raw] + (["x/y"] if ("x" in raw or "y" in raw) else [])
     if len(where) != 1:
-        raise doc.error(f, "supply: give exactly one of 'at: <position>' or 'x:' and 'y:'")
+        raise doc.error(f, "give exactly one of 'at: <position>' or 'x:' and 'y:'")
     if "at" in raw:
         if raw["at"] not in cell.positions:
-            raise doc.error(f"{f}.at", f"supply: unknown table position {raw['at']!r} "
+            raise doc.error(f"{f}.at", f"unknown table position {raw['at']!r} "
                                        f"(known: {', '.join(cell.positions)})")
         x, y = cell.positions[raw["at"]]
     else:
         if "x" not in raw or "y" not in raw:
-            raise doc.error(f, "supply: x and y go together")
+            raise doc.error(f, "x and y go together")
         x = _number(doc, raw["x"], f"{f}.x", "supply")
         y = _number(doc, raw["y"], f"{f}.y", "supply")
     count = raw.get("count", 1)
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
-        raise doc.error(f"{f}.count", f"supply: count must be a whole number >= 1, got {count!r}")
+        raise doc.error(f"{f}.count", f"count must be a whole number >= 1, got {count!r}")
     prefix = raw.get("prefix", kind)
     if not isinstance(prefix, str) or not prefix.strip() or not prefix[0].isalpha():
-        raise doc.error(f"{f}.prefix", f"supply: prefix must be a word, got {prefix!r}")
+        raise doc.error(f"{f}.prefix", f"prefix must be a word, got {prefix!r}")
     size = tuple(cell.object_types[kind].size)
     probe = PlacedObject(f"{prefix}1", kind, (x, y, cell.table.height + DROP_GAP + size[2] / 2.0),
                          0.0, size, "table")
     _check_on_table(doc, f, probe, cell)
     for b in boards:
         if any(b.covers(cx, cy) for cx, cy in probe.corners()):
-            raise doc.error(f, f"supply: the spot is on board '{b.name}'; feed objects from "
+            raise doc.error(f, f"the spot is on board '{b.name}'; feed objects from "
                                f"the table")
     for k in range(1, count + 1):
         if f"{prefix}{k}" in names:
-            raise doc.error(f"{f}.prefix", f"supply: '{prefix}{k}' (the name of fed object "
+            raise doc.error(f"{f}.prefix", f"'{prefix}{k}' (the name of fed object "
                                            f"{k}) is already an object of the scene")
     for o in objects:
         if _overlap(o, probe):
-            raise doc.error(f, f"supply: object '{o.name}' (line {o.line}) stands on the "
+            raise doc.error(f, f"object '{o.name}' (line {o.line}) stands on the "
                                f"supply spot")
     return Supply(kind, probe.position, size, count, prefix)
 
