@@ -123,7 +123,18 @@ class ShelfCompletionTest(unittest.TestCase):
         return ((t.translation.x, t.translation.y, t.translation.z),
                 (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
 
-    def push_to(self, position, orientation, tolerance=0.003, timeout=90.0):
+    def push_to(self, position, orientation, tolerance=0.003, timeout=90.0, step=0.01):
+        """Push the relaxed gripper along the straight line to a pose, as a hand would (a target
+        far away would let the arm's joints take it there along a curve, sweeping the claw's
+        fingers through whatever is near), and wait until it is there."""
+        start = self.tool()[0]
+        n = max(1, int(math.ceil(math.dist(start, position) / step)))
+        for k in range(1, n):
+            via = tuple(a + (b - a) * k / n for a, b in zip(start, position))
+            self._push(via, orientation, 0.006, timeout, turn_tolerance=0.2)
+        self._push(position, orientation, tolerance, timeout)
+
+    def _push(self, position, orientation, tolerance, timeout, turn_tolerance=0.03):
         msg = PoseStamped()
         msg.header.frame_id = "base"
         msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = position
@@ -133,12 +144,15 @@ class ShelfCompletionTest(unittest.TestCase):
         while time.time() < deadline:
             msg.header.stamp = rospy.Time.now()
             self.teach.publish(msg)
-            pos, _ = self.tool()
-            if math.dist(pos, position) < tolerance:
-                rospy.sleep(0.3)
+            pos, quat = self.tool()
+            turn = 2.0 * math.acos(min(1.0, abs(sum(a * b for a, b in zip(quat, orientation)))))
+            if math.dist(pos, position) < tolerance and turn < turn_tolerance:
+                if turn_tolerance < 0.1:
+                    rospy.sleep(0.3)
                 return
-            time.sleep(0.1)
-        self.fail(f"the {ARM} gripper did not reach {position} (it is at {self.tool()[0]})")
+            time.sleep(0.05)
+        self.fail(f"the {ARM} gripper did not reach {position} {orientation} (it is at "
+                  f"{self.tool()})")
 
     def save(self):
         self.ok(core("save_pose", ActionCommand, arm=ARM))
@@ -160,6 +174,9 @@ class ShelfCompletionTest(unittest.TestCase):
                      gripper_position=100.0))
         self.push_to((sx, sy, bottom + CUBE[2] + 0.10), orientation, tolerance=0.005)
         self.save()
+        # just above it, then straight down: the fingers clear the cube by 5 mm a side
+        self.push_to((sx, sy, bottom + CUBE[2] + 0.01), orientation, tolerance=0.003)
+        self.save()
         self.push_to((sx, sy, bottom + GRASP_ABOVE_BOTTOM), orientation, tolerance=0.002)
         self.save()
         grip = self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="close"))
@@ -167,6 +184,8 @@ class ShelfCompletionTest(unittest.TestCase):
         self.push_to((sx, sy, bottom + CUBE[2] + 0.15), orientation, tolerance=0.005)
         self.save()
         self.push_to((x, y, BOARD_TOP + CUBE[2] + 0.10), orientation, tolerance=0.005)
+        self.save()
+        self.push_to((x, y, BOARD_TOP + CUBE[2] + 0.015), orientation, tolerance=0.003)
         self.save()
         self.push_to((x, y, BOARD_TOP + RELEASE_ABOVE + GRASP_ABOVE_BOTTOM), orientation,
                      tolerance=0.002)
@@ -178,7 +197,7 @@ class ShelfCompletionTest(unittest.TestCase):
         self.save()
         self.push_to(home, orientation, tolerance=0.02)         # out of the camera's way
         stop = self.ok(core("stop_demo", ActionCommand))
-        self.assertEqual(stop.keyframes, 8, stop.message)
+        self.assertEqual(stop.keyframes, 11, stop.message)    # open, 8 poses, close, open
         self.ok(call("/iropro_core/relax_arm", SetRelaxed, arm=ARM, relaxed=False))
 
     def truth(self):
@@ -201,14 +220,23 @@ class ShelfCompletionTest(unittest.TestCase):
                 return p
             time.sleep(0.2)
         p = self.proposals
+        seen = core("detect_world", Detect).state.landmarks
         self.fail(f"the shelf node does not show {placed} placement(s): "
-                  f"{p.message if p else 'nothing published'}")
+                  f"{p.message if p else 'nothing published'}; the core sees "
+                  + ", ".join(f"{m.name} at ({m.pose.pose.position.x:.3f}, "
+                              f"{m.pose.pose.position.y:.3f}, {m.pose.pose.position.z:.3f}) in "
+                              f"'{m.pose.header.frame_id}'" for m in seen if m.kind == "object"))
 
     # ---- one arrangement ----------------------------------------------------------------------
     def complete(self, name, demos, specify, rows, shape, touching):
         """demos: [(x, y, orientation)]; specify: {parameter: value}; rows: for ~confirm;
         shape: (rows, columns, stacks) expected; touching: (rows, columns) touching or apart."""
+        only = os.environ.get("SHELF_COMPLETION_ONLY", "")
+        if only and name not in only.split(","):
+            self.skipTest(f"SHELF_COMPLETION_ONLY={only}")
         t0 = time.time()
+        core("stop_demo", ActionCommand)           # a demonstration an earlier failure left
+        call("/iropro_core/relax_arm", SetRelaxed, arm=ARM, relaxed=False)
         call("/sim/reset", Trigger)             # the arms at the start pose
         self.ok(call("/sim/load_scene", LoadScene, path=SCENE))
         rospy.sleep(1.0)
