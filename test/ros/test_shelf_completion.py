@@ -253,8 +253,8 @@ class ShelfCompletionTest(unittest.TestCase):
         goal = CompleteShelfGoal(actions=[f"{name}_place{k + 1}" for k in range(len(demos))],
                                  rows=rows)
         self.client.send_goal(goal)
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(900)),
-                        f"{name}: completion did not finish in 900 s")
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(600)),
+                        f"{name}: completion did not finish in 600 s")
         res = self.client.get_result()
         self.assertTrue(res.success, f"{name}: {res.message}")
         seconds = time.time() - t0
