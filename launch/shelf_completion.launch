@@ -20,7 +20,7 @@
     <param name="relax_service" value="/sim/set_relaxed"/>
     <param name="arm_namespace" value="/robot/limb"/>
     <param name="trajectory_margin" value="10.0"/>
-    <param name="goal_tolerance" value="0.005"/>
+    <param name="goal_tolerance" value="0.001"/>
     <param name="speed_fraction" value="$(arg speed_fraction)"/>
     <param name="tolerance" value="$(arg tolerance)"/>
     <param name="supply_timeout" value="10.0"/>   <!-- s to wait for the next object at the supply -->

@@ -174,10 +174,12 @@ class ShelfCompletionTest(unittest.TestCase):
                      gripper_position=100.0))
         self.push_to((sx, sy, bottom + CUBE[2] + 0.10), orientation, tolerance=0.005)
         self.save()
-        # just above it, then straight down: the fingers clear the cube by 5 mm a side
-        self.push_to((sx, sy, bottom + CUBE[2] + 0.01), orientation, tolerance=0.003)
+        # just above it, then straight down: the fingers clear the cube by 5 mm a side. The
+        # approaches are shown to 1.5 mm: the robot re-runs them as shown, and an approach that
+        # comes in a few mm to the side pushes a touching neighbour by as much
+        self.push_to((sx, sy, bottom + CUBE[2] + 0.01), orientation, tolerance=0.0015)
         self.save()
-        self.push_to((sx, sy, bottom + GRASP_ABOVE_BOTTOM), orientation, tolerance=0.002)
+        self.push_to((sx, sy, bottom + GRASP_ABOVE_BOTTOM), orientation, tolerance=0.0015)
         self.save()
         grip = self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="close"))
         self.assertEqual(grip.warnings, [], "the claw did not take the cube")
@@ -185,10 +187,10 @@ class ShelfCompletionTest(unittest.TestCase):
         self.save()
         self.push_to((x, y, BOARD_TOP + CUBE[2] + 0.10), orientation, tolerance=0.005)
         self.save()
-        self.push_to((x, y, BOARD_TOP + CUBE[2] + 0.015), orientation, tolerance=0.003)
+        self.push_to((x, y, BOARD_TOP + CUBE[2] + 0.015), orientation, tolerance=0.0015)
         self.save()
         self.push_to((x, y, BOARD_TOP + RELEASE_ABOVE + GRASP_ABOVE_BOTTOM), orientation,
-                     tolerance=0.002)
+                     tolerance=0.0015)
         self.save()
         self.ok(core("gripper", ActionCommand, arm=ARM, gripper_command="open",
                      gripper_position=100.0))
@@ -284,6 +286,12 @@ class ShelfCompletionTest(unittest.TestCase):
             err = math.dist(near.position, c)
             self.assertLessEqual(err, TOLERANCE, f"{name}: cell {c}: {near.name} is "
                                                  f"{err * 100:.2f} cm off")
+            q = near.orientation
+            yaw = math.degrees(math.atan2(2 * (q[3] * q[2] + q[0] * q[1]),
+                                          1 - 2 * (q[1] ** 2 + q[2] ** 2)))
+            rospy.loginfo("%s: cell (%.3f, %.3f, %.3f): %s off by (%+.1f, %+.1f, %+.1f) mm, yaw "
+                          "%+.1f deg", name, *c, near.name,
+                          *((a - b) * 1000 for a, b in zip(near.position, c)), yaw)
             worst = max(worst, err)
             left.remove(near)
         self.assertEqual(res.placed, len(cells) - len(demos), res.message)
