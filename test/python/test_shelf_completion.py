@@ -11,9 +11,11 @@ from iropro.core import geometry
 from iropro.core.demonstration import DemonstrationRecorder
 from iropro.core.execution import PlanExecutor
 from iropro.domain import KIND_OBJECT, KIND_POSITION, Landmark, WorldState
+from iropro.yamlio import InputError
 from iropro.shelf.completion import (PICK, PLACE, CompletionError, CompletionPlanner,
                                      ShelfCompleter, TargetCell, check_arrangement,
-                                     drop_unreachable_rows, place_demonstration, retarget,
+                                     drop_unreachable_rows, latest_demonstrations,
+                                     place_demonstration, retarget,
                                      row_groups, supply_object)
 
 CUBE = CELL.object_types["cube"].size
@@ -319,3 +321,21 @@ def test_the_check_names_cells_that_are_off_empty_and_objects_on_no_cell():
     chk = check_arrangement(cells, objs[:1], 0.01)
     assert "cell 2: empty" in chk.summary() and math.isinf(chk.max_error)
     assert check_arrangement(cells[:1], objs[:1], 0.01).ok
+
+
+def test_latest_demonstrations_are_read_from_a_core_export_bundle(tmp_path):
+    import json
+    from iropro.core import serialize
+    first, second = demonstrate((-0.12, -0.06)), demonstrate((0.05, -0.06))
+    other = demonstrate((0.0, 0.0))
+    other.action = "elsewhere"
+    path = tmp_path / "bundle.json"
+    path.write_text(json.dumps({"demonstrations": [serialize.demonstration_to(d, {})
+                                                   for d in (first, other, second)]}, indent=1))
+    (got,) = latest_demonstrations(str(path), ["SHELF_PLACE"])     # names ignore case
+    assert got.tool_poses[4][0] == pytest.approx(second.tool_poses[4][0])
+    with pytest.raises(CompletionError, match="action 'missing' has no demonstration"):
+        latest_demonstrations(str(path), ["missing"])
+    path.write_text('{"demonstrations": [{"action": "x"}]}')
+    with pytest.raises(InputError, match="bundle.json:1: demonstrations"):
+        latest_demonstrations(str(path), ["x"])

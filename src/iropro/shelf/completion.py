@@ -27,7 +27,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..core import geometry
+from .. import yamlio
+from ..core import geometry, serialize
 from ..core.demonstration import Demonstration
 from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_GRIPPER, KEYFRAME_POSE, KIND_OBJECT,
                       KIND_POSITION, Keyframe, Landmark, WorldState)
@@ -137,6 +138,25 @@ def place_demonstration(demo: Demonstration, label: str = "",
             phases.append(PICK if near_pick else PLACE)
     return PlaceDemonstration(label, demo.arm, list(demo.keyframes), phases, picked,
                               tuple(obj.position), placed, dict(before), list(demo.tool_poses))
+
+
+def latest_demonstrations(bundle_path: str, actions):
+    """action -> its latest demonstration, from a core export bundle (errors name file/field)."""
+    doc = yamlio.load_file(bundle_path)
+    raw = doc.data.get("demonstrations") if isinstance(doc.data, dict) else None
+    if not isinstance(raw, list):
+        raise doc.error("demonstrations", "the core's export has no list of demonstrations")
+    latest = {}
+    for i, d in enumerate(raw):
+        demo, _ = serialize.demonstration_from(doc, d, f"demonstrations[{i}]")
+        latest[demo.action.lower()] = demo         # the export lists them oldest first
+    out = []
+    for a in actions:
+        if a.lower() not in latest:
+            raise CompletionError(f"action '{a}' has no demonstration: demonstrate a pick from "
+                                  f"the supply and a place on the shelf first")
+        out.append(latest[a.lower()])
+    return out
 
 
 # --------------------------------------------------------------------------------------------

@@ -32,13 +32,12 @@ from geometry_msgs.msg import Point
 from .. import rosmsg, workcell, yamlio
 from .. import msg as M
 from .. import srv as S
-from ..core import serialize
 from ..core.errors import CoreError
 from ..core.execution import PlanExecutor
 from ..core.node import RosArms, RosRobot
 from . import config as shelf_config
 from .completion import (CompletionError, CompletionPlanner, ShelfCompleter, TargetCell,
-                         drop_unreachable_rows, place_demonstration)
+                         drop_unreachable_rows, latest_demonstrations, place_demonstration)
 from .estimate import ShelfBoard
 
 SECTIONS = ("bounds", "prior", "dataset", "estimation", "board", "study")
@@ -51,25 +50,6 @@ def load_config():
     shelf_config.parse(base)
     params = {k: v for k, v in rospy.get_param("~", {}).items() if k in SECTIONS}
     return shelf_config.from_mapping(shelf_config.merged(base.data, params))
-
-
-def latest_demonstrations(bundle_path: str, actions):
-    """action -> its latest demonstration, from a core export bundle (errors name file/field)."""
-    doc = yamlio.load_file(bundle_path)
-    raw = doc.data.get("demonstrations") if isinstance(doc.data, dict) else None
-    if not isinstance(raw, list):
-        raise doc.error("demonstrations", "the core's export has no list of demonstrations")
-    latest = {}
-    for i, d in enumerate(raw):
-        demo, _ = serialize.demonstration_from(doc, d, f"demonstrations[{i}]")
-        latest[demo.action.lower()] = demo         # the export lists them oldest first
-    out = []
-    for a in actions:
-        if a.lower() not in latest:
-            raise CompletionError(f"action '{a}' has no demonstration: demonstrate a pick from "
-                                  f"the supply and a place on the shelf first")
-        out.append(latest[a.lower()])
-    return out
 
 
 class CompletionNode:
