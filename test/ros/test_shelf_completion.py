@@ -299,6 +299,21 @@ class ShelfCompletionTest(unittest.TestCase):
         rospy.loginfo("%s: %s (ground truth: max error %.2f mm, %.0f s)", name, res.message,
                       worst * 1000, seconds)
 
+    def refused(self, goal):
+        self.client.send_goal(goal)
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(60)))
+        self.assertEqual(self.client.get_state(), actionlib.GoalStatus.ABORTED)
+        res = self.client.get_result()
+        self.assertFalse(res.success)
+        self.assertEqual(res.placed, 0)
+        return res.message
+
+    def test_0_bad_goals_are_refused_with_the_reason(self):
+        self.assertIn("name at least one taught action", self.refused(CompleteShelfGoal()))
+        self.assertIn("rows must be 0", self.refused(CompleteShelfGoal(actions=["x"], rows=-1)))
+        self.assertIn("action 'never_taught' has no demonstration",
+                      self.refused(CompleteShelfGoal(actions=["never_taught"])))
+
     # ---- the arrangements of issue 8 ------------------------------------------------------------
     # Board: x 0.49..0.87 (depth, rows), y 0.33..0.57 (width, columns), top z -0.16.
     def test_1_four_rows_apart(self):
