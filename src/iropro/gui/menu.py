@@ -157,6 +157,37 @@ def main_menu(view: CoreView, display: Display, vocabulary: Vocabulary, cell) ->
     return root
 
 
+
+def _saved_items_entries(m: MenuNode, kind: str, existing, current: str, owned: str,
+                         none_open: str, rename_suggestions) -> Optional[str]:
+    """Open and Delete over every saved action or problem, then Copy, Rename, Check and Close of
+    the open one. The core treats both kinds alike (open_/delete_/copy_/rename_/save_/quit_ +
+    kind), so one builder keeps their menus worded and ordered alike. Returns the open one's
+    name, or None (with an entry saying how to open one) when nothing is open."""
+    def op(verb, name, **kw):
+        return core(f"{verb}_{kind}", **{kind: name}, **kw)
+    if existing:
+        opener = m.sub("Open")
+        for n in existing:
+            opener.add(n + (" (open)" if current == n else ""), op("open", n))
+        deleter = m.sub("Delete")
+        for n in existing:
+            deleter.add(f"delete {n} and its {owned}", op("delete", n))
+    if not current:
+        m.add(f"(no {kind} open: make a new one or open one)", explain(none_open))
+        return None
+    copy = names.copy_name(current, existing)
+    m.add(f"Copy as {copy}", op("copy", current, new_name=copy))
+    ren = m.sub(f"Rename {current}")
+    for suggestion in rename_suggestions():
+        ren.add(f"to {suggestion}", op("rename", current, new_name=suggestion))
+    ren.add(f"any other name: rosrun iropro iropro_cli rename-{kind} ...",
+            explain(f"type it in a terminal: rosrun iropro iropro_cli rename-{kind} {current} "
+                    f"NEW-NAME"))
+    m.add(f"Check {current} (save)", op("save", current))
+    m.add(f"Close {current}", op("quit", current))
+    return current
+
 def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> None:
     existing = view.action_names
     new = m.sub("New action")
@@ -164,30 +195,13 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
     for arm in ("left", "right"):
         new.add(f"on {arm_label(cell, arm)}: named {generated}",
                 core("add_action", action=generated, arm=arm))
-    if existing:
-        op = m.sub("Open")
-        for n in existing:
-            op.add(n + (" (open)" if view.action and view.action.name == n else ""),
-                   core("open_action", action=n))
-        de = m.sub("Delete")
-        for n in existing:
-            de.add(f"delete {n} and its demonstrations", core("delete_action", action=n))
     a = view.action
-    if a is None or not a.name:
-        m.add("(no action open: make a new one or open one)",
-              explain("no action is open: Actions > New action, or Actions > Open"))
+    name = _saved_items_entries(
+        m, "action", existing, a.name if a is not None else "", "demonstrations",
+        "no action is open: Actions > New action, or Actions > Open",
+        lambda: names.action_name_suggestions(a, _gripper_word(cell, a.arm), existing))
+    if name is None:
         return
-    name = a.name
-    m.add(f"Copy as {names.copy_name(name, existing)}",
-          core("copy_action", action=name, new_name=names.copy_name(name, existing)))
-    ren = m.sub(f"Rename {name}")
-    for suggestion in names.action_name_suggestions(a, _gripper_word(cell, a.arm), existing):
-        ren.add(f"to {suggestion}", core("rename_action", action=name, new_name=suggestion))
-    ren.add("any other name: rosrun iropro iropro_cli rename-action ...",
-            explain(f"type it in a terminal: rosrun iropro iropro_cli rename-action {name} "
-                    f"NEW-NAME"))
-    m.add(f"Check {name} (save)", core("save_action", action=name))
-    m.add(f"Close {name}", core("quit_action", action=name))
     demonstration_menu(m.sub("Demonstration"), a, cell)
     conditions_menu(m.sub("Conditions"), a, vocabulary)
     parameters_menu(m.sub("Parameters"), a, vocabulary)
@@ -251,30 +265,13 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
     existing = view.problem_names
     generated = names.numbered("problem", existing)
     m.add(f"New problem: named {generated}", core("add_problem", problem=generated))
-    if existing:
-        op = m.sub("Open")
-        for n in existing:
-            op.add(n + (" (open)" if view.problem and view.problem.name == n else ""),
-                   core("open_problem", problem=n))
-        de = m.sub("Delete")
-        for n in existing:
-            de.add(f"delete {n} and its plans", core("delete_problem", problem=n))
     p = view.problem
-    if p is None or not p.name:
-        m.add("(no problem open: make a new one or open one)",
-              explain("no problem is open: Problems > New problem, or Problems > Open"))
+    name = _saved_items_entries(
+        m, "problem", existing, p.name if p is not None else "", "plans",
+        "no problem is open: Problems > New problem, or Problems > Open",
+        lambda: names.problem_name_suggestions(p, existing))
+    if name is None:
         return
-    name = p.name
-    m.add(f"Copy as {names.copy_name(name, existing)}",
-          core("copy_problem", problem=name, new_name=names.copy_name(name, existing)))
-    ren = m.sub(f"Rename {name}")
-    for suggestion in names.problem_name_suggestions(p, existing):
-        ren.add(f"to {suggestion}", core("rename_problem", problem=name, new_name=suggestion))
-    ren.add("any other name: rosrun iropro iropro_cli rename-problem ...",
-            explain(f"type it in a terminal: rosrun iropro iropro_cli rename-problem {name} "
-                    f"NEW-NAME"))
-    m.add(f"Check {name} (save)", core("save_problem", problem=name))
-    m.add(f"Close {name}", core("quit_problem", problem=name))
     det = m.sub("Detect initial state")
     det.add("with the camera", core("detect_initial_state", problem=name, use_model=False))
     det.add("from where the last execution left things",
