@@ -56,7 +56,6 @@ class PlaceDemonstration:
     placed: Landmark                           # where it ended up (its box, in base)
     landmarks: Dict[str, Landmark]             # the scene as the demonstration started
     tool_poses: List[Optional[geometry.Pose]] = field(default_factory=list)  # in base, per kf
-    release: int = -1                          # index of the keyframe that lets go
 
     def place_frame(self) -> np.ndarray:
         return geometry.landmark_frame(self.placed)
@@ -138,8 +137,7 @@ def place_demonstration(demo: Demonstration, label: str = "",
             near_pick = geometry.xy_distance(p, pick_xy) < geometry.xy_distance(p, placed.position)
             phases.append(PICK if near_pick else PLACE)
     return PlaceDemonstration(label, demo.arm, list(demo.keyframes), phases, picked,
-                              tuple(obj.position), placed, dict(before), list(demo.tool_poses),
-                              release)
+                              tuple(obj.position), placed, dict(before), list(demo.tool_poses))
 
 
 def latest_demonstrations(bundle_path: str, actions):
@@ -259,7 +257,6 @@ def retarget(demo: PlaceDemonstration, cell: TargetCell, supply_object: str,
     target = cell_landmark(demo, cell, target_name)
     frame = demo.place_frame()
     out = []
-    placing = False
     for k, (kf, phase) in enumerate(zip(demo.keyframes, demo.phases)):
         if kf.kind != KEYFRAME_POSE:
             out.append(kf)
@@ -271,15 +268,7 @@ def retarget(demo: PlaceDemonstration, cell: TargetCell, supply_object: str,
             continue
         absolute = _absolute(demo, kf, k)
         rel = geometry.relative(frame, absolute)
-        # The descent onto the cell (the place keyframes after the first, up to the release) is
-        # seeded from the previous keyframe's solution, not the demonstrated joints: at a cell
-        # away from the demonstrated placement the demonstrated joints can put neighbouring
-        # keyframes in different elbow configurations (the arm has 7 joints), and the
-        # joint-space motion between them then bows sideways, into a touching neighbour. The
-        # retreat keeps its demonstrated seed, so the way back home stays the demonstrated one.
-        seed = () if placing and k <= demo.release else kf.joint_seed
-        placing = True
-        out.append(Keyframe(kf.arm, KEYFRAME_POSE, target_name, rel[0], rel[1], seed))
+        out.append(Keyframe(kf.arm, KEYFRAME_POSE, target_name, rel[0], rel[1], kf.joint_seed))
     return out, target
 
 
