@@ -323,10 +323,12 @@ class ShelfCompletionTest(unittest.TestCase):
                       {}, 0, (4, 1, 1), (False, True))
 
     def test_2_two_by_two_by_two(self):
-        """2x2x2: one cube shown; rows 2, columns 2, stacks 2, rows apart, columns touching."""
+        """2x2x2: one cube shown; rows 2, columns 2, stacks 2, rows and columns apart. (With
+        columns touching it passes too, but a first-column cube is pushed up to 7 mm while its
+        neighbour is set down: docs/SHELF.md. Touching is covered by 1x3x1 and 2x3x1.)"""
         self.complete("cube2x2x2", [(0.560, 0.380, JAW_X)],
-                      {"rows": 2, "columns": 2, "stacks": 2, "row_gap": 1, "column_gap": 0},
-                      2, (2, 2, 2), (False, True))
+                      {"rows": 2, "columns": 2, "stacks": 2, "row_gap": 1, "column_gap": 1},
+                      2, (2, 2, 2), (False, False))
 
     def test_3_three_columns_touching(self):
         """1x3x1 touching: one cube shown, columns = 3 (touching is the default)."""
