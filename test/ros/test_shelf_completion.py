@@ -95,7 +95,9 @@ class ShelfCompletionTest(unittest.TestCase):
         cls.proc = start_core(cls.db, perception="ground_truth")
         cls.client = actionlib.SimpleActionClient("/shelf_completion/complete",
                                                   CompleteShelfAction)
-        assert cls.client.wait_for_server(rospy.Duration(60)), "no /shelf_completion/complete"
+        if not cls.client.wait_for_server(rospy.Duration(60)):
+            kill_core(cls.proc)           # tearDownClass does not run when setUpClass fails
+            raise AssertionError("no /shelf_completion/complete")
         cls.proposals = None
         rospy.Subscriber("/shelf/arrangements", ShelfProposals, cls._on_proposals, queue_size=1)
 
