@@ -1,0 +1,589 @@
+"""Running scenarios: a person's steps, one after the other, against a Stack.
+
+The runner plays the person of the thesis's protocol: it sets the table (the simulator's scene),
+teaches (kinesthetic demonstration through the relaxed arm, condition edits, type changes,
+copies), poses each problem (detect, correct, goals), asks for a plan, executes it and then
+checks the table itself (the simulator's ground truth), taking a picture for the report.
+Everything goes through a Stack: the core's services and action, the simulator's teaching
+interface, its camera and ground truth (ros_stack.RosStack), or a stand-in in unit tests.
+
+Nothing waits forever: every call and every wait has a deadline; a task that fails (refused
+step, no plan, execution failure, timeout) ends with the reason and the core's hints, and the
+next task (or scenario) still runs.
+"""
+from __future__ import annotations
+
+import math
+import os
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
+
+from ..domain import KIND_OBJECT, Landmark, Predicate
+from . import paths
+from .facts import FactReader, GroundTruthJudge, nearest_names
+from .format import (Catalog, Demonstrate, EXPECT_NO_PLAN, Edit, Gripper, Home,
+                     INITIAL_MODEL, Move, REFERENCE_NEAREST, Scenario, SetTable, Task)
+
+PLAN_FOUND, GOAL_TRUE, NO_PLAN = "plan found", "goal already true", "no plan"
+
+
+class StackError(Exception):
+    """The stack did not answer (timeout, a node down): the message says which call."""
+
+
+class TaskFailed(Exception):
+    """Ends a task: why, and what the core suggests."""
+
+    def __init__(self, reason: str, hints: Sequence[str] = ()):
+        super().__init__(reason)
+        self.reason = reason
+        self.hints = list(hints)
+
+
+# ------------------------------------------------------------------------------------------
+# What the runner needs from the system
+# ------------------------------------------------------------------------------------------
+class Stack:
+    """The running system, as a person at the GUI and the robot sees it."""
+
+    # the teaching core (docs/CORE_API.md): returns the response object (success, message, ...)
+    def core(self, service: str, timeout: float = 30.0, **request):
+        raise NotImplementedError
+
+    def execute(self, problem: str, check_perception: bool, timeout: float,
+                feedback: Callable[[str], None]):
+        """Run /iropro_core/execute; returns (final goal state name, result)."""
+        raise NotImplementedError
+
+    # the simulator
+    def load_scene(self, scene_yaml: str) -> None:
+        raise NotImplementedError
+
+    def ground_truth(self) -> List[Landmark]:
+        raise NotImplementedError
+
+    def tool_pose(self, arm: str) -> paths.Pose:
+        raise NotImplementedError
+
+    def push(self, arm: str, pose: paths.Pose) -> None:
+        """Where the person's hand pushes the relaxed arm's gripper (a teach target)."""
+        raise NotImplementedError
+
+    def snapshot(self, path: str) -> str:
+        """Save the camera's image of the table as a PNG; returns the path or '' (and why in
+        the log) when there is no picture."""
+        raise NotImplementedError
+
+    # time (wall clock: the simulator may run faster or slower than real time)
+    def now(self) -> float:
+        return time.monotonic()
+
+    def sleep(self, seconds: float) -> None:
+        time.sleep(seconds)
+
+
+# ------------------------------------------------------------------------------------------
+# Results
+# ------------------------------------------------------------------------------------------
+@dataclass
+class Check:
+    fact: str
+    holds: bool
+    reason: str
+
+
+@dataclass
+class TaskResult:
+    scenario: str
+    name: str
+    title: str
+    expected: str
+    planned: bool = False
+    executed: bool = False
+    goal_satisfied_in_sim: bool = False
+    plan: List[str] = field(default_factory=list)
+    outcome: str = ""
+    plan_seconds: float = 0.0           # the solve service's round trip
+    planner_seconds: float = 0.0        # the planner's own time, as it reports
+    exec_seconds: float = 0.0
+    teach_seconds: float = 0.0
+    ok: bool = False                    # everything as the scenario expects
+    reason: str = ""                    # why not ok
+    hints: List[str] = field(default_factory=list)
+    checks: List[Check] = field(default_factory=list)
+    log: List[str] = field(default_factory=list)         # what the person did, and the answers
+    action_text: List[str] = field(default_factory=list)  # the domain in English at solve time
+    problem_text: List[str] = field(default_factory=list)
+    domain_pddl: str = ""
+    problem_pddl: str = ""
+    picture: str = ""
+    names: Dict[str, str] = field(default_factory=dict)   # scene name -> the robot's name
+
+    def summary(self) -> dict:
+        return {"name": self.name, "scenario": self.scenario, "plan": self.plan,
+                "planned": self.planned, "executed": self.executed,
+                "goal_satisfied_in_sim": self.goal_satisfied_in_sim,
+                "plan_seconds": round(self.plan_seconds, 4),
+                "exec_seconds": round(self.exec_seconds, 2),
+                "expected": self.expected, "ok": self.ok, "reason": self.reason,
+                "hints": self.hints}
+
+
+@dataclass
+class ScenarioResult:
+    name: str
+    title: str
+    source: str
+    path: str
+    tasks: List[TaskResult] = field(default_factory=list)
+    start: str = ""                     # how the session was prepared
+    bundle: str = ""                    # the core's export at the end (json)
+    pddl_files: List[str] = field(default_factory=list)
+    seconds: float = 0.0
+
+
+# ------------------------------------------------------------------------------------------
+# The runner
+# ------------------------------------------------------------------------------------------
+@dataclass
+class Timing:
+    """Deadlines, in wall-clock seconds."""
+    call: float = 30.0                  # a core service
+    detect: float = 30.0                # a service that detects the scene
+    solve_margin: float = 20.0          # on top of the planner's time limit
+    plan_time_limit: float = 10.0
+    step: float = 90.0                  # execution, per plan step ...
+    execution_base: float = 60.0        # ... plus this
+    move: float = 40.0                  # the hand reaching one waypoint
+    settle: float = 0.3                 # the hand still before a pose is saved
+
+
+class ScenarioRunner:
+    def __init__(self, stack: Stack, catalog: Catalog, cell, report_dir: str = "",
+                 say: Callable[[str], None] = print, timing: Timing = Timing(),
+                 hand_step: float = 0.01, hand_lead: float = 0.012):
+        self.stack = stack
+        self.catalog = catalog
+        self.cell = cell
+        self.report_dir = report_dir
+        self.say = say
+        self.timing = timing
+        self.hand_step = hand_step
+        self.hand_lead = hand_lead
+        self.facts = FactReader(cell.vocabulary())
+        self.results: List[ScenarioResult] = []
+        self.ran: Dict[str, ScenarioResult] = {}
+        self.last_run = ""
+
+    # ---- scenarios ----------------------------------------------------------------------------
+    def run(self, names: Sequence[str]) -> List[ScenarioResult]:
+        """Run scenarios in order; what one requires runs first unless it already ran."""
+        for name in names:
+            for link in self.catalog.chain(name):
+                if link.lower() not in self.ran:
+                    self.run_scenario(link)
+        return self.results
+
+    def run_scenario(self, name: str) -> ScenarioResult:
+        loaded = self.catalog.get(name)
+        s = loaded.scenario
+        res = ScenarioResult(s.name, s.title, s.source, s.path)
+        t0 = self.stack.now()
+        self.say(f"[demo] scenario {s.name}: {s.title} ({os.path.basename(s.path)})")
+        try:
+            res.start = self._prepare(s)
+            self.say(f"[demo]   {res.start}")
+        except (TaskFailed, StackError) as exc:
+            res.start = f"could not prepare the session: {exc}"
+            self.say(f"[demo]   {res.start}")
+            for task in s.tasks:
+                tr = TaskResult(s.name, task.name, task.title, task.expect,
+                                reason=res.start)
+                res.tasks.append(tr)
+            self._finish(res, t0)
+            return res
+        for i, task in enumerate(s.tasks):
+            self.say(f"[demo] task {i + 1}/{len(s.tasks)} {task.name}: {task.title}")
+            tr = self.run_task(s, task)
+            res.tasks.append(tr)
+            mark = "OK" if tr.ok else "FAILED"
+            self.say(f"[demo]   {mark}: planned {_yes(tr.planned)}, executed "
+                     f"{_yes(tr.executed)}, goal true in the simulator "
+                     f"{_yes(tr.goal_satisfied_in_sim)}, plan {tr.plan_seconds * 1000:.0f} ms, "
+                     f"execution {tr.exec_seconds:.1f} s" +
+                     (f" - {tr.reason}" if tr.reason else ""))
+            for h in tr.hints:
+                self.say(f"[demo]   hint: {h}")
+        self._finish(res, t0)
+        return res
+
+    def _finish(self, res: ScenarioResult, t0: float) -> None:
+        if self.report_dir:
+            folder = os.path.join(self.report_dir, res.name)
+            os.makedirs(folder, exist_ok=True)
+            bundle = os.path.join(folder, "session.json")
+            try:
+                r = self.stack.core("export", timeout=self.timing.call, paths=[bundle],
+                                    format="json")
+                if r.success:
+                    res.bundle = bundle
+                r = self.stack.core("export", timeout=self.timing.call,
+                                    paths=[os.path.join(folder, "pddl")], format="pddl")
+                if r.success:
+                    res.pddl_files = list(r.files)
+            except StackError as exc:
+                self.say(f"[demo]   could not export the session: {exc}")
+        res.seconds = self.stack.now() - t0
+        self.results.append(res)
+        self.ran[res.name.lower()] = res
+        self.last_run = res.name.lower()
+
+    def _prepare(self, s: Scenario) -> str:
+        """Bring the core's session to where the scenario starts."""
+        req = s.requires.lower()
+        if req and self.last_run == req:
+            return f"continues from {s.requires} (the session as it left it)"
+        if req and _needs_world(s):
+            raise TaskFailed(f"{s.name} continues from where {s.requires} left the table, but "
+                             f"other scenarios ran since: run it right after {s.requires}")
+        self._clear_session()
+        if not req:
+            return "a fresh session: every action and problem deleted"
+        done = self.ran.get(req)
+        if done is None or not done.bundle:
+            raise TaskFailed(f"{s.requires} has not run in this session (run it first)")
+        r = self._core("import", paths=[done.bundle], format="json", replace=True)
+        return f"starts from what {s.requires} taught: {r.message}"
+
+    def _clear_session(self) -> None:
+        for kind in ("problem", "action"):
+            names = self._core(f"list_{kind}s").names
+            for n in names:
+                self._core(f"delete_{kind}", **{kind: n})
+
+    # ---- one task -----------------------------------------------------------------------------
+    def run_task(self, s: Scenario, task: Task) -> TaskResult:
+        tr = TaskResult(s.name, task.name, task.title, task.expect)
+        try:
+            self._task(task, tr)
+        except TaskFailed as exc:
+            tr.reason, tr.hints = exc.reason, tr.hints or exc.hints
+        except StackError as exc:
+            tr.reason = f"no answer: {exc}"
+        except Exception as exc:       # a bug here must not stop the other tasks
+            tr.reason = f"runner error: {type(exc).__name__}: {exc}"
+            tr.log.append(traceback.format_exc())
+        try:
+            self._judge(task, tr)
+        except StackError as exc:
+            tr.reason = tr.reason or f"cannot check the simulator: {exc}"
+        if self.report_dir:
+            try:
+                folder = os.path.join(self.report_dir, s.name, task.name)
+                os.makedirs(folder, exist_ok=True)
+                tr.picture = self.stack.snapshot(os.path.join(folder, "final.png"))
+            except StackError as exc:
+                tr.log.append(f"no picture: {exc}")
+        tr.ok = not tr.reason and self._as_expected(task, tr)
+        if not tr.ok and not tr.reason:
+            tr.reason = self._why_not(task, tr)
+        return tr
+
+    def _as_expected(self, task: Task, tr: TaskResult) -> bool:
+        if task.expect == EXPECT_NO_PLAN:
+            return not tr.planned and tr.outcome == NO_PLAN
+        if not tr.planned:
+            return False
+        if task.execute:
+            return tr.executed and all(c.holds for c in tr.checks)
+        return True
+
+    def _why_not(self, task: Task, tr: TaskResult) -> str:
+        if task.expect == EXPECT_NO_PLAN:
+            return f"expected no plan, the planner said: {tr.outcome}"
+        failed = [c for c in tr.checks if not c.holds]
+        if failed:
+            return "in the simulator: " + "; ".join(f"'{c.fact}' is false ({c.reason})"
+                                                      for c in failed)
+        return "not done"
+
+    def _task(self, task: Task, tr: TaskResult) -> None:
+        t0 = self.stack.now()
+        if task.scene_yaml:
+            self.set_table(task.scene_yaml, tr)
+        for step in task.teach:
+            if isinstance(step, Demonstrate):
+                self.demonstrate(step, tr)
+            elif isinstance(step, SetTable):
+                self.set_table(step.scene_yaml, tr)
+            else:
+                self.edit(step, tr)
+        tr.teach_seconds = self.stack.now() - t0
+        self.pose_problem(task, tr)
+        self.solve(task, tr)
+        if task.execute and tr.planned and tr.plan:
+            self.run_plan(task, tr)
+
+    def set_table(self, scene_yaml: str, tr: TaskResult) -> None:
+        self.stack.load_scene(scene_yaml)
+        objs = ", ".join(f"{o.name} ({o.type})" for o in self.stack.ground_truth())
+        tr.log.append(f"set the table: {objs}")
+        self.say(f"[demo]   the table: {objs}")
+
+    # ---- teaching -----------------------------------------------------------------------------
+    def _core(self, service: str, tr: Optional[TaskResult] = None, timeout: float = 0.0,
+              refuse_ok: bool = False, **request):
+        r = self.stack.core(service, timeout=timeout or self.timing.call, **request)
+        if tr is not None:
+            shown = {k: v for k, v in request.items() if v not in ("", None, False, [], 0.0)}
+            args = ", ".join(f"{k}={v}" for k, v in shown.items())
+            tr.log.append(f"{service}({args}): {'' if r.success else 'REFUSED: '}{r.message}")
+            for w in getattr(r, "warnings", []) or []:
+                tr.log.append(f"  warning: {w}")
+        if not r.success and not refuse_ok:
+            raise TaskFailed(f"{service} was refused: {r.message}")
+        return r
+
+    def demonstrate(self, demo: Demonstrate, tr: TaskResult) -> None:
+        self.say(f"[demo]   teaching {demo.action} by demonstration on the {demo.arm} arm")
+        self._core("add_action", tr, action=demo.action, arm=demo.arm)
+        start = self._core("start_demo", tr, timeout=self.timing.detect, action=demo.action,
+                           arm=demo.arm)
+        seen = [_landmark(m) for m in start.state.landmarks]
+        names = nearest_names(self.stack.ground_truth(), seen)
+        home = self.stack.tool_pose(demo.arm)
+        self._core("relax_arm", tr, arm=demo.arm, relaxed=True)
+        try:
+            saved = 0
+            for step in demo.path:
+                if isinstance(step, Move):
+                    self.move_hand(demo.arm, self._target(step), step.tolerance)
+                    if step.save:
+                        ref = self._reference(step, names)
+                        self._core("save_pose", tr, arm=demo.arm, reference=ref)
+                        saved += 1
+                elif isinstance(step, Gripper):
+                    r = self._core("gripper", tr, arm=demo.arm, gripper_command=step.command,
+                                   gripper_position=step.position)
+                    if step.command == "close" and r.warnings:
+                        raise TaskFailed(f"demonstration of {demo.action}: {r.warnings[0]}")
+                    self.stack.sleep(0.5 if step.command == "open" else 0.2)
+                elif isinstance(step, Home):
+                    self.move_hand(demo.arm, home, 0.01)
+        finally:
+            # the arm must not stay relaxed, whatever happened
+            try:
+                self.stack.core("relax_arm", timeout=self.timing.call, arm=demo.arm,
+                                relaxed=False)
+            except StackError:
+                pass
+        stop = self._core("stop_demo", tr, timeout=self.timing.detect)
+        tr.log += [f"  {line}" for line in stop.description]
+        self.say(f"[demo]   {stop.message}")
+        if demo.generate:
+            gen = self._core("generate_action", tr, action=demo.action)
+            tr.log += [f"  {line}" for line in gen.description]
+            self.say(f"[demo]   generated {demo.action}: " + "; ".join(gen.description[1:3]))
+        if demo.replay:
+            self._core("replay_demo", tr, timeout=self.timing.step, action=demo.action)
+
+    def _target(self, step: Move) -> paths.Pose:
+        if step.to == "base":
+            return paths.waypoint_pose(None, step.offset, step.orientation)
+        if step.to in self.cell.positions:
+            pad = {lm.name: lm for lm in self.cell.position_landmarks()}[step.to]
+            frame = paths.landmark_frame(pad.position, pad.orientation, pad.size)
+        else:
+            truth = {o.name: o for o in self.stack.ground_truth()}
+            if step.to not in truth:
+                raise TaskFailed(f"line {step.line}: {step.to} is not on the table any more")
+            o = truth[step.to]
+            frame = paths.landmark_frame(o.position, o.orientation, o.size)
+        return paths.waypoint_pose(frame, step.offset, step.orientation)
+
+    def _reference(self, step: Move, names: Dict[str, str]) -> str:
+        ref = step.reference or step.to
+        if ref == REFERENCE_NEAREST:
+            return ""
+        if ref == "base" or ref in self.cell.positions:
+            return ref
+        if ref not in names:
+            raise TaskFailed(f"line {step.line}: the robot did not detect {ref} when the "
+                             f"demonstration started, so no pose can be saved relative to it")
+        return names[ref]
+
+    def move_hand(self, arm: str, goal: paths.Pose, tolerance: float) -> None:
+        """Push the relaxed arm's gripper along a straight line to a pose, and wait until it is
+        there and still (the pose a person holds while saving it)."""
+        start = self.stack.tool_pose(arm)
+        route = paths.straight_path(start, goal, self.hand_step)
+        deadline = self.stack.now() + self.timing.move + 0.5 * len(route) * 0.05
+        for k, target in enumerate(route):
+            last = k == len(route) - 1
+            while True:
+                self.stack.push(arm, target)
+                pos, quat = self.stack.tool_pose(arm)
+                d = math.dist(pos, target[0])
+                if (not last and d < self.hand_lead) or \
+                        (last and d < tolerance and
+                         paths.angle_between(quat, target[1]) < math.radians(3.0)):
+                    break
+                if self.stack.now() > deadline:
+                    raise TaskFailed(
+                        f"the {arm} arm did not follow the hand to "
+                        f"({', '.join(f'{v:.3f}' for v in goal[0])}): it stopped "
+                        f"{d * 100:.1f} cm from the way there (out of reach?)")
+                self.stack.sleep(0.02)
+        # still: two readings a settle-time apart agree
+        prev = self.stack.tool_pose(arm)[0]
+        while True:
+            self.stack.sleep(self.timing.settle)
+            self.stack.push(arm, goal)
+            now = self.stack.tool_pose(arm)[0]
+            if math.dist(prev, now) < 0.001 or self.stack.now() > deadline:
+                break
+            prev = now
+
+    def edit(self, e: Edit, tr: TaskResult) -> None:
+        svc = e.service
+        if svc in ("add_condition", "delete_condition", "negate_condition"):
+            r = self._core(svc, tr, target=e.action, section=e.section, text=e.value)
+        elif svc == "change_type":
+            r = self._core(svc, tr, target=e.action, name=e.value, type=e.type)
+        elif svc in ("copy_action", "rename_action"):
+            r = self._core(svc, tr, action=e.action, new_name=e.value)
+        else:
+            r = self._core(svc, tr, action=e.action)
+        self.say(f"[demo]   {svc} {e.action}: {r.message}")
+
+    # ---- the problem --------------------------------------------------------------------------
+    def pose_problem(self, task: Task, tr: TaskResult) -> None:
+        p = task.problem
+        existing = [n.lower() for n in self._core("list_problems").names]
+        if p.name.lower() in existing:
+            self._core("open_problem", tr, problem=p.name)
+        else:
+            self._core("add_problem", tr, problem=p.name)
+        use_model = p.initial == INITIAL_MODEL
+        det = self._core("detect_initial_state", tr, timeout=self.timing.detect,
+                         problem=p.name, use_model=use_model)
+        seen = [_landmark(m) for m in det.problem.objects]
+        truth = self.stack.ground_truth()
+        names = nearest_names(truth, seen)
+        tr.names = dict(names)
+        missing = [n for n in task.scene_objects if n not in names]
+        if missing:
+            where = "the robot's model" if use_model else "perception"
+            found = ", ".join(f"{lm.name} ({lm.type}) at "
+                              f"({lm.position[0]:.3f}, {lm.position[1]:.3f}, {lm.position[2]:.3f})"
+                              for lm in seen if lm.kind == KIND_OBJECT) or "nothing"
+            raise TaskFailed(f"{where} shows no object where {', '.join(missing)} is "
+                             f"(it has: {found})", list(det.warnings))
+        self.say(f"[demo]   {'from the model' if use_model else 'detected'}: " +
+                 ", ".join(f"{s} = {r}" for s, r in names.items()))
+        for obj, t in p.types.items():
+            self._core("change_object_type", tr, target=p.name, name=names[obj], type=t)
+        for text in p.delete_facts:
+            self._core("delete_initial_fact", tr, target=p.name, text=self._ground(text, names,
+                                                                                   task))
+        for text in p.add_facts:
+            self._core("add_initial_fact", tr, target=p.name, text=self._ground(text, names,
+                                                                                task))
+        for g in list(det.problem.goal):
+            self._core("delete_goal", tr, target=p.name, fact=g)
+        for text in p.goal:
+            self._core("add_goal", tr, target=p.name, text=self._ground(text, names, task))
+
+    def _ground(self, text: str, names: Dict[str, str], task: Task) -> str:
+        """A fact over scene names -> the same fact over the robot's names, in PDDL."""
+        types = dict(task.scene_objects)
+        types.update(task.problem.types)
+        types.update({p: "position" for p in self.cell.positions})
+        fact = self.facts.read(text, types)
+        return fact.substitute(names).pddl()
+
+    def solve(self, task: Task, tr: TaskResult) -> None:
+        p = task.problem
+        limit = self.timing.plan_time_limit
+        self.say(f"[demo]   solving {p.name}: " + "; ".join(p.goal))
+        t0 = self.stack.now()
+        r = self._core("solve", tr, timeout=limit + self.timing.solve_margin, problem=p.name,
+                       time_limit=limit)
+        tr.plan_seconds = self.stack.now() - t0
+        res = r.result
+        tr.outcome = res.outcome
+        tr.planner_seconds = float(res.seconds)
+        tr.plan = [s.text or f"{s.action}({', '.join(s.args)})" for s in res.steps]
+        tr.planned = res.outcome in (PLAN_FOUND, GOAL_TRUE)
+        tr.hints = list(res.hints)
+        d = self._core("describe", timeout=self.timing.call, problem=p.name)
+        tr.domain_pddl, tr.problem_pddl = d.domain_pddl, d.problem_pddl
+        tr.action_text = list(d.description)
+        for i, step in enumerate(tr.plan):
+            self.say(f"[demo]     {i + 1}. {step}")
+        if tr.planned:
+            if task.expect == EXPECT_NO_PLAN:
+                raise TaskFailed(f"expected no plan, but the planner found one: "
+                                 f"{'; '.join(tr.plan) or res.outcome}")
+            return
+        self.say(f"[demo]   {res.outcome}: {res.message}")
+        hints = self._core("show_hints", tr, problem=p.name, refuse_ok=True)
+        tr.problem_text = list(hints.description)
+        tr.hints = list(dict.fromkeys(list(res.hints) + list(hints.result.hints)))
+        if task.expect != EXPECT_NO_PLAN:
+            raise TaskFailed(f"{res.outcome}: {res.message}", tr.hints)
+
+    def run_plan(self, task: Task, tr: TaskResult) -> None:
+        timeout = task.timeout or (self.timing.execution_base + self.timing.step * len(tr.plan))
+        self.say(f"[demo]   executing {len(tr.plan)} step{'s' if len(tr.plan) != 1 else ''} "
+                 f"(at most {timeout:.0f} s)")
+        last = {"step": None}
+
+        def feedback(text: str) -> None:
+            step = text.split(" - ")[0]
+            if step != last["step"]:
+                last["step"] = step
+                self.say(f"[demo]     {step}")
+        t0 = self.stack.now()
+        state, result = self.stack.execute(task.problem.name, task.check_perception, timeout,
+                                           feedback)
+        tr.exec_seconds = self.stack.now() - t0
+        tr.log.append(f"execute({task.problem.name}): {state}: {result.message if result else ''}")
+        if state != "succeeded" or result is None or not result.success:
+            why = result.message if result is not None and result.message else state
+            raise TaskFailed(f"execution {state}: {why}")
+        tr.executed = True
+
+    # ---- the table ----------------------------------------------------------------------------
+    def _judge(self, task: Task, tr: TaskResult) -> None:
+        truth = self.stack.ground_truth()
+        judge = GroundTruthJudge(self.cell, truth, task.tolerance)
+        types = dict(task.scene_objects)
+        types.update(task.problem.types)
+        types.update({p: "position" for p in self.cell.positions})
+        goal = [self.facts.read(g, types) for g in task.problem.goal]
+        extra = [self.facts.read(f, types) for f in task.final]
+        tr.checks = []
+        for text, fact in zip(task.problem.goal + task.final, goal + extra):
+            v = judge.judge(fact)
+            tr.checks.append(Check(text, v.holds, v.reason))
+        tr.goal_satisfied_in_sim = all(c.holds for c in tr.checks[:len(goal)])
+
+
+def _needs_world(s: Scenario) -> bool:
+    """Does the scenario start from the table (and model) its predecessor left? Its first task
+    sets no table of its own."""
+    return not s.tasks[0].scene_yaml
+
+
+def _yes(b: bool) -> str:
+    return "yes" if b else "no"
+
+
+def _landmark(m) -> Landmark:
+    """A Landmark message (or anything shaped like one) as an iropro.domain.Landmark."""
+    p, o = m.pose.pose.position, m.pose.pose.orientation
+    return Landmark(m.name, m.kind, m.type or "unknown", (p.x, p.y, p.z), (o.x, o.y, o.z, o.w),
+                    (m.size.x, m.size.y, m.size.z))
