@@ -50,23 +50,24 @@ STATES = {GoalStatus.SUCCEEDED: "succeeded", GoalStatus.ABORTED: "aborted",
           GoalStatus.RECALLED: "recalled", GoalStatus.LOST: "lost"}
 
 
-def call_with_deadline(name: str, srv_type, timeout: float, **request):
-    """One service call that gives up after `timeout` wall seconds (StackError says which)."""
+def call_with_deadline(_service: str, _srv_type, _timeout: float, **request):
+    """One service call that gives up after `_timeout` wall seconds (StackError says which).
+    (Underscored names: requests have fields called name, type and timeout.)"""
     box = {}
 
     def run():
         try:
-            rospy.wait_for_service(name, timeout=max(0.5, timeout))
-            box["res"] = rospy.ServiceProxy(name, srv_type)(**request)
+            rospy.wait_for_service(_service, timeout=max(0.5, _timeout))
+            box["res"] = rospy.ServiceProxy(_service, _srv_type)(**request)
         except Exception as exc:       # noqa: BLE001 (handed to the caller below)
             box["err"] = exc
-    worker = threading.Thread(target=run, daemon=True, name=f"call {name}")
+    worker = threading.Thread(target=run, daemon=True, name=f"call {_service}")
     worker.start()
-    worker.join(timeout)
+    worker.join(_timeout)
     if worker.is_alive():
-        raise StackError(f"{name} gave no answer in {timeout:.0f} s")
+        raise StackError(f"{_service} gave no answer in {_timeout:.0f} s")
     if "err" in box:
-        raise StackError(f"{name}: {box['err']}")
+        raise StackError(f"{_service}: {box['err']}")
     return box["res"]
 
 
