@@ -49,14 +49,15 @@ def _yes(b: bool) -> str:
 def summary_table(results: Sequence[ScenarioResult]) -> List[str]:
     """The table of the report, one row per task (markdown)."""
     rows = ["| scenario | task | planned | executed | goal true in sim | plan round trip (ms) "
-            "| execution (s) | as expected |",
-            "| --- | --- | :---: | :---: | :---: | ---: | ---: | :---: |"]
+            "| execution (s) | execution, sim time (s) | as expected |",
+            "| --- | --- | :---: | :---: | :---: | ---: | ---: | ---: | :---: |"]
     for s in results:
         for t in s.tasks:
             expect = "" if t.expected == "plan" else f" ({t.expected})"
             rows.append(f"| {s.name} | {t.name} | {_yes(t.planned)} | {_yes(t.executed)} | "
                         f"{_yes(t.goal_satisfied_in_sim)} | {t.plan_seconds * 1000:.0f} | "
-                        f"{t.exec_seconds:.1f} | {'yes' if t.ok else '**no**'}{expect} |")
+                        f"{t.exec_seconds:.1f} | {t.exec_sim_seconds:.1f} | "
+                        f"{'yes' if t.ok else '**no**'}{expect} |")
     return rows
 
 
@@ -145,6 +146,7 @@ class ReportWriter:
             json.dump({"machine": machine.__dict__ if machine else None,
                        "tasks": [dict(t.summary(), title=t.title, outcome=t.outcome,
                                       planner_seconds=t.planner_seconds,
+                                      exec_sim_seconds=t.exec_sim_seconds,
                                       teach_seconds=t.teach_seconds,
                                       checks=[c.__dict__ for c in t.checks],
                                       names=t.names) for t in tasks]},
@@ -168,7 +170,8 @@ class ReportWriter:
             out += [""] + [f"{i + 1}. {step}" for i, step in enumerate(t.plan)]
         if t.executed or t.exec_seconds:
             out += ["", f"Execution: {'done' if t.executed else 'failed'} in "
-                        f"{t.exec_seconds:.1f} s."]
+                        f"{t.exec_seconds:.1f} s ({t.exec_sim_seconds:.1f} s of simulated "
+                        f"time)."]
         if t.reason:
             out += ["", f"Why it failed: {t.reason}"]
         if t.hints:

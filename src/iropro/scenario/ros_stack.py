@@ -16,7 +16,7 @@ import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped
-from sensor_msgs.msg import Image
+from sensor_msgs.msg import CameraInfo, Image
 
 from .. import msg as M
 from .. import srv as S
@@ -72,12 +72,13 @@ def call_with_deadline(_service: str, _srv_type, _timeout: float, **request):
 
 
 class RosStack(Stack):
-    def __init__(self, cell, core_ns: str = "/iropro_core", camera_topic: str =
-                 "/camera/rgb/image_color", picture_scale: int = 2):
+    def __init__(self, cell, core_ns: str = "/iropro_core",
+                 camera_topic: str = "/camera/rgb/image_color",
+                 info_topic: str = "/camera/rgb/camera_info"):
         self.cell = cell
         self.core_ns = core_ns.rstrip("/")
         self.camera_topic = camera_topic
-        self.picture_scale = picture_scale
+        self.info_topic = info_topic
         self.tf = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(self.tf)
         self._teach = {arm: rospy.Publisher(f"/sim/teach_target/{arm}", PoseStamped,
@@ -145,6 +146,9 @@ class RosStack(Stack):
                         from None
                 time.sleep(0.05)
 
+    def sim_time(self) -> float:
+        return rospy.get_time()
+
     def push(self, arm: str, pose: paths.Pose) -> None:
         msg = PoseStamped()
         msg.header.frame_id = self.cell.frame
@@ -154,10 +158,13 @@ class RosStack(Stack):
          msg.pose.orientation.w) = pose[1]
         self._teach[arm].publish(msg)
 
-    def snapshot(self, path: str) -> str:
-        """The next camera image after now, as a PNG (scaled up for the report)."""
+    def snapshot(self, path: str, title: str = "") -> str:
+        """The next camera image after now, cropped to the table, enlarged and labelled with
+        the objects' and positions' names (iropro.scenario.picture), as a PNG."""
         import cv2
         import numpy as np
+        from tf import transformations as tft
+        from . import picture
         box = {}
         got = threading.Event()
         after = rospy.Time.now()
@@ -166,22 +173,41 @@ class RosStack(Stack):
             if img.header.stamp >= after and not got.is_set():
                 box["img"] = img
                 got.set()
+
+        def on_info(info):
+            box.setdefault("info", info)
         sub = rospy.Subscriber(self.camera_topic, Image, on_image, queue_size=1)
+        info_sub = rospy.Subscriber(self.info_topic, CameraInfo, on_info, queue_size=1)
         try:
-            if not got.wait(20.0):
-                raise StackError(f"no image on {self.camera_topic} in 20 s")
+            deadline = time.monotonic() + 20.0
+            while not (got.is_set() and "info" in box):
+                if time.monotonic() > deadline:
+                    raise StackError(f"no image on {self.camera_topic} (or no "
+                                     f"{self.info_topic}) in 20 s")
+                time.sleep(0.05)
         finally:
             sub.unregister()
-        img = box["img"]
+            info_sub.unregister()
+        img, info = box["img"], box["info"]
         if img.encoding not in ("rgb8", "bgr8"):
             raise StackError(f"cannot save a {img.encoding} image")
         a = np.frombuffer(img.data, dtype=np.uint8).reshape(img.height, img.width, 3)
         if img.encoding == "rgb8":
             a = a[:, :, ::-1]
-        if self.picture_scale > 1:
-            a = cv2.resize(a, (img.width * self.picture_scale, img.height * self.picture_scale),
-                           interpolation=cv2.INTER_CUBIC)
-        if not cv2.imwrite(path, a):
+        try:
+            t = self.tf.lookup_transform(img.header.frame_id, self.cell.frame, rospy.Time(0),
+                                         rospy.Duration(0)).transform
+            m = tft.quaternion_matrix((t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
+            m[:3, 3] = (t.translation.x, t.translation.y, t.translation.z)
+            k = (info.K[0], info.K[4], info.K[2], info.K[5])
+            out = picture.annotate(np.ascontiguousarray(a), m, k, picture.table_corners(self.cell),
+                                   picture.scene_labels(self.cell, self.ground_truth()),
+                                   title=title)
+        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
+                tf2_ros.ConnectivityException) as exc:
+            rospy.logwarn("run_scenario: no camera pose (%s): the picture has no labels", exc)
+            out = cv2.resize(a, (img.width * 2, img.height * 2), interpolation=cv2.INTER_CUBIC)
+        if not cv2.imwrite(path, out):
             raise StackError(f"cannot write {path}")
         return path
 

@@ -71,13 +71,17 @@ class Stack:
         """Where the person's hand pushes the relaxed arm's gripper (a teach target)."""
         raise NotImplementedError
 
-    def snapshot(self, path: str) -> str:
-        """Save the camera's image of the table as a PNG; returns the path or '' (and why in
-        the log) when there is no picture."""
+    def snapshot(self, path: str, title: str = "") -> str:
+        """Save the camera's image of the table as a PNG; returns the path (StackError when
+        there is no picture)."""
         raise NotImplementedError
 
     # time (wall clock: the simulator may run faster or slower than real time)
     def now(self) -> float:
+        return time.monotonic()
+
+    def sim_time(self) -> float:
+        """The simulated clock (what the robot's motions take); the wall clock without one."""
         return time.monotonic()
 
     def sleep(self, seconds: float) -> None:
@@ -108,6 +112,7 @@ class TaskResult:
     plan_seconds: float = 0.0           # the solve service's round trip
     planner_seconds: float = 0.0        # the planner's own time, as it reports
     exec_seconds: float = 0.0
+    exec_sim_seconds: float = 0.0       # the same on the simulator's clock (the robot's time)
     teach_seconds: float = 0.0
     ok: bool = False                    # everything as the scenario expects
     reason: str = ""                    # why not ok
@@ -283,7 +288,8 @@ class ScenarioRunner:
             try:
                 folder = os.path.join(self.report_dir, s.name, task.name)
                 os.makedirs(folder, exist_ok=True)
-                tr.picture = self.stack.snapshot(os.path.join(folder, "final.png"))
+                tr.picture = self.stack.snapshot(os.path.join(folder, "final.png"),
+                                                 f"{s.name} / {task.name}")
             except StackError as exc:
                 tr.log.append(f"no picture: {exc}")
         tr.ok = not tr.reason and self._as_expected(task, tr)
@@ -546,10 +552,11 @@ class ScenarioRunner:
             if step != last["step"]:
                 last["step"] = step
                 self.say(f"[demo]     {step}")
-        t0 = self.stack.now()
+        t0, s0 = self.stack.now(), self.stack.sim_time()
         state, result = self.stack.execute(task.problem.name, task.check_perception, timeout,
                                            feedback)
         tr.exec_seconds = self.stack.now() - t0
+        tr.exec_sim_seconds = self.stack.sim_time() - s0
         tr.log.append(f"execute({task.problem.name}): {state}: {result.message if result else ''}")
         if state != "succeeded" or result is None or not result.success:
             why = result.message if result is not None and result.message else state
