@@ -1,6 +1,6 @@
 # Thesis 7.4, table 7.1, task 4: build a tower and move it without taking it apart. The second
-# demonstrated action, claw-side: the claw grips the bottom cube of a pile from the side and
-# carries the pile. Its precondition is 'obj is not clear' instead of 'obj is clear' (thesis
+# demonstrated action, claw-side: the claw grips a cube from the side (shown on a single cube)
+# and so can carry whatever stands on it. Its precondition is 'obj is not clear' instead of 'obj is clear' (thesis
 # 7.4.2: "not included when picking an object from the side to allow moving a pile").
 scenario: move-tower
 title: Build a tower and move it without taking it apart (claw from the top and from the side)
@@ -9,22 +9,21 @@ requires: rebuild-tower
 tasks:
   - name: build-tower
     title: build a tower of three cubes on posB (claw-top)
-    scene:                                  # the person teaches on a pile of two
+    scene:                                  # the person teaches on one cube
       objects:
         - {name: d1, type: cube, at: posC}
-        - {name: d2, type: cube, on: d1}
     teach:
       - demonstrate: claw-side
         arm: left
-        path:                               # tool point at the bottom cube's mid-height
-          - {to: d1, offset: [-0.12, 0, -0.025], grasp: side}   # in front of the pile
-          - {to: d1, offset: [0.008, 0, -0.025], grasp: side}   # fingers around the bottom cube
+        path:                               # from the left, tilted 40 deg down, the tool point
+          - {to: d1, offset: [0, 0.097, 0.042], grasp: side}    # 1.5 cm above the bottom
+          - {to: d1, offset: [0, 0.005, -0.035], grasp: side, step: 0.004}  # slide the jaw on
           - gripper: close
-          - {to: posC, offset: [0.008, 0, 0.08], grasp: side}   # lift the pile 6 cm
-          - {to: posM, offset: [0.008, 0, 0.08], grasp: side}   # carry it over posM
-          - {to: posM, offset: [0.008, 0, 0.023], grasp: side}  # set it down
+          - {to: posC, offset: [0, 0.005, 0.07], grasp: side}   # lift 6 cm
+          - {to: posM, offset: [0, 0.005, 0.07], grasp: side}   # carry it over posM
+          - {to: posM, offset: [0, 0.005, 0.013], grasp: side}  # set it down
           - gripper: open
-          - {to: posM, offset: [-0.12, 0, 0.023], grasp: side}  # pull back out
+          - {to: posM, offset: [0, 0.097, 0.09], grasp: side}   # slide back out
           - home
       - add_precondition: obj is not clear  # only piles: a single cube goes by claw-top
         action: claw-side

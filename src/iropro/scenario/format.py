@@ -36,7 +36,8 @@ TASK_KEYS = {"name", "title", "note", "scene", "teach", "problem", "expect", "ex
 PROBLEM_KEYS = {"name", "initial", "after", "delete_facts", "add_facts", "types", "goal"}
 TOLERANCE_KEYS = {"xy", "z", "tilt_deg"}
 DEMO_KEYS = {"demonstrate", "arm", "path", "generate", "replay", "note"}
-MOVE_KEYS = {"to", "offset", "grasp", "orientation", "save", "reference", "tolerance", "note"}
+MOVE_KEYS = {"to", "offset", "grasp", "orientation", "save", "reference", "tolerance", "step",
+             "note"}
 GRIPPER_KEYS = {"gripper", "position", "note"}
 HOME_KEYS = {"home", "note"}
 # edit steps: the key that names the operation -> (its other keys, what the value is)
@@ -67,7 +68,8 @@ class Move:
     grasp: str                                # the preset's name, or "" for a quaternion
     save: bool = True
     reference: str = ""                       # save_pose reference: "" = `to`; nearest; base; a name
-    tolerance: float = 0.003
+    tolerance: float = 0.003                  # how close the hand gets before the pose counts
+    step: float = 0.01                        # metres between the hand's pushes along the way
 
 
 @dataclass
@@ -484,7 +486,11 @@ class ScenarioReader:
                 raise doc.error(f"{f}.reference", "a pose that is not saved has no reference")
         tol = self._number(doc, raw["tolerance"], f"{f}.tolerance", positive=True) \
             if "tolerance" in raw else 0.003
-        return Move(doc.line(f), to, offset, quat, grasp, save, ref, tol)
+        step = self._number(doc, raw["step"], f"{f}.step", positive=True) \
+            if "step" in raw else 0.01
+        if step > 0.05:
+            raise doc.error(f"{f}.step", f"at most 0.05 m between pushes, got {step}")
+        return Move(doc.line(f), to, offset, quat, grasp, save, ref, tol, step)
 
     def _problem(self, doc, raw, f, task_name) -> Problem:
         self._mapping(doc, raw, f, PROBLEM_KEYS, "a problem")

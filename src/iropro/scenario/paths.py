@@ -33,6 +33,17 @@ def _axes(x, y, z) -> Quaternion:
     return tuple(float(v) for v in (q if q[3] >= 0 else -q))
 
 
+def side_grasp(tilt_deg: float = 40.0) -> Quaternion:
+    """Pointing along -y (the left arm reaching across from its side), tilted down by tilt_deg,
+    the jaw closing along x. Tilted, because the claw's hand (a 4 cm cylinder behind the
+    fingers) would hit the table if the fingers were level with the bottom of a cube; from the
+    left, because the left arm reaches there with its joints far from their limits."""
+    a = math.radians(tilt_deg)
+    z = np.array([0.0, -math.cos(a), -math.sin(a)])
+    y = np.array([1.0, 0.0, 0.0])
+    return _axes(np.cross(y, z), y, z)
+
+
 # Gripper orientations in the landmark's frame. The tool frame's z points out of the gripper,
 # its y is the axis the claw's jaw closes along (config/workcell.yaml, docs/SIMULATOR.md).
 GRASPS = {
@@ -40,9 +51,8 @@ GRASPS = {
     "top": _axes((-1, 0, 0), (0, 1, 0), (0, 0, -1)),
     # pointing down, the jaw closing along x (a roof is then held across its 4 cm)
     "top-turned": _axes((0, 1, 0), (1, 0, 0), (0, 0, -1)),
-    # pointing forward (along x, away from the robot), horizontal, the jaw closing along y:
-    # the side grasp that lifts the bottom of a pile and everything on it
-    "side": _axes((0, 0, -1), (0, 1, 0), (1, 0, 0)),
+    # from the side: grips the bottom cube of a pile and carries the pile
+    "side": side_grasp(40.0),
 }
 
 

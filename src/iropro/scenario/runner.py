@@ -168,14 +168,13 @@ class Timing:
 class ScenarioRunner:
     def __init__(self, stack: Stack, catalog: Catalog, cell, report_dir: str = "",
                  say: Callable[[str], None] = print, timing: Timing = Timing(),
-                 hand_step: float = 0.01, hand_lead: float = 0.012):
+                 hand_lead: float = 0.012):
         self.stack = stack
         self.catalog = catalog
         self.cell = cell
         self.report_dir = report_dir
         self.say = say
         self.timing = timing
-        self.hand_step = hand_step
         self.hand_lead = hand_lead
         self.facts = FactReader(cell.vocabulary())
         self.results: List[ScenarioResult] = []
@@ -362,14 +361,12 @@ class ScenarioRunner:
         home = self.stack.tool_pose(demo.arm)
         self._core("relax_arm", tr, arm=demo.arm, relaxed=True)
         try:
-            saved = 0
             for step in demo.path:
                 if isinstance(step, Move):
-                    self.move_hand(demo.arm, self._target(step), step.tolerance)
+                    self.move_hand(demo.arm, self._target(step), step.tolerance, step.step)
                     if step.save:
                         ref = self._reference(step, names)
                         self._core("save_pose", tr, arm=demo.arm, reference=ref)
-                        saved += 1
                 elif isinstance(step, Gripper):
                     r = self._core("gripper", tr, arm=demo.arm, gripper_command=step.command,
                                    gripper_position=step.position)
@@ -378,6 +375,9 @@ class ScenarioRunner:
                     self.stack.sleep(0.5 if step.command == "open" else 0.2)
                 elif isinstance(step, Home):
                     self.move_hand(demo.arm, home, 0.01)
+        except (TaskFailed, StackError):
+            self._abandon_demo(demo, home, tr)
+            raise
         finally:
             # the arm must not stay relaxed, whatever happened
             try:
@@ -394,6 +394,24 @@ class ScenarioRunner:
             self.say(f"[demo]   generated {demo.action}: " + "; ".join(gen.description[1:3]))
         if demo.replay:
             self._core("replay_demo", tr, timeout=self.timing.step, action=demo.action)
+
+    def _abandon_demo(self, demo: Demonstrate, home: paths.Pose, tr: TaskResult) -> None:
+        """After a failed demonstration: the arm out of the camera's view, the demonstration
+        stopped (the core keeps it; the next scenario's fresh session deletes it). Best effort:
+        the failure itself is what the report says."""
+        tr.log.append(f"the demonstration of {demo.action} failed: taking the arm back and "
+                      f"stopping the demonstration")
+        try:
+            self.stack.core("gripper", timeout=self.timing.call, arm=demo.arm,
+                            gripper_command="open", gripper_position=100.0)
+            self.move_hand(demo.arm, home, 0.02)
+        except (TaskFailed, StackError) as exc:
+            tr.log.append(f"  could not take the arm back: {exc}")
+        try:
+            r = self.stack.core("stop_demo", timeout=self.timing.detect)
+            tr.log.append(f"stop_demo(): {r.message}")
+        except StackError as exc:
+            tr.log.append(f"  could not stop the demonstration: {exc}")
 
     def _target(self, step: Move) -> paths.Pose:
         if step.to == "base":
@@ -420,11 +438,15 @@ class ScenarioRunner:
                              f"demonstration started, so no pose can be saved relative to it")
         return names[ref]
 
-    def move_hand(self, arm: str, goal: paths.Pose, tolerance: float) -> None:
+    def move_hand(self, arm: str, goal: paths.Pose, tolerance: float,
+                  step: float = 0.01) -> None:
         """Push the relaxed arm's gripper along a straight line to a pose, and wait until it is
-        there and still (the pose a person holds while saving it)."""
+        there and still (the pose a person holds while saving it). The next push comes when the
+        hand is near the last one: `hand_lead` for ordinary steps, half a step for fine ones
+        (a claw slid between two cubes stays within millimetres of the line)."""
         start = self.stack.tool_pose(arm)
-        route = paths.straight_path(start, goal, self.hand_step)
+        route = paths.straight_path(start, goal, step)
+        lead = self.hand_lead if step >= 0.008 else 0.5 * step
         deadline = self.stack.now() + self.timing.move + 0.5 * len(route) * 0.05
         for k, target in enumerate(route):
             last = k == len(route) - 1
@@ -432,7 +454,7 @@ class ScenarioRunner:
                 self.stack.push(arm, target)
                 pos, quat = self.stack.tool_pose(arm)
                 d = math.dist(pos, target[0])
-                if (not last and d < self.hand_lead) or \
+                if (not last and d < lead) or \
                         (last and d < tolerance and
                          paths.angle_between(quat, target[1]) < math.radians(3.0)):
                     break
