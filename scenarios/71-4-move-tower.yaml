@@ -9,9 +9,9 @@ requires: rebuild-tower
 tasks:
   - name: build-tower
     title: build a tower of three cubes on posB (claw-top)
-    scene:                                  # the person teaches on one cube
-      objects:
-        - {name: d1, type: cube, at: posC}
+    scene:                                  # the person teaches on one cube, moving it from
+      objects:                              # posB to posM (see the note at the end)
+        - {name: d1, type: cube, at: posB}
     teach:
       - demonstrate: claw-side
         arm: left
@@ -19,7 +19,7 @@ tasks:
           - {to: d1, offset: [0, 0.097, 0.042], grasp: side}    # 1.5 cm above the bottom
           - {to: d1, offset: [0, 0.005, -0.035], grasp: side, step: 0.004}  # slide the jaw on
           - gripper: close
-          - {to: posC, offset: [0, 0.005, 0.07], grasp: side}   # lift 6 cm
+          - {to: posB, offset: [0, 0.005, 0.07], grasp: side}   # lift 6 cm
           - {to: posM, offset: [0, 0.005, 0.07], grasp: side}   # carry it over posM
           - {to: posM, offset: [0, 0.005, 0.013], grasp: side}  # set it down
           - gripper: open
@@ -45,3 +45,7 @@ tasks:
       after: build-tower
       delete_facts: [posA is clear]
       goal: [c1 is on posM, c2 is on c1, c3 is on c2]
+# Note: the core names a detected object after the nearest place it last saw an object of that
+# type; the cubes of task 3 were last seen on posC, so a cube shown moving from posC would be
+# taken for one of them at its new place and the demonstration would make no sense (reported).
+# From posB to posM the cube stays nearest to where the demonstration started.

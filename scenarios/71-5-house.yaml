@@ -41,4 +41,6 @@ tasks:
             - {name: r1, type: roof, at: posC}
     problem:
       name: benchmark
+      types: {r1: roof}        # task 2's fourth cube was corrected from roof to cube, and the
+                               # robot remembers that for the name it gives this roof: correct it
       goal: [b1 is on posB, k1 is on b1, r1 is on k1]

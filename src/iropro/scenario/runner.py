@@ -392,6 +392,15 @@ class ScenarioRunner:
             gen = self._core("generate_action", tr, action=demo.action)
             tr.log += [f"  {line}" for line in gen.description]
             self.say(f"[demo]   generated {demo.action}: " + "; ".join(gen.description[1:3]))
+            # what a person checks on the screen: one object moved from one place to another
+            params = sorted(p.name.lstrip("?") for p in gen.action.parameters)
+            if params != ["from", "obj", "to"]:
+                raise TaskFailed(
+                    f"the demonstration of {demo.action} was inferred as "
+                    f"{demo.action}({', '.join(params)}) instead of one object moved from one "
+                    f"place to another (obj, from, to): the detections before and after it do "
+                    f"not agree on the objects' names. The core said: "
+                    f"{' / '.join(gen.description[:3])}")
         if demo.replay:
             self._core("replay_demo", tr, timeout=self.timing.step, action=demo.action)
 
@@ -511,26 +520,37 @@ class ScenarioRunner:
                              f"(it has: {found})", list(det.warnings))
         self.say(f"[demo]   {'from the model' if use_model else 'detected'}: " +
                  ", ".join(f"{s} = {r}" for s, r in names.items()))
+        perceived = {m.name: m.type for m in det.problem.objects}
         for obj, t in p.types.items():
+            if perceived.get(names[obj]) == t:
+                tr.log.append(f"change_object_type({names[obj]}, {t}): already a {t}")
+                continue
             self._core("change_object_type", tr, target=p.name, name=names[obj], type=t)
-        for text in p.delete_facts:
-            self._core("delete_initial_fact", tr, target=p.name, text=self._ground(text, names,
-                                                                                   task))
-        for text in p.add_facts:
-            self._core("add_initial_fact", tr, target=p.name, text=self._ground(text, names,
-                                                                                task))
+        init = {_fact(m) for m in det.problem.init}
+        for key, service, wanted in (("delete_facts", "delete_initial_fact", False),
+                                     ("add_facts", "add_initial_fact", True)):
+            for text in getattr(p, key):
+                fact = self._fact(text, task).substitute(names)
+                if (fact in init) == wanted:
+                    # already as the person wants it (e.g. a state carried over from the model)
+                    tr.log.append(f"{service}({fact.pddl()}): already so, nothing to change")
+                    continue
+                self._core(service, tr, target=p.name, text=fact.pddl())
         for g in list(det.problem.goal):
             self._core("delete_goal", tr, target=p.name, fact=g)
         for text in p.goal:
             self._core("add_goal", tr, target=p.name, text=self._ground(text, names, task))
 
-    def _ground(self, text: str, names: Dict[str, str], task: Task) -> str:
-        """A fact over scene names -> the same fact over the robot's names, in PDDL."""
+    def _fact(self, text: str, task: Task) -> Predicate:
+        """A fact of the scenario, over its scene's names."""
         types = dict(task.scene_objects)
         types.update(task.problem.types)
         types.update({p: "position" for p in self.cell.positions})
-        fact = self.facts.read(text, types)
-        return fact.substitute(names).pddl()
+        return self.facts.read(text, types)
+
+    def _ground(self, text: str, names: Dict[str, str], task: Task) -> str:
+        """A fact over scene names -> the same fact over the robot's names, in PDDL."""
+        return self._fact(text, task).substitute(names).pddl()
 
     def solve(self, task: Task, tr: TaskResult) -> None:
         p = task.problem
@@ -599,6 +619,10 @@ class ScenarioRunner:
             v = judge.judge(fact)
             tr.checks.append(Check(text, v.holds, v.reason))
         tr.goal_satisfied_in_sim = all(c.holds for c in tr.checks[:len(goal)])
+
+
+def _fact(m) -> Predicate:
+    return Predicate(m.name, tuple(m.args), bool(m.negated))
 
 
 def _needs_world(s: Scenario) -> bool:
