@@ -38,7 +38,7 @@ tasks:
           objects:
             - {name: b1, type: base, at: posA}
             - {name: k1, type: cube, at: posM}
-            - {name: r1, type: roof, at: posC}
+            - {name: r1, type: roof, at: posC, yaw: 1.5708}
     problem:
       name: benchmark
       types: {r1: roof}        # task 2's fourth cube was corrected from roof to cube, and the

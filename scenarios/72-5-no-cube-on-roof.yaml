@@ -11,7 +11,7 @@ tasks:
     scene:
       objects:
         - {name: k1, type: cube, at: posM}
-        - {name: r1, type: roof, at: posB}
+        - {name: r1, type: roof, at: posB, yaw: 1.5708}
     problem:
       name: cube-on-roof
       goal: [k1 is on r1]

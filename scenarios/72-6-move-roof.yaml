@@ -9,8 +9,11 @@ tasks:
     title: move-grip taught on the roof (posC to posM), then the roof to posB by plan
     scene:
       objects:
-        - {name: r1, type: roof, at: posC}
+        - {name: r1, type: roof, at: posC, yaw: 1.5708}
     teach:
+      # move-vacuum applies to any object since task 4, and the planner would choose it for the
+      # roof, whose gable the cup cannot seal: only flat objects for the cup
+      - {add_precondition: obj is flat, action: move-vacuum}
       - demonstrate: move-grip
         arm: left
         path:

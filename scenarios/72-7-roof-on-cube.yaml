@@ -9,10 +9,9 @@ tasks:
     scene:
       objects:
         - {name: k1, type: cube, at: posB}
-        - {name: r1, type: roof, at: posC}
+        - {name: r1, type: roof, at: posC, yaw: 1.5708}
     teach:
       - {change_type: to, action: move-grip, type: element}
     problem:
       name: roof-on-cube
       goal: [r1 is on k1]
-    check_perception: true

@@ -13,14 +13,13 @@ tasks:
       objects:
         - {name: b1, type: base, at: posA}
         - {name: k1, type: cube, at: posM}
-        - {name: r1, type: roof, at: posC}
+        - {name: r1, type: roof, at: posC, yaw: 1.5708}
     teach:
       - {change_type: obj, action: move-grip, type: object}
       - {change_type: from, action: move-grip, type: element}
       - {add_precondition: obj is thin, action: move-grip}
       - {add_precondition: obj is clear, action: move-grip}
       - {add_precondition: obj is stackable on to, action: move-grip}
-      - {add_precondition: obj is flat, action: move-vacuum}
       - {change_type: from, action: move-vacuum, type: element}
     problem:
       name: house
