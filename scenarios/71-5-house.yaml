@@ -44,3 +44,4 @@ tasks:
       types: {r1: roof}        # task 2's fourth cube was corrected from roof to cube, and the
                                # robot remembers that for the name it gives this roof: correct it
       goal: [b1 is on posB, k1 is on b1, r1 is on k1]
+    check_perception: true                  # base, cube and roof are told apart when stacked

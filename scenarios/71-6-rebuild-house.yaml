@@ -14,3 +14,8 @@ tasks:
       after: house
       delete_facts: [posA is clear]
       goal: [b1 is on posM, k1 is on b1, r1 is on k1]
+    # Perception checks the table after every step and, when it agrees with the robot's model,
+    # the model takes perception's poses. The planner may carry the cube with the roof on it
+    # (claw-side), and the core's model moves only the object in the hand: without the check it
+    # would look for the roof where the cube was (reported).
+    check_perception: true

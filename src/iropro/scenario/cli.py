@@ -26,6 +26,8 @@ def parse_args(argv):
     ap.add_argument("--report", metavar="DIR", default=None,
                     help="report folder (default: reports/<timestamp> in the checkout)")
     ap.add_argument("--no-report", action="store_true", help="write no report folder")
+    ap.add_argument("--no-step-pictures", action="store_true",
+                    help="only the final picture of each task, none after each plan step")
     ap.add_argument("--check", action="store_true",
                     help="only read and check the scenario files, print what would run")
     ap.add_argument("--wait", type=float, default=120.0,
@@ -83,7 +85,8 @@ def main(argv=None) -> int:
         except rospy.ROSInterruptException:
             return 2
     stack = RosStack(cell)
-    runner = ScenarioRunner(stack, catalog, cell, report_dir, say)
+    runner = ScenarioRunner(stack, catalog, cell, report_dir, say,
+                            step_pictures=not args.no_step_pictures)
     results = runner.run(catalog.wanted)
     machine.wall_seconds = time.monotonic() - t0
     machine.load_end = Machine.load_average()

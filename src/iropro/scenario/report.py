@@ -160,6 +160,10 @@ class ReportWriter:
         out = ["", f"### {t.name}: {t.title} ({verdict})", ""]
         if t.picture:
             out += [f"![{t.name}: the table at the end]({self._rel(t.picture)})", ""]
+        if t.step_pictures:
+            out += ["Step by step (the table after each step but the last):", "",
+                    " ".join(f'<img src="{self._rel(p)}" width="240" alt="after step {k}">'
+                             for k, p in t.step_pictures), ""]
         if t.names:
             out.append("The robot's names: " + ", ".join(f"{k} = {v}" for k, v in
                                                          t.names.items()) + ".")

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -124,6 +125,7 @@ class TaskResult:
     domain_pddl: str = ""
     problem_pddl: str = ""
     picture: str = ""
+    step_pictures: List[Tuple[int, str]] = field(default_factory=list)   # after step k
     names: Dict[str, str] = field(default_factory=dict)   # scene name -> the robot's name
 
     def summary(self) -> dict:
@@ -168,7 +170,7 @@ class Timing:
 class ScenarioRunner:
     def __init__(self, stack: Stack, catalog: Catalog, cell, report_dir: str = "",
                  say: Callable[[str], None] = print, timing: Timing = Timing(),
-                 hand_lead: float = 0.012):
+                 hand_lead: float = 0.012, step_pictures: bool = True):
         self.stack = stack
         self.catalog = catalog
         self.cell = cell
@@ -176,6 +178,7 @@ class ScenarioRunner:
         self.say = say
         self.timing = timing
         self.hand_lead = hand_lead
+        self.step_pictures = step_pictures
         self.facts = FactReader(cell.vocabulary())
         self.results: List[ScenarioResult] = []
         self.ran: Dict[str, ScenarioResult] = {}
@@ -587,18 +590,37 @@ class ScenarioRunner:
         timeout = task.timeout or (self.timing.execution_base + self.timing.step * len(tr.plan))
         self.say(f"[demo]   executing {len(tr.plan)} step{'s' if len(tr.plan) != 1 else ''} "
                  f"(at most {timeout:.0f} s)")
-        last = {"step": None}
+        last = {"step": None, "index": 0}
+        shots: List[threading.Thread] = []
+        folder = os.path.join(self.report_dir, tr.scenario, tr.name) if self.report_dir else ""
+
+        def picture(k: int) -> None:
+            path = os.path.join(folder, f"step-{k}.png")
+            try:
+                tr.step_pictures.append((k, self.stack.snapshot(path, f"after step {k}: "
+                                                                      f"{tr.plan[k - 1]}")))
+            except StackError as exc:
+                tr.log.append(f"no picture after step {k}: {exc}")
 
         def feedback(text: str) -> None:
             step = text.split(" - ")[0]
             if step != last["step"]:
                 last["step"] = step
+                last["index"] += 1
                 self.say(f"[demo]     {step}")
+                # the arm is back from the step before: the table as that step left it
+                if folder and self.step_pictures and last["index"] > 1:
+                    t = threading.Thread(target=picture, args=(last["index"] - 1,), daemon=True)
+                    t.start()
+                    shots.append(t)
         t0, s0 = self.stack.now(), self.stack.sim_time()
         state, result = self.stack.execute(task.problem.name, task.check_perception, timeout,
                                            feedback)
         tr.exec_seconds = self.stack.now() - t0
         tr.exec_sim_seconds = self.stack.sim_time() - s0
+        for t in shots:
+            t.join(25.0)
+        tr.step_pictures.sort()
         tr.log.append(f"execute({task.problem.name}): {state}: {result.message if result else ''}")
         if state != "succeeded" or result is None or not result.success:
             why = result.message if result is not None and result.message else state
