@@ -621,7 +621,7 @@ class ScenarioReader:
             raise doc.error(where, f"unknown action '{step.action}' (taught so far: {taught})")
         if step.op in ("copy_action", "rename_action"):
             if step.value.lower() in ctx.actions and \
-                    step.value.lower() != step.action.lower():
+                    (step.op == "copy_action" or step.value.lower() != step.action.lower()):
                 raise doc.error(f"{f}.as", f"there is already an action named '{step.value}'")
             if step.op == "rename_action":
                 del ctx.actions[step.action.lower()]
