@@ -10,14 +10,16 @@
   <arg name="run" default="true"/>           <!-- false: start the stack only -->
   <arg name="realtime" default="false"/>     <!-- false: the simulator runs as fast as it can -->
   <arg name="camera_rate" default="10.0"/>   <!-- Hz of simulated time -->
+  <arg name="camera_width" default="320"/>   <!-- 320x240 or 640x480 -->
+  <arg name="camera_height" default="240"/>
   <arg name="db_path" default=""/>           <!-- the core's database; empty: $ROS_HOME/iropro.db -->
 
   <include file="$(find iropro)/launch/sim.launch">
     <arg name="gui" value="false"/>
     <arg name="realtime" value="$(arg realtime)"/>
     <arg name="camera_rate" value="$(arg camera_rate)"/>
-    <arg name="camera_width" value="320"/>
-    <arg name="camera_height" value="240"/>
+    <arg name="camera_width" value="$(arg camera_width)"/>
+    <arg name="camera_height" value="$(arg camera_height)"/>
   </include>
   <include file="$(find iropro)/launch/perception.launch">
     <arg name="output" value="log"/>

@@ -331,3 +331,21 @@ def test_closing_on_nothing_is_said_and_not_recorded_as_a_grasp(setup):
     assert r.warnings == ["the right gripper closed but holds nothing: put it on the object and "
                           "close it again"]
     assert core.recorder.holding("right") == ""
+
+
+def test_a_demonstrated_object_keeps_its_name_where_a_remembered_one_stood(tmp_path):
+    """The tracker remembers objects of earlier scenes. A base carried to where a remembered
+    base was last seen must keep its own name after the demonstration, or the inference reads
+    one move as two objects (the demo's user-study task 6 met this with a roof)."""
+    world = TableWorld([("base", "posA"), ("base", "posC")])
+    core = make_core(tmp_path / "iropro.db", world)
+    seen = core.detect_world().state.landmarks
+    assert {n for n in seen if n.startswith("obj")} == {"obj1", "obj2"}
+    assert seen["obj2"].position[1] == pytest.approx(CELL.positions["posC"][1])
+    del world.boxes["b1"]                 # the base at posC taken away: obj2 is remembered there
+    stop = teach_move(core, world)
+    after = stop.state.landmarks
+    assert "obj1" in after and "obj2" not in after
+    assert after["obj1"].position[1] == pytest.approx(CELL.positions["posC"][1], abs=0.01)
+    gen = core.generate_action("move")
+    assert sorted(p.name.lstrip("?") for p in gen.action.parameters) == ["from", "obj", "to"]

@@ -107,6 +107,15 @@ class DemonstrationRecorder:
         self._landmarks = {n: lm for n, lm in before.copy().landmarks.items()}
         self._held = {}
 
+    def estimates(self) -> List[Landmark]:
+        """The landmarks as the demonstration left them: carried objects where the hand put
+        them (their release point), the rest where they were detected at the start."""
+        return [lm for lm in self._landmarks.values()]
+
+    def object_names(self) -> List[str]:
+        """The objects detected when the demonstration started."""
+        return [n for n, lm in self._landmarks.items() if lm.kind == KIND_OBJECT]
+
     def holding(self, arm: str) -> str:
         return self._held.get(arm, ("", None))[0]
 

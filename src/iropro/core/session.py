@@ -235,9 +235,9 @@ class TeachingCore:
             raise CoreError(f"cannot {what} while {self.busy}: wait for it or stop it")
 
     # ---- perception --------------------------------------------------------------------------
-    def _perceive(self) -> Perception:
+    def _perceive(self, among=None) -> Perception:
         boxes = self.robot.detect()
-        return self.builder.build(boxes, trust_types=self.robot.trusts_types)
+        return self.builder.build(boxes, trust_types=self.robot.trusts_types, among=among)
 
     def _perceive_following(self, objects: Sequence[Landmark]) -> WorldState:
         """For execution checks: names follow the mental model, then a fresh detection."""
@@ -445,7 +445,11 @@ class TeachingCore:
         with self._operation():
             if not self.recorder.active:
                 raise CoreError("no demonstration is running")
-            p = self._perceive()
+            # The scene after a demonstration holds the objects it started with: the carried
+            # one is where the hand left it, and an object remembered from an earlier scene
+            # must not take its name (that would turn "obj moved" into two objects).
+            self.tracker.follow(self.recorder.estimates())
+            p = self._perceive(among=self.recorder.object_names() or None)
             demo = self.recorder.stop(p.state)
             self.world, self.world_notes = p.state, p.notes
             self.store.add_demonstration(self.domain_name, demo.action,

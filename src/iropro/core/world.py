@@ -141,12 +141,20 @@ class ObjectTracker:
         self.known: Dict[str, TrackedObject] = {}
         self.next_index = 1
 
-    def assign(self, detections: Sequence[Tuple[str, Sequence[float]]]) -> List[str]:
-        """One name per (perceived type, position) detection, in the same order."""
+    def assign(self, detections: Sequence[Tuple[str, Sequence[float]]],
+               among: Optional[Iterable[str]] = None) -> List[str]:
+        """One name per (perceived type, position) detection, in the same order.
+
+        among: only these known names may be given (the objects known to be on the table, e.g.
+        at the start of a demonstration); other remembered objects are left out, so an object
+        carried to where a remembered one was last seen keeps its own name."""
+        allowed = None if among is None else set(among)
         pairs = []
         for i, (ptype, pos) in enumerate(detections):
             for name, k in self.known.items():
                 if k.perceived_type != ptype:
+                    continue
+                if allowed is not None and name not in allowed:
                     continue
                 d = geometry.distance(pos, k.position)
                 if ptype == UNKNOWN_TYPE and d > self.unknown_match_distance:
@@ -235,13 +243,14 @@ class WorldStateBuilder:
 
     # ---- landmarks ---------------------------------------------------------------------------
     def build(self, detected: Sequence[Landmark], trust_types: bool = False,
-              keep_names: bool = False) -> Perception:
+              keep_names: bool = False, among: Optional[Iterable[str]] = None) -> Perception:
         """Landmarks and facts for one detection.
 
         trust_types: take each landmark's given type when it is a known object type (simulator
         ground truth, a stored problem) instead of classifying its box.
         keep_names: the landmarks are already named (a stored problem): keep their names
         instead of asking the tracker.
+        among: the known names the tracker may give (ObjectTracker.assign).
         """
         notes: Dict[str, str] = {}
         warnings: List[str] = []
@@ -267,7 +276,7 @@ class WorldStateBuilder:
         if keep_names and all(lm.name for lm, _, _ in pieces):
             names = [lm.name for lm, _, _ in pieces]
         else:
-            names = self.tracker.assign([(t, lm.position) for lm, t, _ in pieces])
+            names = self.tracker.assign([(t, lm.position) for lm, t, _ in pieces], among)
         landmarks = list(self.cell.position_landmarks())
         objects: List[Landmark] = []
         for (lm, ptype, note), name in zip(pieces, names):
