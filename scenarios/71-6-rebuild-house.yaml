@@ -14,8 +14,9 @@ tasks:
       after: house
       delete_facts: [posA is clear]
       goal: [b1 is on posM, k1 is on b1, r1 is on k1]
-    # Perception checks the table after every step and, when it agrees with the robot's model,
-    # the model takes perception's poses. The planner may carry the cube with the roof on it
-    # (claw-side), and the core's model moves only the object in the hand: without the check it
-    # would look for the roof where the cube was (reported).
-    check_perception: true
+    # No perception check between steps: a base with a cube on it, turned a degree or two, is
+    # sometimes seen as two unknown pieces, and the check would stop a plan that works. The
+    # planner may carry the cube with the roof on it (claw-side); the core's model carries what
+    # stands on the held object too, so it knows where the roof went. The goal is checked on
+    # the simulator's ground truth.
+    check_perception: false

@@ -261,3 +261,28 @@ def test_the_swap_on_baxters_own_kinematics():
     grasp = right.fk(arms.trajectories[1][2][-1].positions)[0]
     assert abs(grasp[2] - top) < 0.01
     assert geometry.xy_distance(grasp, prob.landmarks[moved].position) < 0.01
+
+
+def test_what_stands_on_a_carried_object_rides_along_in_the_model():
+    """A side grasp carries a pile: the roof on the cube goes where the cube goes, and settles
+    by as much as the cube does (the demo's house rebuilt elsewhere carries cube and roof)."""
+    from iropro.domain import KIND_OBJECT, Landmark, WorldState
+    cube = CELL.object_types["cube"].size
+    roof = CELL.object_types["roof"].size
+    mx, my = CELL.positions["posM"]
+    cx, cy = CELL.positions["posC"]
+    k_z = PAD_TOP + cube[2] / 2.0
+    r_z = PAD_TOP + cube[2] + roof[2] / 2.0
+    state = WorldState([Landmark("k1", KIND_OBJECT, "cube", (mx, my, k_z), (0, 0, 0, 1), cube),
+                        Landmark("r1", KIND_OBJECT, "roof", (mx, my, r_z), (0, 0, 0, 1), roof)]
+                       + list(CELL.position_landmarks()),
+                       [P("on", ("k1", "posM")), P("on", ("r1", "k1"))])
+    model = MentalModel(state)
+    grip = ((mx, my + 0.01, k_z), (0.0, 0.0, 0.0, 1.0))
+    assert model.grasp("left", grip) == "k1"
+    lifted = ((cx, cy + 0.01, k_z + 0.05), (0.0, 0.0, 0.0, 1.0))
+    model.carry("left", lifted)
+    assert model.state.landmarks["r1"].position == pytest.approx((cx, cy, r_z + 0.05))
+    assert model.release("left", lifted) == "k1"
+    assert model.state.landmarks["k1"].position == pytest.approx((cx, cy, k_z))
+    assert model.state.landmarks["r1"].position == pytest.approx((cx, cy, r_z))

@@ -97,11 +97,28 @@ class MentalModel:
         self.state = state.copy()
         self.grasp_distance = grasp_distance
         self.held: Dict[str, Tuple[str, np.ndarray]] = {}
+        # per arm: what stands on the held object (transitively), with its offset to the tool;
+        # a side grasp carries a whole pile, and the model must carry it too
+        self.riders: Dict[str, List[Tuple[str, np.ndarray]]] = {}
 
     def copy(self) -> "MentalModel":
         m = MentalModel(self.state, self.grasp_distance)
         m.held = {a: (n, o.copy()) for a, (n, o) in self.held.items()}
+        m.riders = {a: [(n, o.copy()) for n, o in r] for a, r in self.riders.items()}
         return m
+
+    def _resting_on(self, name: str) -> List[str]:
+        """The objects standing on `name`, and on those, and so on (by the model's on facts)."""
+        out: List[str] = []
+        todo = [name]
+        while todo:
+            below = todo.pop()
+            for lm in self.state.landmarks.values():
+                if lm.kind == KIND_OBJECT and lm.name != name and lm.name not in out and \
+                        self.state.holds(Predicate("on", (lm.name, below))):
+                    out.append(lm.name)
+                    todo.append(lm.name)
+        return out
 
     def grasp(self, arm: str, tool_pose: geometry.Pose, prefer: Sequence[str] = ()) -> str:
         """The object at the hand is now held (a preferred one when it is close enough)."""
@@ -118,14 +135,20 @@ class MentalModel:
         offset = np.linalg.inv(geometry.matrix(*tool_pose)) @ \
             geometry.matrix(lm.position, lm.orientation)
         self.held[arm] = (lm.name, offset)
+        tool_inv = np.linalg.inv(geometry.matrix(*tool_pose))
+        self.riders[arm] = [
+            (n, tool_inv @ geometry.matrix(self.state.landmarks[n].position,
+                                           self.state.landmarks[n].orientation))
+            for n in self._resting_on(lm.name)]
         return lm.name
 
     def carry(self, arm: str, tool_pose: geometry.Pose) -> None:
         if arm in self.held:
-            name, offset = self.held[arm]
-            lm = self.state.landmarks[name]
-            pos, quat = geometry.pose_of(geometry.matrix(*tool_pose) @ offset)
-            lm.position, lm.orientation = pos, geometry.yaw_quaternion(geometry.yaw_of(quat))
+            tool = geometry.matrix(*tool_pose)
+            for name, offset in [self.held[arm]] + self.riders.get(arm, []):
+                lm = self.state.landmarks[name]
+                pos, quat = geometry.pose_of(tool @ offset)
+                lm.position, lm.orientation = pos, geometry.yaw_quaternion(geometry.yaw_of(quat))
 
     def release(self, arm: str, tool_pose: geometry.Pose, support: str = "") -> str:
         """Let go: the object settles on `support` (or on whatever is under it)."""
@@ -133,16 +156,20 @@ class MentalModel:
             return ""
         self.carry(arm, tool_pose)
         name, _ = self.held.pop(arm)
+        riders = [self.state.landmarks[n] for n, _ in self.riders.pop(arm, [])]
         lm = self.state.landmarks[name]
-        below = self.state.landmarks.get(support) if support else self._under(lm)
+        riding = {id(r) for r in riders}
+        below = self.state.landmarks.get(support) if support else self._under(lm, riding)
         if below is not None:
             top = below.position[2] + below.size[2] / 2.0
-            lm.position = (lm.position[0], lm.position[1], top + lm.size[2] / 2.0)
+            dz = top + lm.size[2] / 2.0 - lm.position[2]
+            for o in [lm] + riders:       # what rides on it settles by as much as it does
+                o.position = (o.position[0], o.position[1], o.position[2] + dz)
         return name
 
-    def _under(self, lm: Landmark) -> Optional[Landmark]:
+    def _under(self, lm: Landmark, skip=frozenset()) -> Optional[Landmark]:
         bottom = lm.position[2] - lm.size[2] / 2.0
-        cands = [o for o in self.state.landmarks.values() if o is not lm and
+        cands = [o for o in self.state.landmarks.values() if o is not lm and id(o) not in skip and
                  point_to_box_distance((lm.position[0], lm.position[1], o.position[2]), o) == 0.0
                  and o.position[2] + o.size[2] / 2.0 <= bottom + 0.02]
         return max(cands, key=lambda o: o.position[2] + o.size[2] / 2.0, default=None)

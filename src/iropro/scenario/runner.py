@@ -593,6 +593,8 @@ class ScenarioRunner:
         last = {"step": None, "index": 0}
         shots: List[threading.Thread] = []
         folder = os.path.join(self.report_dir, tr.scenario, tr.name) if self.report_dir else ""
+        if folder and self.step_pictures:
+            os.makedirs(folder, exist_ok=True)
 
         def picture(k: int) -> None:
             path = os.path.join(folder, f"step-{k}.png")
