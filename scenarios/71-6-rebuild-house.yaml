@@ -8,6 +8,11 @@ requires: house
 tasks:
   - name: rebuild-house
     title: the house moved to posM, piece by piece
+    teach:
+      # The side grasp carries a pile of cubes (task 4), but a roof on the cube slides off
+      # the tilted claw on the way: the person deletes claw-side, so the house is moved one
+      # piece at a time with the two top actions (the thesis's Tower of Hanoi).
+      - {delete_action: claw-side, note: a roof does not stay on a cube carried from the side}
     problem:
       name: benchmark
       initial: model
@@ -15,8 +20,7 @@ tasks:
       delete_facts: [posA is clear]
       goal: [b1 is on posM, k1 is on b1, r1 is on k1]
     # No perception check between steps: a base with a cube on it, turned a degree or two, is
-    # sometimes seen as two unknown pieces, and the check would stop a plan that works. The
-    # planner may carry the cube with the roof on it (claw-side); the core's model carries what
-    # stands on the held object too, so it knows where the roof went. The goal is checked on
-    # the simulator's ground truth.
+    # sometimes seen as two unknown pieces, and the check would stop a plan that works. Each
+    # step moves one object, so the model stays right; the goal is checked on the simulator's
+    # ground truth.
     check_perception: false
