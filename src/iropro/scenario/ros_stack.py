@@ -12,6 +12,7 @@ import time
 from typing import Callable, List
 
 import actionlib
+from actionlib.simple_action_client import SimpleGoalState
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
@@ -108,13 +109,16 @@ class RosStack(Stack):
         self._exec.send_goal(M.ExecutePlanGoal(problem=problem,
                                                check_perception=check_perception),
                              feedback_cb=lambda fb: feedback(fb.text))
-        done = (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED,
-                GoalStatus.REJECTED, GoalStatus.RECALLED, GoalStatus.LOST)
-        while self._exec.get_state() not in done:
+
+        def finished() -> bool:
+            # the goal's status may say SUCCEEDED a moment before its result arrives: done is
+            # when the client has the result (SimpleGoalState.DONE), not when the status says so
+            return self._exec.simple_state == SimpleGoalState.DONE
+        while not finished():
             if time.monotonic() > deadline:
                 self._exec.cancel_goal()
                 stop = time.monotonic() + 15.0
-                while self._exec.get_state() not in done and time.monotonic() < stop:
+                while not finished() and time.monotonic() < stop:
                     time.sleep(0.05)
                 return "timeout", _Timeout(f"no result in {timeout:.0f} s: cancelled (the arm "
                                            f"stops where it is)")
