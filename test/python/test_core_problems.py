@@ -186,6 +186,21 @@ def test_hint_objects_no_parameter_accepts():
     assert "unreachable_goal" in kinds
 
 
+
+def test_hint_objects_when_no_action_has_parameters_yet():
+    # an action whose demonstration failed has no parameters: the hint says to teach one
+    # (this crashed solve with "max() arg is an empty sequence" before)
+    b = WorldStateBuilder(CELL, ObjectTracker())
+    prob = problem_from_state("p", "iropro", b.build([at("posA", "cube"),
+                                                      at("posB", "roof")]).state).problem
+    prob.goal = [P("on", ("obj1", "obj2"))]
+    h = hints_for(domain_with(ActionModel("move-vacuum", [], [], [])), prob)
+    unusable = [x.text for x in h if x.kind == "unusable_object"]
+    assert unusable[0] == ("no action can use obj1 (a cube): no action has parameters yet. "
+                           "Teach an action for cubes (demonstrate it and generate its "
+                           "conditions)")
+    assert any("obj2 (a roof)" in t for t in unusable)
+
 def test_hint_precondition_never_true_and_never_made_true():
     prob, _ = swap_scene()
     prob.goal = [P("on", ("obj1", "posC"))]

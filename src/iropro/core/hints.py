@@ -102,6 +102,14 @@ class HintFinder:
             t = problem.objects[name]
             if t not in self.types or any(_accepts(self.types, p.type, t) for _, p in params):
                 continue
+            if not params:
+                # no action takes parameters (none taught yet, or one whose demonstration
+                # failed): there is nothing to generalise, only something to teach
+                out.append(Hint(UNUSABLE_OBJECT,
+                                f"no action can use {name} ({_a(t)}): no action has parameters "
+                                f"yet. Teach an action for {t}s (demonstrate it and generate "
+                                f"its conditions)"))
+                continue
             # the parameter whose generalisation costs least: the deepest common ancestor
             best = max(params, key=lambda ap: len(self.types.ancestors(
                 common_ancestor(self.types, ap[1].type, t))))
