@@ -65,7 +65,9 @@ class DemoScenariosTest(unittest.TestCase):
             lines.append(line)
             rospy.loginfo(line)
         t0 = time.monotonic()
-        cls.runner = CheckingRunner(RosStack(cls.cell), cls.catalog, cls.cell, cls.report, say,
+        stack = RosStack(cls.cell)
+        stack.wait_ready(60.0)
+        cls.runner = CheckingRunner(stack, cls.catalog, cls.cell, cls.report, say,
                                     step_pictures=False)
         cls.results = {r.name: r for r in cls.runner.run(cls.catalog.wanted)}
         machine = Machine.now("rostest")

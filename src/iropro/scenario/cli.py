@@ -14,7 +14,8 @@ import time
 from .. import PACKAGE_ROOT, workcell, yamlio
 from .format import load_catalog
 
-NEEDED = ("/iropro_core/list_actions", "/sim/load_scene", "/sim/get_ground_truth")
+NEEDED = ("/iropro_core/list_actions", "/sim/load_scene", "/sim/get_ground_truth",
+          "/planner/plan", "/tabletop_segmentation/segment")
 
 
 def parse_args(argv):
@@ -69,7 +70,7 @@ def main(argv=None) -> int:
 
     from .report import Machine, ReportWriter, json_line
     from .ros_stack import RosStack
-    from .runner import ScenarioRunner
+    from .runner import ScenarioRunner, StackError
     rospy.init_node("run_scenario", anonymous=True)
     report_dir = "" if args.no_report else (args.report or default_report_dir())
     machine = Machine.now(time.strftime("%Y-%m-%d %H:%M:%S"))
@@ -85,6 +86,11 @@ def main(argv=None) -> int:
         except rospy.ROSInterruptException:
             return 2
     stack = RosStack(cell)
+    try:
+        stack.wait_ready(args.wait)
+    except StackError as exc:
+        say(f"[demo] ERROR: {exc}")
+        return 2
     runner = ScenarioRunner(stack, catalog, cell, report_dir, say,
                             step_pictures=not args.no_step_pictures)
     results = runner.run(catalog.wanted)

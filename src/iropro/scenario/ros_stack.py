@@ -86,6 +86,20 @@ class RosStack(Stack):
                                             queue_size=1) for arm in ("left", "right")}
         self._exec = actionlib.SimpleActionClient(f"{self.core_ns}/execute", M.ExecutePlanAction)
 
+    def wait_ready(self, timeout: float) -> None:
+        """Wait until the camera's and both tools' transforms are known. Services come up before
+        the simulator's first TF messages: a demonstration started in that gap failed because
+        perception could not yet place the cloud in `base`."""
+        frames = [self.cell.camera["optical_frame"]] + \
+            [self.cell.arms[a].tool_frame for a in ("left", "right")]
+        deadline = time.monotonic() + timeout
+        for frame in frames:
+            while not self.tf.can_transform(self.cell.frame, frame, rospy.Time(0)):
+                if time.monotonic() > deadline or rospy.is_shutdown():
+                    raise StackError(f"no transform {self.cell.frame} -> {frame} after "
+                                     f"{timeout:.0f} s: is the simulator publishing TF?")
+                time.sleep(0.05)
+
     # ---- the core -----------------------------------------------------------------------------
     def core(self, service: str, timeout: float = 30.0, **request):
         if service not in CORE_SERVICES:
