@@ -516,12 +516,19 @@ class CoreNode:
         if final is not None:
             result.final_state = rosmsg.world_state_to_msg(final)
         rospy.loginfo("execute: %s", out.message)
-        if out.cancelled:
-            self._server.set_preempted(result, out.message)
-        elif out.success:
-            self._server.set_succeeded(result, out.message)
-        else:
-            self._server.set_aborted(result, out.message)
+        end_goal(self._server, result, out)
+
+
+def end_goal(server: actionlib.SimpleActionServer, result, out) -> None:
+    """End an action goal the way its outcome says: preempted when the user cancelled it (the
+    arm stopped where it was), succeeded, or aborted. `out` is any outcome with `cancelled`,
+    `success` and `message` (plan execution here, shelf completion in iropro.shelf)."""
+    if out.cancelled:
+        server.set_preempted(result, out.message)
+    elif out.success:
+        server.set_succeeded(result, out.message)
+    else:
+        server.set_aborted(result, out.message)
 
 
 def main():

@@ -34,7 +34,7 @@ from .. import msg as M
 from .. import srv as S
 from ..core.errors import CoreError
 from ..core.execution import PlanExecutor
-from ..core.node import RosArms, RosRobot
+from ..core.node import RosArms, RosRobot, end_goal
 from . import config as shelf_config
 from .completion import (CompletionError, CompletionPlanner, ShelfCompleter, TargetCell,
                          drop_unreachable_rows, latest_demonstrations, place_demonstration)
@@ -219,12 +219,7 @@ class CompletionNode:
                 result.objects.append(c.object)
                 result.errors.append(c.error if math.isfinite(c.error) else float("inf"))
         rospy.loginfo("shelf_completion: %s", out.message)
-        if out.cancelled:
-            self._server.set_preempted(result, out.message)
-        elif out.success:
-            self._server.set_succeeded(result, out.message)
-        else:
-            self._server.set_aborted(result, out.message)
+        end_goal(self._server, result, out)
 
 
 def main():
