@@ -110,7 +110,7 @@ class DemonstrationRecorder:
     def estimates(self) -> List[Landmark]:
         """The landmarks as the demonstration left them: carried objects where the hand put
         them (their release point), the rest where they were detected at the start."""
-        return [lm for lm in self._landmarks.values()]
+        return list(self._landmarks.values())
 
     def object_names(self) -> List[str]:
         """The objects detected when the demonstration started."""

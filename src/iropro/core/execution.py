@@ -132,14 +132,13 @@ class MentalModel:
             return ""
         preferred = [s for s in close if not s[1]]
         lm = (preferred or close)[0][3]
-        offset = np.linalg.inv(geometry.matrix(*tool_pose)) @ \
-            geometry.matrix(lm.position, lm.orientation)
-        self.held[arm] = (lm.name, offset)
         tool_inv = np.linalg.inv(geometry.matrix(*tool_pose))
-        self.riders[arm] = [
-            (n, tool_inv @ geometry.matrix(self.state.landmarks[n].position,
-                                           self.state.landmarks[n].orientation))
-            for n in self._resting_on(lm.name)]
+
+        def offset(o: Landmark) -> np.ndarray:
+            return tool_inv @ geometry.matrix(o.position, o.orientation)
+        self.held[arm] = (lm.name, offset(lm))
+        self.riders[arm] = [(n, offset(self.state.landmarks[n]))
+                            for n in self._resting_on(lm.name)]
         return lm.name
 
     def carry(self, arm: str, tool_pose: geometry.Pose) -> None:
