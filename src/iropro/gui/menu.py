@@ -287,22 +287,20 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
             if new != "position":
                 node.add(new, core("change_object_type", target=name, name=n, type=new))
     usable = {n: t for n, t in p.objects.items() if t != UNKNOWN_TYPE}
-    init = m.sub("Initial facts")
-    for lit in p.init:
-        init.sub(vocabulary.english(lit)).add(
-            "remove", core("delete_initial_fact", target=name, text=lit.pddl()))
-    _fact_menu(init.sub("Add a fact"), vocabulary,
-               facts.initial_fact_choices(vocabulary, usable, p.init),
-               lambda lit: core("add_initial_fact", target=name, text=lit.pddl()),
-               "(no objects: detect the initial state)")
-    goal = m.sub("Goal")
-    for lit in p.goal:
-        goal.sub(vocabulary.english(lit)).add(
-            "remove", core("delete_goal", target=name, text=lit.pddl()))
-    _fact_menu(goal.sub("Add a goal fact"), vocabulary,
-               facts.goal_choices(vocabulary, usable, p.goal),
-               lambda lit: core("add_goal", target=name, text=lit.pddl()),
-               "(no objects: detect the initial state)")
+    # the initial state and the goal are edited alike: each fact with "remove", then the
+    # well-typed facts that are not there yet (core operations delete_/add_ + what)
+    for title, listed, add_title, choices, what in (
+            ("Initial facts", p.init, "Add a fact",
+             facts.initial_fact_choices(vocabulary, usable, p.init), "initial_fact"),
+            ("Goal", p.goal, "Add a goal fact",
+             facts.goal_choices(vocabulary, usable, p.goal), "goal")):
+        sub = m.sub(title)
+        for lit in listed:
+            sub.sub(vocabulary.english(lit)).add(
+                "remove", core(f"delete_{what}", target=name, text=lit.pddl()))
+        _fact_menu(sub.sub(add_title), vocabulary, choices,
+                   lambda lit, what=what: core(f"add_{what}", target=name, text=lit.pddl()),
+                   "(no objects: detect the initial state)")
     m.add(f"Solve {name}", command("solve", problem=name))
     m.add("Show plan", command("show_plan", problem=name))
     m.add("Show hints (why no plan?)", core("show_hints", problem=name))
