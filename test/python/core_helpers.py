@@ -20,7 +20,10 @@ if os.path.join(ROOT, "src") not in sys.path:
 
 from iropro import workcell  # noqa: E402
 from iropro.core import geometry  # noqa: E402
-from iropro.core.execution import ArmDriver, Cancelled, GripperDriver, MotionError  # noqa: E402
+from iropro.core.execution import (ArmDriver, Cancelled, GripperDriver, MotionError,  # noqa: E402
+                                   PlanExecutor)
+from iropro.core.session import TeachingCore  # noqa: E402
+from iropro.core.store import Store  # noqa: E402
 from iropro.domain import KIND_OBJECT, UNKNOWN_TYPE, Landmark  # noqa: E402
 
 CELL = workcell.load()
@@ -292,3 +295,15 @@ class TableWorldArms(ArmDriver):
             raise Cancelled()
         self.trajectories += 1
         self.world.move_hand(arm, self.kin.fk(points[-1].positions))
+
+
+def make_core(path, world):
+    """A whole TeachingCore over the table world, without ROS: the gantry arm on both sides, the
+    breadth-first planner and a database at `path` (the GUI and session tests share it)."""
+    kin = GantryKinematics()
+    vocabulary = CELL.vocabulary()
+
+    def factory(domain):
+        return PlanExecutor(domain, vocabulary, {"left": kin, "right": kin},
+                            TableWorldArms(world, kin), world, SPEED_FRACTION)
+    return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)

@@ -8,13 +8,10 @@ latched topics would. Menu paths are clicked the way a user would: find the entr
 run its command.
 """
 import pytest
-from core_helpers import (CELL, SPEED_FRACTION, GantryKinematics, TableWorld, TableWorldArms,
-                          breadth_first_planner)
+from core_helpers import CELL, TableWorld, make_core
 
 from iropro.core.errors import CoreError
-from iropro.core.execution import PlanExecutor
 from iropro.core.session import TeachingCore
-from iropro.core.store import Store
 from iropro.domain import DomainError
 from iropro.gui import menu
 from iropro.gui.client import CoreClient, Reply
@@ -141,15 +138,6 @@ class InProcessCore(CoreClient):
     def push(self, arm, pose):
         if self.relaxed[arm]:
             self.world.move_hand(arm, pose)
-
-
-def make_core(path, world):
-    kin = GantryKinematics()
-
-    def factory(domain):
-        return PlanExecutor(domain, VOCAB, {"left": kin, "right": kin},
-                            TableWorldArms(world, kin), world, SPEED_FRACTION)
-    return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
 
 
 @pytest.fixture

@@ -5,29 +5,15 @@ import json
 import os
 
 import pytest
-from core_helpers import (CELL, SPEED_FRACTION, GantryKinematics, TableWorld, TableWorldArms,
-                          breadth_first_planner, tool_above)
+from core_helpers import CELL, TableWorld, make_core, tool_above
 from test_core_teaching import THESIS_MOVE
 
 from iropro import pddl
 from iropro.core import solving as S
 from iropro.core.errors import CoreError
-from iropro.core.execution import PlanExecutor
-from iropro.core.session import TeachingCore
-from iropro.core.store import Store
 from iropro.domain import Predicate
 
 P = Predicate
-VOCAB = CELL.vocabulary()
-
-
-def make_core(path, world):
-    kin = GantryKinematics()
-
-    def factory(domain):
-        return PlanExecutor(domain, VOCAB, {"left": kin, "right": kin},
-                            TableWorldArms(world, kin), world, SPEED_FRACTION)
-    return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
 
 
 def teach_move(core, world, arm="right"):

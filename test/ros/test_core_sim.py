@@ -32,7 +32,7 @@ from sensor_msgs.msg import JointState
 from iropro import pddl, workcell
 from iropro.domain import Predicate
 from iropro.msg import ExecutePlanAction, ExecutePlanGoal, PlanResult, WorldState
-from iropro.rosmsg import action_from_msg, landmark_from_msg
+from iropro.rosmsg import action_from_msg, landmark_from_msg, pose_msg
 from iropro.srv import (ActionCommand, GetLandmarks, LoadScene, ModelEdit, ProblemCommand,
                         SetRelaxed, Solve)
 
@@ -78,11 +78,8 @@ class CoreOnSimulatorTest(unittest.TestCase):
 
     def push_to(self, position, orientation, tolerance=0.004, timeout=60.0):
         """Push the relaxed arm's gripper to a pose and wait until it is there."""
-        msg = PoseStamped()
+        msg = PoseStamped(pose=pose_msg(position, orientation))
         msg.header.frame_id = "base"
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = position
-        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-         msg.pose.orientation.w) = orientation
         deadline = time.time() + timeout
         while time.time() < deadline:
             msg.header.stamp = rospy.Time.now()

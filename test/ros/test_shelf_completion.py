@@ -31,7 +31,7 @@ from std_srvs.srv import Trigger
 
 from iropro import workcell
 from iropro.msg import CompleteShelfAction, CompleteShelfGoal, ShelfProposals
-from iropro.rosmsg import landmark_from_msg
+from iropro.rosmsg import landmark_from_msg, pose_msg
 from iropro.shelf import config as shelf_config
 from iropro.srv import (ActionCommand, Detect, GetLandmarks, LoadScene, SetRelaxed,
                         SpecifyShelfParameter)
@@ -137,11 +137,8 @@ class ShelfCompletionTest(unittest.TestCase):
         self._push(position, orientation, tolerance, timeout)
 
     def _push(self, position, orientation, tolerance, timeout, turn_tolerance=0.03):
-        msg = PoseStamped()
+        msg = PoseStamped(pose=pose_msg(position, orientation))
         msg.header.frame_id = "base"
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = position
-        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-         msg.pose.orientation.w) = orientation
         deadline = time.time() + timeout
         while time.time() < deadline:
             msg.header.stamp = rospy.Time.now()

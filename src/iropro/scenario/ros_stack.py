@@ -20,6 +20,7 @@ from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import CameraInfo, Image
 
 from .. import msg as M
+from .. import rosmsg
 from .. import srv as S
 from ..domain import Landmark
 from . import paths
@@ -168,12 +169,9 @@ class RosStack(Stack):
         return rospy.get_time()
 
     def push(self, arm: str, pose: paths.Pose) -> None:
-        msg = PoseStamped()
+        msg = PoseStamped(pose=rosmsg.pose_msg(*pose))
         msg.header.frame_id = self.cell.frame
         msg.header.stamp = rospy.Time.now()
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = pose[0]
-        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
-         msg.pose.orientation.w) = pose[1]
         self._teach[arm].publish(msg)
 
     def snapshot(self, path: str, title: str = "") -> str:
