@@ -284,6 +284,30 @@ def claw_finger_joint_names(side="left"):
     return [f"{g}_gripper_l_finger_joint", f"{g}_gripper_r_finger_joint"]
 
 
+def claw_finger_boxes(percent_open: float):
+    """The claw's finger shapes (bar, knuckle, soft tip of each finger) as (centre, size) boxes
+    in the tool frame (`left_gripper`: z along the fingers, y across the jaw), at an opening in
+    percent. The same boxes as the URDF's collision shapes: what touches the table first."""
+    travel = CLAW_TRAVEL * min(max(float(percent_open), 0.0), 100.0) / 100.0
+    out = []
+    for reflect in (1.0, -1.0):
+        y0, z0 = reflect * (CLAW_FINGER_Y + travel), CLAW_FINGER_Z - CLAW_ENDPOINT
+        tip_z = CLAW_FINGER_LENGTH - CLAW_TIP_DROP
+        for centre, size in (
+                ((0, reflect * CLAW_LATERAL, 0.0615), (0.01, 0.0135, CLAW_FINGER_LENGTH)),
+                ((-0.005 * reflect, -0.003 * reflect, 0.0083), (0.01, CLAW_LATERAL + 0.03275,
+                                                                 0.017)),
+                ((0, reflect * (CLAW_LATERAL - CLAW_TIP_INSET), tip_z), CLAW_TIP)):
+            out.append(((centre[0], y0 + centre[1], z0 + centre[2]), size))
+    return out
+
+
+def box_corners(centre, size):
+    """The 8 corners of an axis-aligned box (in its own frame)."""
+    return [tuple(c + s * h / 2.0 for c, s, h in zip(centre, signs, size))
+            for signs in ((sx, sy, sz) for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1))]
+
+
 def _claw(u: Urdf, side):
     g = side[0]
     u.link(f"{side}_gripper_base", [

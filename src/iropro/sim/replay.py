@@ -14,7 +14,6 @@ the cup's lowest rim point when it first took hold. The height used is part of t
 """
 from __future__ import annotations
 
-import csv
 import math
 import os
 import time as _time
@@ -23,14 +22,13 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
+from .. import recording
 from .. import workcell as workcell_mod
-from ..kinematics import JOINT_SUFFIXES, rotation_matrix
+from ..kinematics import rotation_matrix
+from ..recording import CLAW_CLOSED_BELOW, MIN_EVENT_GAP, SUCTION_OFF_AT, Event  # noqa: F401
 from ..yamlio import InputError
 from . import model, scene as scene_mod
 
-CLAW_CLOSED_BELOW = 50.0        # % open: the claw column says "closed" below this
-SUCTION_OFF_AT = 99.5           # the suction column is 100 when off, below when on
-MIN_EVENT_GAP = 0.2             # s: a gripper state must last this long to count
 # Where the gripper's lowest point is sought (s, relative to a grasp): the claw closes on an
 # object it has been lowered around; the cup must touch the object while the vacuum is on.
 CLAW_WINDOW = (-1.5, 0.5)
@@ -54,56 +52,12 @@ class Demo:
     object_type: str
 
 
-@dataclass
-class Event:
-    kind: str                           # grasp | release
-    index: int
-    time: float
-
-
 def load_demo(path) -> Demo:
-    """Read a recording; bad files raise InputError naming file, line and column."""
-    try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
-    except OSError as exc:
-        raise InputError(path, None, "", f"cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(path, None, "", "not a text (CSV) file") from None
-    if not rows:
-        raise InputError(path, 1, "", "the file is empty")
-    header = [h.strip() for h in rows[0]]
-    needed = ["time"] + [f"{a}_{s}" for a in ("left", "right") for s in JOINT_SUFFIXES] + \
-             ["left_gripper", "right_gripper"]
-    missing = [c for c in needed if c not in header]
-    if missing:
-        raise InputError(path, 1, missing[0], f"missing column(s) {', '.join(missing)}")
-    col = {c: header.index(c) for c in needed}
-    data = []
-    for n, row in enumerate(rows[1:], start=2):
-        if not row or all(not x.strip() for x in row):
-            continue
-        if len(row) < len(header):
-            raise InputError(path, n, "", f"{len(row)} values for {len(header)} columns")
-        values = []
-        for c in needed:
-            try:
-                v = float(row[col[c]])
-            except ValueError:
-                raise InputError(path, n, c, f"not a number: {row[col[c]]!r}") from None
-            if not math.isfinite(v):
-                raise InputError(path, n, c, f"not a finite number: {row[col[c]]!r}")
-            values.append(v)
-        if data and values[0] < data[-1][0]:
-            raise InputError(path, n, "time", f"time goes backwards ({values[0]} after {data[-1][0]})")
-        data.append(values)
-    if len(data) < 2:
-        raise InputError(path, len(rows), "", "fewer than two samples")
-    d = np.array(data)
-    joints = {a: d[:, [needed.index(f"{a}_{s}") for s in JOINT_SUFFIXES]] for a in ("left", "right")}
-    gripper = {a: d[:, needed.index(f"{a}_gripper")] for a in ("left", "right")}
-    arm, obj = _demonstrated(path, gripper)
-    return Demo(path, d[:, 0] - d[0, 0], joints, gripper, arm, obj)
+    """Read a recording (iropro.recording: bad files raise InputError naming file, line and
+    column)."""
+    rec = recording.read_csv(path)
+    arm, obj = _demonstrated(path, rec.gripper)
+    return Demo(path, rec.times, rec.joints, rec.gripper, arm, obj)
 
 
 def _demonstrated(path, gripper):
@@ -120,29 +74,15 @@ def _demonstrated(path, gripper):
 
 
 def _closed(arm, column):
-    return column < CLAW_CLOSED_BELOW if arm == "left" else column < SUCTION_OFF_AT
+    return recording.closed("claw" if arm == "left" else "suction", column)
 
 
 def gripper_events(demo: Demo, arm: Optional[str] = None) -> List[Event]:
     """Grasps and releases of an arm's gripper column, ignoring flickers shorter than
     MIN_EVENT_GAP."""
     arm = arm or demo.arm
-    closed = _closed(arm, demo.gripper[arm])
-    t = demo.times
-    events, state, k = [], bool(closed[0]), 0
-    n = len(closed)
-    while k < n:
-        if closed[k] != state:
-            j = k
-            while j < n and closed[j] != state and t[j] - t[k] < MIN_EVENT_GAP:
-                j += 1
-            if j == n or closed[j] != state:        # the change lasted
-                state = bool(closed[k])
-                events.append(Event("grasp" if state else "release", k, float(t[k])))
-                k = j
-                continue
-        k += 1
-    return events
+    rec = recording.Recording(demo.path, demo.times, demo.joints, demo.gripper)
+    return recording.gripper_events(rec, arm, "claw" if arm == "left" else "suction")
 
 
 class DemoReplay:
