@@ -36,6 +36,7 @@
   <depend>libopencv-dev</depend>
 
   <exec_depend>rosgraph_msgs</exec_depend>
+  <exec_depend>rosbag</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>interactive_markers</exec_depend>
   <exec_depend>rviz</exec_depend>

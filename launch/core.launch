@@ -4,6 +4,10 @@
   <arg name="db_path" default=""/>            <!-- empty: $ROS_HOME/iropro.db -->
   <arg name="perception" default="segment"/>  <!-- segment | ground_truth (simulator only) -->
   <arg name="workcell_file" default=""/>
+  <!-- demonstrations are also saved as recordings (.csv + .bag) here; empty: $ROS_HOME/iropro_recordings -->
+  <arg name="recordings_dir" default=""/>
+  <!-- more folders of recordings to learn from (':'-separated): the study's, by default -->
+  <arg name="recordings_dirs" default="$(find iropro)/test/data/demos"/>
   <node pkg="iropro" type="iropro_core" name="iropro_core" output="screen">
     <param name="db_path" value="$(arg db_path)"/>
     <param name="workcell_file" value="$(arg workcell_file)"/>
@@ -22,5 +26,8 @@
     <param name="goal_tolerance" value="0.005"/>   <!-- rad per joint: a keyframe is reached -->
     <param name="speed_fraction" value="0.7"/>  <!-- of the joint velocity limits (workcell: 0.7) -->
     <param name="grasp_distance" value="0.03"/>
+    <param name="save_recordings" value="true"/>
+    <param name="recordings_dir" value="$(arg recordings_dir)"/>
+    <param name="recordings_dirs" value="$(arg recordings_dirs)"/>
   </node>
 </launch>

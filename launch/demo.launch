@@ -13,6 +13,7 @@
   <arg name="camera_width" default="320"/>   <!-- 320x240 or 640x480 -->
   <arg name="camera_height" default="240"/>
   <arg name="db_path" default=""/>           <!-- the core's database; empty: $ROS_HOME/iropro.db -->
+  <arg name="recordings_dir" default=""/>    <!-- demonstrations saved as .csv + .bag; empty: $ROS_HOME/iropro_recordings -->
 
   <include file="$(find iropro)/launch/sim.launch">
     <arg name="gui" value="false"/>
@@ -27,6 +28,7 @@
   <include file="$(find iropro)/launch/planner.launch"/>
   <include file="$(find iropro)/launch/core.launch">
     <arg name="db_path" value="$(arg db_path)"/>
+    <arg name="recordings_dir" value="$(arg recordings_dir)"/>
   </include>
   <node pkg="iropro" type="workcell_node" name="workcell"/>
 

@@ -12,6 +12,8 @@ APT_PKGS=(
   catkin python3-catkin-pkg libroscpp-dev python3-rospy ros-message-generation ros-message-runtime
   rosbash rosout python3-roslaunch python3-rostopic python3-rosnode python3-rosservice python3-rosparam
   python3-rostest librostest-dev libgtest-dev googletest
+  # demonstrations are also saved as rosbags (docs/LEARNING.md)
+  python3-rosbag
   # messages
   ros-std-msgs libstd-msgs-dev python3-std-msgs ros-std-srvs libstd-srvs-dev python3-std-srvs
   ros-geometry-msgs libgeometry-msgs-dev python3-geometry-msgs

@@ -126,15 +126,15 @@ def parse_csv(data: bytes, source: str = "<recording>") -> Recording:
     header_no = next(i for i, line in enumerate(raw_lines) if line.strip())
     header = [h.strip() for h in raw_lines[header_no].split(",")]
     hline = header_no + 1
+    if all(_is_number(h) for h in header if h):
+        raise RecordingError(MALFORMED, source, hline, "",
+                             f"no header line: the first line must name the columns "
+                             f"({', '.join(COLUMNS[:3])}, ...)")
     dup = sorted({h for h in header if header.count(h) > 1 and h})
     if dup:
         raise RecordingError(MALFORMED, source, hline, dup[0], "column given twice")
     missing = [c for c in COLUMNS if c not in header]
     if missing:
-        if all(_is_number(h) for h in header if h):
-            raise RecordingError(MALFORMED, source, hline, "",
-                                 f"no header line: the first line must name the columns "
-                                 f"({', '.join(COLUMNS[:3])}, ...)")
         raise RecordingError(MALFORMED, source, hline, missing[0],
                              f"missing column(s) {', '.join(missing)} (a recording has "
                              f"{len(COLUMNS)}: {', '.join(COLUMNS)})")

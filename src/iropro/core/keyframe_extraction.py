@@ -281,6 +281,7 @@ def action_name_for(source: str) -> str:
     m = re.search(r"traj-(.+?)-[0-9a-f]{24}(-|$)", stem)
     if m:
         stem = m.group(1)
+    stem = re.sub(r"-\d{8}-\d{6}$", "", stem)      # the core's own: <action>-<date>-<time>
     name = re.sub(r"[^A-Za-z0-9_\-]+", "-", stem).strip("-_")
     if not name or not name[0].isalpha():
         name = "learned-" + name if name else "learned"

@@ -8,7 +8,9 @@ FollowJointTrajectory servers per arm, and the planner's /planner/plan.
 """
 from __future__ import annotations
 
+import os
 import threading
+import time
 import traceback
 
 import actionlib
@@ -18,13 +20,14 @@ from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger, TriggerResponse
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
-from .. import rosmsg, workcell, yamlio
+from .. import recording, rosmsg, workcell, yamlio
 from .. import msg as M
 from .. import srv as S
 from ..domain import DomainError, Predicate
 from . import solving
 from .errors import CoreError
 from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, PlanExecutor
+from .from_recording import RecordingRefused
 from .session import Reply, Robot, TeachingCore
 from .store import Store, default_path
 
@@ -35,6 +38,97 @@ JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
 # --------------------------------------------------------------------------------------------
 # The robot over ROS
 # --------------------------------------------------------------------------------------------
+class TrajectoryLog:
+    """While a demonstration runs: every joint state and gripper state message, into a rosbag
+    as received and into a recording (iropro.recording: one row per joint state, with the
+    grippers' latest columns). Saved as <folder>/<action>-<date>-<time>.csv and .bag."""
+
+    def __init__(self, folder: str, cell):
+        self.folder = folder
+        self.cell = cell
+        self._lock = threading.Lock()
+        self._log = None
+        self._bag = None
+        self._bag_path = ""
+        self.error = ""
+
+    @property
+    def active(self) -> bool:
+        return self._log is not None
+
+    def start(self) -> None:
+        import rosbag
+        with self._lock:
+            self._close_bag()
+            self.error = ""
+            os.makedirs(self.folder, exist_ok=True)
+            self._bag_path = os.path.join(self.folder, f".recording-{os.getpid()}.bag.part")
+            self._bag = rosbag.Bag(self._bag_path, "w")
+            self._log = recording.SampleLog("live")
+
+    def joints(self, msg: JointState) -> None:
+        with self._lock:
+            if self._log is None:
+                return
+            self._write("/robot/joint_states", msg, msg.header.stamp)
+            pos = dict(zip(msg.name, msg.position))
+            try:
+                q = {a: [pos[f"{a}_{j}"] for j in JOINTS] for a in ARMS}
+            except KeyError:
+                return                  # not both arms in this message (a partial publisher)
+            self._log.add(msg.header.stamp.to_sec(), q)
+
+    def gripper(self, arm: str, topic: str, msg) -> None:
+        with self._lock:
+            if self._log is None:
+                return
+            self._write(topic, msg, msg.header.stamp)
+            if self.cell.arms[arm].gripper == "claw":
+                self._log.set_gripper(arm, msg.position)
+            else:
+                self._log.set_gripper(arm, recording.suction_column(msg.position > 50.0))
+
+    def _write(self, topic, msg, stamp):
+        if self._bag is None:
+            return
+        try:
+            self._bag.write(topic, msg, stamp if stamp and not stamp.is_zero() else None)
+        except Exception as exc:     # noqa: BLE001 (a full disk must not stop the demonstration)
+            self.error = f"the rosbag could not be written: {exc}"
+            self._close_bag()
+
+    def _close_bag(self):
+        if self._bag is not None:
+            try:
+                self._bag.close()
+            except Exception:        # noqa: BLE001
+                pass
+            self._bag = None
+
+    def stop(self, stem: str):
+        """Save what was logged; returns the files written."""
+        with self._lock:
+            log, self._log = self._log, None
+            self._close_bag()
+            bag_part, self._bag_path = self._bag_path, ""
+        if log is None:
+            return []
+        stem = "".join(c if c.isalnum() or c in "-_" else "-" for c in stem) or "demonstration"
+        base = os.path.join(self.folder, f"{stem}-{time.strftime('%Y%m%d-%H%M%S')}")
+        files = []
+        rec = log.recording()
+        if rec is None:
+            if bag_part and os.path.exists(bag_part):
+                os.remove(bag_part)
+            raise CoreError("no joint states arrived while the demonstration ran: nothing to "
+                            "save")
+        files.append(recording.write_csv(base + ".csv", rec))
+        if bag_part and os.path.exists(bag_part) and not self.error:
+            os.replace(bag_part, base + ".bag")
+            files.append(base + ".bag")
+        return files
+
+
 class RosRobot(Robot, GripperDriver):
     def __init__(self, cell, perception: str, segment_service: str, segment_timeout: float,
                  ground_truth_service: str, gripper_service: str, tf_buffer):
@@ -51,9 +145,29 @@ class RosRobot(Robot, GripperDriver):
         self._stamp = None
         self._holding = {}
         self._lock = threading.Lock()
-        rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=5)
+        self.log = None                  # a TrajectoryLog, when demonstrations are saved
+        rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=50)
+        for arm in ARMS:
+            topic = f"/robot/end_effector/{arm}/state"
+            rospy.Subscriber(topic, M.GripperState, self._on_gripper, (arm, topic),
+                             queue_size=10)
+
+    def _on_gripper(self, msg, args):
+        if self.log is not None:
+            self.log.gripper(args[0], args[1], msg)
+
+    def start_recording(self):
+        if self.log is not None:
+            self.log.start()
+
+    def stop_recording(self, stem):
+        if self.log is None or not self.log.active:
+            return []
+        return self.log.stop(stem)
 
     def _on_joints(self, msg: JointState):
+        if self.log is not None:
+            self.log.joints(msg)
         with self._lock:
             for n, p in zip(msg.name, msg.position):
                 self._joints[n] = p
@@ -308,12 +422,22 @@ class CoreNode:
                             float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
+        self._learning_kinematics = None   # the learner's own (models are not thread-safe)
+        saved = p("recordings_dir", "") or os.path.join(
+            os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "iropro_recordings")
+        library = p("recordings_dirs", [])
+        if isinstance(library, str):
+            library = [d for d in library.split(":") if d]
+        if p("save_recordings", True):
+            self.robot.log = TrajectoryLog(saved, self.cell)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
                                  ros_planner(p("planner_service", "/planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
                                  self._executor, p("domain_name", "iropro"),
                                  float(p("planner_time_limit", 10.0)),
-                                 float(p("grasp_distance", 0.03)))
+                                 float(p("grasp_distance", 0.03)),
+                                 kinematics=self._learning_models,
+                                 recordings_dirs=[saved] + list(library))
         self._publishers()
         self._services()
         self._server = actionlib.SimpleActionServer("~execute", M.ExecutePlanAction,
@@ -324,7 +448,8 @@ class CoreNode:
                       len(self.core.store.action_names(self.core.domain_name)),
                       len(self.core.store.problem_names(self.core.domain_name)))
 
-    def _executor(self, domain):
+    def _arm_models(self):
+        """Both arms' kinematic models (loaded on first use: each holds a pybullet model)."""
         if self._kinematics is None:
             try:
                 from ..kinematics import ArmKinematics
@@ -339,6 +464,18 @@ class CoreNode:
                 if list(k.joint_names) != self.robot.joint_names(a):
                     raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
                                     f"{self.robot.joint_names(a)}")
+        return self._kinematics
+
+    def _learning_models(self):
+        """Arm models for turning recordings into poses: a set of their own, since learning
+        runs in a service thread while execution may use the others."""
+        if self._learning_kinematics is None:
+            from ..kinematics import ArmKinematics
+            self._learning_kinematics = {a: ArmKinematics(a) for a in ARMS}
+        return self._learning_kinematics
+
+    def _executor(self, domain):
+        self._arm_models()
         self._hold_arms()
         return PlanExecutor(domain, self.core.vocabulary, self._kinematics, self.arms,
                             self.robot, self.speed_fraction)
@@ -426,6 +563,7 @@ class CoreNode:
             "gripper": lambda r: c.gripper(r.arm, r.gripper_command, r.gripper_position),
             "stop_demo": lambda r: c.stop_demo(),
             "replay_demo": lambda r: c.replay_demo(r.action),
+            "list_recordings": lambda r: c.list_recordings(),
         }
         for name, fn in actions.items():
             self._serve(name, A, fn)
@@ -464,9 +602,30 @@ class CoreNode:
             r.paths[0] if r.paths else "", r.format or "json"))
         self._serve("import", S.Transfer, lambda r: c.import_(list(r.paths), r.format,
                                                               r.replace))
+        rospy.Service("~learn_demo", S.LearnDemo, self._learn_demo)
         rospy.Service("~describe", S.Describe, self._describe)
         rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
         rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
+
+    def _learn_demo(self, req):
+        res = S.LearnDemoResponse()
+        try:
+            res.path = self.core.recording_path(req.path)
+            r = self.core.learn_recording(req.path, req.name, req.object_type)
+            _fill(res, r)
+            res.report = r.report
+            rospy.loginfo("learn_demo: %s", r.message)
+        except RecordingRefused as exc:
+            res.success, res.message, res.refusal = False, str(exc), exc.kind
+            rospy.logwarn("learn_demo refused (%s): %s", exc.kind, exc)
+        except (CoreError, DomainError, yamlio.InputError) as exc:
+            res.success, res.message, res.refusal = False, str(exc), "other"
+            rospy.logwarn("learn_demo refused: %s", exc)
+        except Exception as exc:         # a bug must not take the node down
+            res.success, res.message, res.refusal = False, f"internal error in learn_demo: " \
+                                                           f"{exc}", "other"
+            rospy.logerr("learn_demo: %s", traceback.format_exc())
+        return res
 
     def _describe(self, req):
         res = S.DescribeResponse()

@@ -17,6 +17,7 @@ simulator, on hardware, or in unit tests.
 from __future__ import annotations
 
 import copy
+import os
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -24,14 +25,17 @@ from typing import Callable, Dict, List, Optional, Sequence
 
 from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
                       WorldState)
-from .. import pddl
+from .. import pddl, recording
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
+from .from_recording import (UNREACHABLE, RecordingRefused, match_object,
+                             recorded_demonstration)
 from .editing import ActionEditor
 from .errors import CoreError
 from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
 from .hints import PLANNER, Hint, HintFinder
 from .inference import changed_facts, infer_action
+from .keyframe_extraction import KeyframeExtractor, action_name_for
 from .problems import ProblemEditor
 from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, Solver,
                       planning_problem)
@@ -67,6 +71,15 @@ class Robot:
         """Whether the gripper holds something after the last command (None: cannot tell)."""
         return None
 
+    def start_recording(self) -> None:
+        """Start logging the arms' joints and grippers continuously (a demonstration began)."""
+
+    def stop_recording(self, stem: str) -> List[str]:
+        """Stop logging and save what was logged as files named after `stem` (the recording
+        format of iropro.recording, and whatever else the robot keeps, e.g. a rosbag); returns
+        the files written. Robots that cannot log return no files."""
+        return []
+
 
 @dataclass
 class Reply:
@@ -81,6 +94,8 @@ class Reply:
     keyframes: int = 0
     solution: Optional[Solution] = None
     files: List[str] = field(default_factory=list)
+    # learning from a recording: what was found in it, kept and dropped
+    report: List[str] = field(default_factory=list)
 
 
 class TeachingCore:
@@ -88,7 +103,9 @@ class TeachingCore:
                  planner: Optional[Callable[[str, str, float], PlannerReply]] = None,
                  executor_factory: Optional[Callable[[Domain], PlanExecutor]] = None,
                  domain_name: str = "iropro", time_limit: float = 10.0,
-                 grasp_distance: float = 0.03):
+                 grasp_distance: float = 0.03,
+                 kinematics: Optional[Callable[[], Dict[str, object]]] = None,
+                 recordings_dirs: Sequence[str] = ()):
         self.cell = cell
         self.store = store
         self.robot = robot or Robot()
@@ -101,6 +118,9 @@ class TeachingCore:
         self.hint_finder = HintFinder(self.vocabulary)
         self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit)
         self.executor_factory = executor_factory
+        self.kinematics = kinematics
+        self.recordings_dirs = [d for d in recordings_dirs if d]
+        self._learning = threading.Lock()
         self.recorder = DemonstrationRecorder(grasp_distance)
         self.world: Optional[WorldState] = None
         self.world_notes: Dict[str, str] = {}
@@ -395,6 +415,7 @@ class TeachingCore:
             if arm != a.arm:
                 a.arm = arm
                 self._put_action(a)
+        self.robot.start_recording()
         self.on_world(self.world)
         return Reply(f"demonstrating {a.name} on the {arm} arm: move the arm and save poses",
                      p.warnings, action=a, state=p.state, notes=p.notes,
@@ -456,14 +477,27 @@ class TeachingCore:
                                          serialize.demonstration_to(demo, {}))
             a = self._action(demo.action)
         self.on_world(self.world)
+        files, saved = self._save_recording(demo.action)
         pre, eff = changed_facts(demo.before, demo.after)
         lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
                                            or "nothing"),
                  "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
                                            or "nothing")]
         return Reply(f"demonstration of {demo.action} stopped: {len(demo.keyframes)} keyframes; "
-                     f"generate the action to use it", demo.notes + p.warnings, action=a,
-                     state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes)
+                     f"generate the action to use it{saved}", demo.notes + p.warnings, action=a,
+                     state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes,
+                     files=files)
+
+    def _save_recording(self, action: str):
+        """The continuous recording of the demonstration that just stopped, as files (a failure
+        to write them is said, the demonstration itself is kept)."""
+        try:
+            files = self.robot.stop_recording(action)
+        except (OSError, CoreError) as exc:
+            return [], f" (its motion could not be saved: {exc})"
+        if not files:
+            return [], ""
+        return files, "; its motion is saved as " + ", ".join(files)
 
     def generate_action(self, name: str = "") -> Reply:
         """Infer parameters, preconditions and effects from the latest demonstration."""
@@ -509,6 +543,128 @@ class TeachingCore:
         if not result.success:
             raise CoreError(result.message)
         return Reply(result.message, state=p.state, keyframes=len(demo.keyframes))
+
+    # ---- learning from a recording ----------------------------------------------------------
+    def learn_recording(self, path: str, name: str = "", object_type: str = "") -> Reply:
+        """A new action from a recorded demonstration (a CSV of iropro.recording's format).
+
+        The keyframes a person would have saved are found in the recording
+        (keyframe_extraction); the scene is detected (the recording's object must stand where
+        the recording grasps it); the robot re-enacts the keyframes on it, each relative to its
+        landmark, so the object is really moved; the scene is detected again, and the action's
+        conditions are inferred from the two states as for any demonstration. Refusals are
+        RecordingRefused, whose kind says why (malformed, truncated, no_grasp, two_arms,
+        several_moves, scene, unreachable)."""
+        path = self.recording_path(path)
+        self._refuse_if_busy("learn from a recording")
+        with self._learning:              # one learner at a time (the arm models are shared)
+            return self._learn_recording(path, name, object_type)
+
+    def _learn_recording(self, path: str, name: str, object_type: str) -> Reply:
+        try:
+            rec = recording.read_csv(path)
+            extractor = KeyframeExtractor(self.cell, self._arm_models())
+            ext = extractor.extract(rec, object_type)
+        except recording.RecordingError as exc:
+            raise RecordingRefused(exc.kind, str(exc)) from None
+        with self._operation():
+            self._refuse_if_busy("learn from a recording")
+            if self.recorder.active:
+                raise CoreError("a demonstration is running: stop it before learning from a "
+                                "recording")
+            existing = self.store.action_names(self.domain_name)
+            if name:
+                name = self._new_name(name, "an action", existing)
+            else:
+                name = self._free_name(action_name_for(path), existing)
+            p = self._perceive()
+            self.world, self.world_notes = p.state, p.notes
+            obj = match_object(ext, p.state, self.cell.perception["on_position_threshold"])
+            if not object_type and obj.type in self.cell.object_types and \
+                    obj.type != ext.object_type:
+                try:
+                    ext = extractor.extract(rec, obj.type)
+                except recording.RecordingError as exc:
+                    raise RecordingRefused(exc.kind, str(exc)) from None
+            demo, notes = recorded_demonstration(ext, name, self.cell, obj,
+                                                 self.recorder.grasp_distance)
+            executor = self._executor()
+            self.busy = f"re-enacting {os.path.basename(path)}"
+        self.on_world(self.world)
+        try:
+            result = executor.replay(demo.keyframes, MentalModel(p.state), name)
+        finally:
+            self.busy = ""
+        with self._operation():
+            self.world = result.model
+            self.tracker.follow(result.model.landmarks.values())
+            if not result.success:
+                kind = "cancelled" if result.cancelled else UNREACHABLE
+                raise RecordingRefused(kind, f"the robot could not re-enact the recording on "
+                                             f"this scene, so nothing was learned: "
+                                             f"{result.message}")
+            after = self._perceive(among=[n for n, lm in p.state.landmarks.items()
+                                          if lm.kind == "object"] or None)
+            self.world, self.world_notes = after.state, after.notes
+            demo.before, demo.after = p.state, after.state
+            demo.notes += notes
+            inf = infer_action(name, demo, self.vocabulary)
+            inf.action.arm = demo.arm
+            self._put_action(inf.action)
+            self.store.add_demonstration(self.domain_name, name,
+                                         serialize.demonstration_to(demo, inf.bindings))
+            self.current_action = name
+        self.on_world(self.world)
+        self.on_action(inf.action)
+        reply = self._action_reply(
+            inf.action, f"learned {name} from {os.path.basename(path)}: {len(ext.steps)} "
+                        f"keyframes on the {ext.arm} arm ({len(ext.dropped)} candidates "
+                        f"dropped)", p.warnings + after.warnings + notes + inf.notes)
+        reply.report = ext.report()
+        reply.state = after.state
+        return reply
+
+    def list_recordings(self) -> Reply:
+        """The recordings (.csv) in the recordings folders, to learn from."""
+        files = []
+        for d in self.recordings_dirs:
+            try:
+                files += sorted(os.path.join(d, f) for f in os.listdir(d)
+                                if f.lower().endswith(".csv"))
+            except OSError:
+                continue
+        where = ", ".join(self.recordings_dirs) or "no folder"
+        return Reply(f"{len(files)} recording{'s' if len(files) != 1 else ''} in {where}",
+                     names=files)
+
+    def recording_path(self, path: str) -> str:
+        """A recording's file: as given, or a bare name found in the recordings folders."""
+        path = (path or "").strip()
+        if not path:
+            raise RecordingRefused(recording.MALFORMED, "no recording given: name a .csv file")
+        if os.path.isabs(path) or os.path.exists(path):
+            return path
+        for d in self.recordings_dirs:
+            candidate = os.path.join(d, path)
+            if os.path.exists(candidate):
+                return candidate
+        return path
+
+    def _arm_models(self) -> Dict[str, object]:
+        if self.kinematics is None:
+            raise CoreError("no arm models are connected: the recording's joints cannot be "
+                            "turned into gripper poses")
+        return self.kinematics()
+
+    @staticmethod
+    def _free_name(base: str, existing: Sequence[str]) -> str:
+        taken = {n.lower() for n in existing}
+        if base.lower() not in taken:
+            return base
+        k = 2
+        while f"{base}-{k}".lower() in taken:
+            k += 1
+        return f"{base}-{k}"
 
     # ---- editing ------------------------------------------------------------------------------
     def edit_condition(self, name: str, section: str, given, op: str = "add") -> Reply:

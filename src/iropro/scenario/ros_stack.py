@@ -31,8 +31,10 @@ CORE_SERVICES = {}
 for _names, _type in (
         (("list_actions", "add_action", "open_action", "save_action", "quit_action",
           "rename_action", "copy_action", "delete_action", "detect_conditions",
-          "generate_action", "start_demo", "save_pose", "gripper", "stop_demo", "replay_demo"),
+          "generate_action", "start_demo", "save_pose", "gripper", "stop_demo", "replay_demo",
+          "list_recordings"),
          S.ActionCommand),
+        (("learn_demo",), S.LearnDemo),
         (("add_condition", "delete_condition", "negate_condition", "change_type",
           "add_initial_fact", "delete_initial_fact", "add_goal", "delete_goal",
           "change_object_type"), S.ModelEdit),
