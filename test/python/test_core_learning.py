@@ -114,9 +114,13 @@ def test_a_recording_becomes_the_thesis_move(tmp_path, kin, path, obj_type):
     assert refs[0] == "?obj" and refs[-1] == "?to" and "?from" in refs
     assert [k.gripper_command for k in a.keyframes if k.kind == "gripper"] == ["close", "open"]
     assert len(a.keyframes) == len(ext.steps) and r.keyframes == len(ext.steps)
-    # the re-enactment really moved the box from posB to posM
+    # the re-enactment really moved the box from posB to posM, onto its centre (the person let
+    # go a few centimetres off it: the place poses are centred)
     (t, bx, by, floor, _), = world.boxes.values()
     assert nearest_position(bx, by) == "posM" and floor == pytest.approx(PAD_TOP)
+    mx, my = CELL.positions["posM"]
+    assert math.hypot(bx - mx, by - my) < 0.012
+    assert math.dist(ext.release_point[:2], (mx, my)) > 0.015    # the recording was not
     assert any(line.startswith("keyframe 1: approach") for line in r.report)
     assert "demonstrated with: obj = obj1, from = posB, to = posM" in r.lines
     # stored: the action and its demonstration (with the two detected states)
@@ -142,6 +146,7 @@ def test_the_learned_action_moves_the_object_to_another_place(tmp_path, kin):
     assert result.success, result.message
     (_, bx, by, floor, _), = world.boxes.values()
     assert nearest_position(bx, by) == "posB" and floor == pytest.approx(PAD_TOP)
+    assert math.hypot(bx - CELL.positions["posB"][0], by - CELL.positions["posB"][1]) < 0.012
 
 
 def test_a_second_learning_of_the_same_file_gets_a_new_name(tmp_path, kin):

@@ -86,6 +86,8 @@ class Settings:
     min_rotation: float = 0.25        # rad: ... unless the gripper turned this much
     retry_distance: float = 0.07      # m: a release this close to its grasp re-did the grasp
     idle_travel: float = 0.05         # m: the other arm moving more than this is reported
+    square_suction: bool = True       # the suction cup's grasp squared onto the object's top
+    square_above: float = 0.001       # m: ... with its face this far into the top
 
 
 @dataclass
@@ -367,6 +369,7 @@ class KeyframeExtractor:
         def away(i, ref, word):
             d, h = float(np.linalg.norm(P[i] - P[ref])), float(P[i][2] - P[ref][2])
             return f"{d * 100:.0f} cm ({h * 100:.0f} cm higher) {word}"
+
         def above(kind_, i, role, word):
             """An approach or retreat the recording does not have: straight above the event."""
             c = cand(kind_, i, role)
@@ -430,6 +433,10 @@ class KeyframeExtractor:
                 dropped.append(c)
 
         kept = self._drop_jitter(anchors, inner, Q, dropped)
+        if kind == "suction" and s.square_suction:
+            note = self._square_cup(kept, table_z + h)
+            if note:
+                notes.append(note)
         steps = self._steps(kept, grasp_ev, release_ev, rec, arm, kind)
         notes += self._idle_arm_notes(rec, arm)
         return Extraction(rec.source, arm, kind, object_type, steps, dropped, grasp_ev,
@@ -619,6 +626,40 @@ class KeyframeExtractor:
             i = lo + v
             out.append(cand(CARRY_TURN, i, role(i), 2, "a turning point of the path"))
         return out
+
+    def _square_cup(self, kept: List[Candidate], top: float) -> str:
+        """The suction grasp with the cup square on the object's top, and every pose while
+        holding moved with it (right-multiplied by the same correction, so the carried object
+        goes where the recording carried it). People press the cup on 8 .. 20 deg tilted, which
+        the real cup's soft lip forgives on that one object; replayed on another, square is
+        what seals."""
+        from tf import transformations as tft
+        grasp = next(c for c in kept if c.kind == GRASP)
+        (x, y, _), q = grasp.tool
+        R = tft.quaternion_matrix(q)
+        z, want = R[:3, 2], np.array([0.0, 0.0, -1.0])
+        axis = np.cross(z, want)
+        tilt = math.atan2(float(np.linalg.norm(axis)), float(np.dot(z, want)))
+        if tilt > math.pi / 2:                                   # not a grasp from above
+            return ""
+        n = float(np.linalg.norm(axis))
+        corr = tft.identity_matrix() if n < 1e-9 else tft.rotation_matrix(tilt, axis / n)
+        squared = corr @ R
+        squared[:3, 3] = (x, y, top - self.settings.square_above)
+        before = geometry.matrix(*grasp.tool)
+        fix = np.linalg.inv(before) @ squared                   # tool-frame correction
+        holding = False
+        for c in kept:
+            if c is grasp:
+                holding = True
+            if holding:
+                c.tool = geometry.pose_of(geometry.matrix(*c.tool) @ fix)
+                c.tool = (tuple(float(v) for v in c.tool[0]), tuple(float(v) for v in c.tool[1]))
+            if c.kind == RELEASE:
+                break
+        return (f"the suction cup was pressed on {math.degrees(tilt):.0f} deg tilted: the grasp "
+                f"is squared onto the top (the real cup's lip forgives a tilt on the object it "
+                f"was taught on, not reliably elsewhere), and the carry moved with it")
 
     def _drop_jitter(self, anchors, inner, Q, dropped) -> List[Candidate]:
         """Anchors first, then pauses, then turns: a candidate within min_separation (and

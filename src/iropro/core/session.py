@@ -17,19 +17,20 @@ simulator, on hardware, or in unit tests.
 from __future__ import annotations
 
 import copy
+import math
 import os
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
-from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
-                      WorldState)
+from ..domain import (ActionModel, Domain, Landmark, PlanStep, Predicate, Problem,
+                      UNKNOWN_TYPE, WorldState)
 from .. import pddl, recording
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
-from .from_recording import (UNREACHABLE, RecordingRefused, match_object,
-                             recorded_demonstration)
+from .from_recording import (REENACTMENT, UNREACHABLE, RecordingRefused, after_object,
+                             match_object, recorded_demonstration, renamed_objects)
 from .editing import ActionEditor
 from .errors import CoreError
 from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
@@ -42,6 +43,7 @@ from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, So
 from .store import Store
 from .world import ObjectTracker, Perception, WorldStateBuilder
 
+UPRIGHT_TOLERANCE = 0.006     # m: a learned object's perceived height vs its type's (upright)
 SECTION_BEFORE = ("precondition", "preconditions", "before", "pre")
 SECTION_AFTER = ("effect", "effects", "after", "eff")
 
@@ -578,16 +580,28 @@ class TeachingCore:
             else:
                 name = self._free_name(action_name_for(path), existing)
             p = self._perceive()
-            self.world, self.world_notes = p.state, p.notes
             obj = match_object(ext, p.state, self.cell.perception["on_position_threshold"])
-            if not object_type and obj.type in self.cell.object_types and \
-                    obj.type != ext.object_type:
+            learn_type = object_type or (obj.type if obj.type in self.cell.object_types
+                                         else ext.object_type)
+            if learn_type != ext.object_type:
                 try:
-                    ext = extractor.extract(rec, obj.type)
+                    ext = extractor.extract(rec, learn_type)
                 except recording.RecordingError as exc:
                     raise RecordingRefused(exc.kind, str(exc)) from None
-            demo, notes = recorded_demonstration(ext, name, self.cell, obj,
-                                                 self.recorder.grasp_distance)
+            notes: List[str] = []
+            if obj.type != learn_type:
+                # perception could not tell (or was told otherwise): the recording says what
+                # it is, as a user's "change type to" would
+                notes.append(f"perception sees {obj.name} as {obj.type}: taken as a "
+                             f"{learn_type}, the recording's object")
+                self.tracker.override_type(obj.name, learn_type)
+                p = self.builder.build(renamed_objects(p.state, obj, obj.name, learn_type),
+                                       trust_types=True, keep_names=True)
+                obj = p.state.landmarks[obj.name]
+            self.world, self.world_notes = p.state, p.notes
+            demo, more = recorded_demonstration(ext, name, self.cell, obj,
+                                                self.recorder.grasp_distance)
+            notes += more
             executor = self._executor()
             self.busy = f"re-enacting {os.path.basename(path)}"
         self.on_world(self.world)
@@ -605,6 +619,8 @@ class TeachingCore:
                                              f"{result.message}")
             after = self._perceive(among=[n for n, lm in p.state.landmarks.items()
                                           if lm.kind == "object"] or None)
+            after = self._after_recording(after, result.model.landmarks[obj.name], obj,
+                                          learn_type, ext)
             self.world, self.world_notes = after.state, after.notes
             demo.before, demo.after = p.state, after.state
             demo.notes += notes
@@ -623,6 +639,40 @@ class TeachingCore:
         reply.report = ext.report()
         reply.state = after.state
         return reply
+
+    def _after_recording(self, after, expected, obj, learn_type: str, ext):
+        """The scene after a re-enactment, with the recording's object under its name (the
+        tracker may have named it anew: its perceived type changed with its pose), and checked:
+        it must stand upright where the recording put it, else nothing is learned."""
+        threshold = self.cell.perception["on_position_threshold"]
+        found = after_object(after.state, expected, threshold)
+        what = f"the {learn_type} ({obj.name})"
+        if found is None:
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment perception sees no "
+                                                f"object where the robot put {what}: nothing was "
+                                                f"learned")
+        height = self.cell.object_types[learn_type].size[2]
+        if abs(found.size[2] - height) > UPRIGHT_TOLERANCE:
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment {what} does not stand "
+                                                f"upright (perception sees a box "
+                                                f"{found.size[2] * 100:.1f} cm tall, a "
+                                                f"{learn_type} is {height * 100:.1f} cm): "
+                                                f"nothing was learned")
+        self.tracker.merge(obj.name, found.name)
+        fixed = self.builder.build(renamed_objects(after.state, found, obj.name, learn_type),
+                                   trust_types=True, keep_names=True)
+        fixed.warnings = after.warnings + fixed.warnings
+        place = min(self.cell.positions, key=lambda n: math.hypot(
+            self.cell.positions[n][0] - ext.release_point[0],
+            self.cell.positions[n][1] - ext.release_point[1]))
+        if not fixed.state.holds(Predicate("on", (obj.name, place))):
+            sits = [f for f in fixed.state.facts if f.name == "on" and f.args[0] == obj.name]
+            where = ", ".join(self.vocabulary.english(f) for f in sits) or \
+                "on no table position or object"
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment {what} is not on "
+                                                f"{place}, where the recording put it "
+                                                f"(perception: {where}): nothing was learned")
+        return fixed
 
     def list_recordings(self) -> Reply:
         """The recordings (.csv) in the recordings folders, to learn from."""

@@ -186,6 +186,15 @@ class ObjectTracker:
         if name in self.known:
             self.known[name].type_override = type_name
 
+    def merge(self, keep: str, other: str) -> None:
+        """`other` was `keep` seen again (told by a source that knows, e.g. where the robot put
+        it): keep's name takes other's perceived type and place, other is forgotten."""
+        if keep == other or other not in self.known or keep not in self.known:
+            return
+        seen = self.known.pop(other)
+        k = self.known[keep]
+        k.perceived_type, k.position = seen.perceived_type, seen.position
+
     def follow(self, landmarks: Iterable[Landmark]) -> None:
         """Move known objects to where a model (the mental model) says they are now."""
         for lm in landmarks:

@@ -82,15 +82,12 @@ def main(argv=None) -> int:
     from ..core import keyframe_extraction as kx
     from ..kinematics import ArmKinematics
     from .learning import Learner, choose_route, recorded_places, result_json
+    kin = {}
     try:
         cell = workcell.load()
         kin = {a: ArmKinematics(a) for a in ("left", "right")}
-        try:
-            ext = kx.KeyframeExtractor(cell, kin).extract(recording.read_csv(args.file),
-                                                          args.object_type)
-        finally:
-            for k in kin.values():
-                k.close()
+        ext = kx.KeyframeExtractor(cell, kin).extract(recording.read_csv(args.file),
+                                                      args.object_type)
     except recording.RecordingError as exc:
         print(f"learn_demo: refused: {exc}", file=sys.stderr, flush=True)
         return finish(2, result_json(None, refusal=exc.kind, message=str(exc)))
@@ -137,6 +134,8 @@ def main(argv=None) -> int:
             say(line)
         verification = None
         if args.verify:
+            if not (args.frm or args.to):
+                frm, to = _route(cell, ext, res, kin, rec_from, rec_to, (frm, to), say)
             verification = _verify(learner, stack, private, res, ext, frm, to, say, args)
         code = 0 if verification is None or verification.ok else 1
         return finish(code, result_json(ext, res, verification))
@@ -146,6 +145,24 @@ def main(argv=None) -> int:
     finally:
         if private is not None:
             private.stop()
+        for k in kin.values():
+            k.close()
+
+
+def _route(cell, ext, res, kin, rec_from, rec_to, default, say):
+    """The verification's move: the first the arm can do (the execution's own dry run)."""
+    from .. import rosmsg
+    from .learning import reachable_route
+    obj_type = next((p.type for p in res.action.parameters if p.name == "?obj"), ext.object_type)
+    route, tried = reachable_route(cell, ext.arm, rosmsg.action_from_msg(res.action), kin,
+                                   obj_type, rec_from, rec_to)
+    for frm, to, why in tried:
+        if why:
+            say(f"not checked {frm} -> {to}: {why}")
+    if route is None:
+        say("the arm reaches no other move with this action: checking the default one anyway")
+        return default
+    return route
 
 
 def _has_service(name: str) -> bool:
@@ -161,7 +178,7 @@ def _verify(learner, stack, private, res, ext, frm, to, say, args):
     """On the private cell when learning ran there (the table is set afresh); otherwise the
     action goes into a private cell of its own (exported, imported) so the running one is not
     disturbed twice."""
-    from .learning import Learner, Verification
+    from .learning import Verification
     obj_type = next((p.type for p in res.action.parameters if p.name == "?obj"), ext.object_type)
     if private is not None:
         return learner.verify(res.action.name, obj_type, frm, to)
@@ -188,7 +205,7 @@ def _verify_elsewhere(bundle, action, obj_type, frm, to, say, args):
         d = json.loads(r.stdout.strip().splitlines()[-1])
         return Verification(d["from"], d["to"], d["object_error_m"] if d["object_error_m"]
                             is not None else float("nan"), bool(d["ok"]), d.get("plan", []),
-                            d.get("message", ""))
+                            d.get("message", ""), execution=d.get("execution", ""))
     except (IndexError, ValueError, KeyError):
         return Verification(frm, to, message=f"the private cell failed: {r.stderr[-500:]}")
 

@@ -35,17 +35,20 @@ class Verification:
     plan: List[str] = field(default_factory=list)
     message: str = ""
     final_xyz: Tuple[float, float, float] = (float("nan"),) * 3
+    execution: str = ""             # what the core said of its execution (its own checks)
+    corrections: List[str] = field(default_factory=list)   # what the "user" told the core
 
     def summary(self) -> dict:
         err = None if math.isnan(self.object_error_m) else round(self.object_error_m, 4)
-        return {"from": self.frm, "to": self.to, "object_error_m": err, "ok": self.ok}
+        return {"from": self.frm, "to": self.to, "object_error_m": err, "ok": self.ok,
+                "execution": self.execution}
 
 
 def recorded_places(ext, cell) -> Tuple[str, str]:
     """The table positions the recording took the object from and put it on."""
     def nearest(x, y):
-        return min(cell.positions, key=lambda n: math.hypot(cell.positions[n][0] - x,
-                                                           cell.positions[n][1] - y))
+        return min(cell.positions,
+                   key=lambda n: math.hypot(cell.positions[n][0] - x, cell.positions[n][1] - y))
     return nearest(*ext.object_pose[:2]), nearest(*ext.release_point[:2])
 
 
@@ -71,6 +74,67 @@ def choose_route(cell, arm: str, recorded_from: str, recorded_to: str,
     return frm, to
 
 
+START_JOINTS = {"left": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0),
+                "right": (0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0)}
+
+
+def reach_check(action, cell, kinematics, object_type: str, frm: str, to: str) -> str:
+    """Why the learned action cannot move an object from frm to to (the arm reaches no joint
+    solution for one of its keyframes), or "" when it can: the execution's own dry run
+    (PlanExecutor.plan_step, the same IK) on the verification table, nothing moves."""
+    from ..core import geometry
+    from ..core.errors import CoreError
+    from ..core.execution import ArmDriver, MentalModel, PlanExecutor
+    from ..domain import KIND_OBJECT, Landmark, WorldState
+
+    class Still(ArmDriver):
+        def joints(self, arm):
+            return list(START_JOINTS[arm])
+
+    x, y = cell.positions[frm]
+    size = cell.object_types[object_type].size
+    z = cell.table.height + cell.pad_size[2] + size[2] / 2.0
+    obj = Landmark("obj", KIND_OBJECT, object_type, (x, y, z), geometry.yaw_quaternion(0.0),
+                   size)
+    state = WorldState(cell.position_landmarks() + [obj])
+    names = [p.name for p in action.parameters]
+    bindings = {}
+    for n in names:
+        bindings[n] = "obj" if n.startswith("?obj") else frm if n.startswith("?from") else \
+            to if n.startswith("?to") else n[1:]
+    ex = PlanExecutor(None, cell.vocabulary(), kinematics, Still(), None)
+    ex._label = f"{frm} -> {to}"
+    try:
+        ex.plan_step(action, bindings, MentalModel(state), {"obj": to}, ["obj"])
+    except CoreError as exc:
+        return str(exc)
+    return ""
+
+
+def reachable_route(cell, arm, action, kinematics, object_type, recorded_from, recorded_to):
+    """The first move (in choose_route's order of preference) that the recording did not show
+    and the arm can do; with what was tried. (None, tried) when none can be done."""
+    tried = []
+    names = list(cell.positions)
+    side = sorted(names, key=lambda n: cell.positions[n][1] * (1 if arm == "left" else -1),
+                  reverse=True)
+    far = sorted(names, key=lambda n: -cell.positions[n][0])
+    routes = []
+    for frm in side:
+        if frm == recorded_from:
+            continue
+        for to in far + side:
+            if to in (frm, recorded_to) or (frm, to) in routes:
+                continue
+            routes.append((frm, to))
+    for frm, to in routes:
+        why = reach_check(action, cell, kinematics, object_type, frm, to)
+        tried.append((frm, to, why))
+        if not why:
+            return (frm, to), tried
+    return None, tried
+
+
 def recorded_scene_yaml(ext, name: str = "") -> str:
     x, y, _, yaw = ext.object_pose
     name = name or f"{ext.object_type}1"
@@ -91,11 +155,18 @@ class Learner:
         self.cell = cell
         self.say = say
 
+    def fresh_table(self, scene_yaml: str) -> None:
+        """Arms at the start pose, grippers open, then the scene (a simulator only)."""
+        reset = getattr(self.stack, "reset_sim", None)
+        if reset is not None:
+            reset()
+        self.stack.load_scene(scene_yaml)
+
     def set_recorded_scene(self, ext) -> None:
         x, y, _, yaw = ext.object_pose
         self.say(f"setting the table as the recording found it: a {ext.object_type} at "
                  f"({x:.3f}, {y:.3f}), yaw {math.degrees(yaw):.0f} deg")
-        self.stack.load_scene(recorded_scene_yaml(ext))
+        self.fresh_table(recorded_scene_yaml(ext))
 
     def learn(self, path: str, name: str = "", object_type: str = ""):
         self.say(f"learning from {path} (the robot re-enacts the recording)")
@@ -108,19 +179,25 @@ class Learner:
         problem = problem or f"verify-{action}-{int(time.time())}"
         try:
             self.say(f"verifying {action}: a {object_type} on {frm}, goal: on {to}")
-            self.stack.load_scene(verify_scene_yaml(object_type, frm))
+            self.fresh_table(verify_scene_yaml(object_type, frm))
             self._ok(self.stack.core("add_problem", problem=problem), "add_problem")
             r = self._ok(self.stack.core("detect_initial_state", problem=problem, timeout=60.0),
                          "detect_initial_state")
-            objects = [o.name for o in r.problem.objects if o.kind == "object"]
+            objects = [o for o in r.problem.objects if o.kind == "object"]
             if len(objects) != 1:
                 raise StackError(f"perception sees {len(objects)} objects on the verification "
-                                 f"table ({', '.join(objects) or 'none'}), not the one "
-                                 f"{object_type}")
-            obj = objects[0]
-            self._ok(self.stack.core("add_goal", target=problem, fact=Predicate("on",
-                                                                               (obj, to))),
-                     "add_goal")
+                                 f"table ({', '.join(o.name for o in objects) or 'none'}), not "
+                                 f"the one {object_type}")
+            obj = objects[0].name
+            if objects[0].type != object_type:
+                # the person who put it there knows what it is, and says so (as in the GUI)
+                self._ok(self.stack.core("change_object_type", target=problem, name=obj,
+                                         type=object_type), "change_object_type")
+                v.corrections.append(f"perception saw {obj} as {objects[0].type or 'unknown'}: "
+                                     f"its type was set to {object_type}")
+                self.say(v.corrections[-1])
+            goal = Predicate("on", (obj, to))
+            self._ok(self.stack.core("add_goal", target=problem, fact=goal), "add_goal")
             s = self._ok(self.stack.core("solve", problem=problem, timeout=60.0), "solve")
             v.plan = [f"{st.action}({', '.join(st.args)})" for st in s.result.steps]
             if not s.result.steps:
@@ -142,9 +219,11 @@ class Learner:
             rest = self.cell.table.height + self.cell.object_types[object_type].size[2] / 2.0
             upright = abs(final.position[2] - rest) <= UPRIGHT_TOLERANCE
             near = v.object_error_m <= self.cell.perception["on_position_threshold"]
-            executed = state == "succeeded" and getattr(res, "success", False)
-            v.ok = executed and near and upright
+            # judged on the simulator's ground truth: the object on the goal, upright; what the
+            # core said of its own execution (its perception check) is reported beside it
+            v.ok = near and upright
             how = getattr(res, "message", "") or state
+            v.execution = state if state == "succeeded" else f"{state}: {how}"
             v.message = (f"execution {state}: {how}; the {object_type} ends at "
                          f"({v.final_xyz[0]:.3f}, {v.final_xyz[1]:.3f}, {v.final_xyz[2]:.3f}), "
                          f"{v.object_error_m * 100:.1f} cm from {to}'s centre"

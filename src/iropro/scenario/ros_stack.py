@@ -148,6 +148,13 @@ class RosStack(Stack):
         if not r.success:
             raise StackError(f"the simulator refused the scene: {r.message}")
 
+    def reset_sim(self) -> None:
+        """/sim/reset: both arms back at the start pose, grippers open, the last scene."""
+        from std_srvs.srv import Trigger
+        r = call_with_deadline("/sim/reset", Trigger, 30.0)
+        if not r.success:
+            raise StackError(f"the simulator refused to reset: {r.message}")
+
     def ground_truth(self) -> List[Landmark]:
         r = call_with_deadline("/sim/get_ground_truth", S.GetLandmarks, 15.0)
         return [_landmark(m) for m in r.landmarks.landmarks if m.kind == M.Landmark.KIND_OBJECT]

@@ -1,0 +1,185 @@
+#!/usr/bin/env python3
+"""Benchmark: every recorded demonstration learned, then used elsewhere, judged on the simulator.
+
+  source tools/env.sh; python3 bench/learn_demos.py [FILE.csv ...] [--json OUT] [--markdown]
+
+On one private headless simulated cell (its own ROS master; iropro.scenario.private_stack), for
+each recording (default: all of test/data/demos, the study's 15): the table set as the
+recording found it, /iropro_core/learn_demo (keyframes found in the recording, the robot
+re-enacting them, the scene detected before and after, the conditions inferred), then the
+verification of learn_demo --verify: a fresh table with the object on another position than the
+recorded one, a problem whose goal is another position than the recorded goal, the planner's
+plan (which must use the learned action), execution, and the object on the simulator's ground
+truth. Prints a table per recording: the keyframes kept (in order) and dropped, the conditions,
+the move checked, the object's distance to the goal position's centre and the outcome.
+
+Tuning: the extraction's settings were set looking at the extraction reports of all 15 files
+before any was executed; two rules came from particular files (the approach/retreat height rule
+from Participant10 move-electric-roof, whose carry is shorter than two approach distances; the
+made-up retreat from Participant14 ...-103800, which ends at the object). The table marks them.
+"""
+import argparse
+import glob
+import json
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+try:
+    import iropro  # noqa: F401
+except ImportError:
+    sys.path.insert(0, os.path.join(HERE, "..", "src"))
+
+SHAPED_RULES = ("Participant10-interop-traj-move-electric-roof", "-103800")
+SHORT = {"approach": "A", "grasp": "G", "close": "c", "lift": "L", "turn": "t", "pause": "p",
+         "place approach": "P", "release": "R", "open": "o", "retreat": "T"}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("files", nargs="*")
+    ap.add_argument("--json", default="", help="also write the rows as JSON here")
+    ap.add_argument("--markdown", action="store_true", help="print the table as markdown")
+    ap.add_argument("--pictures", default="", help="camera pictures after learning and after "
+                                                   "the verification, in this folder")
+    args = ap.parse_args()
+    files = args.files or sorted(glob.glob(os.path.join(HERE, "..", "test", "data", "demos",
+                                                        "*.csv")))
+    out = os.fdopen(os.dup(1), "w")
+    os.dup2(2, 1)                      # pybullet prints on stdout
+
+    import rospy
+
+    from iropro import recording, workcell
+    from iropro.core import keyframe_extraction as kx
+    from iropro.kinematics import ArmKinematics
+    from iropro.scenario.learn_cli import NEEDED, SIM
+    from iropro import rosmsg
+    from iropro.scenario.learning import (Learner, choose_route, reachable_route,
+                                          recorded_places)
+    from iropro.scenario.private_stack import PrivateStack
+    from iropro.scenario.ros_stack import RosStack
+
+    cell = workcell.load()
+    kin = {a: ArmKinematics(a) for a in ("left", "right")}
+    extractor = kx.KeyframeExtractor(cell, kin)
+    rows = []
+    load = os.getloadavg()[0]
+    t_all = time.monotonic()
+    with PrivateStack() as private:
+        private.start(say=lambda s: print(s, file=sys.stderr))
+        rospy.init_node("bench_learn_demos", anonymous=True, disable_signals=True)
+        private.wait_for(NEEDED + SIM)
+        stack = RosStack(cell)
+        stack.wait_ready(120.0)
+        learner = Learner(stack, cell, lambda s: print(f"  {s}", file=sys.stderr, flush=True))
+        for k, path in enumerate(files):
+            name = os.path.basename(path)
+            print(f"[{k + 1}/{len(files)}] {name}", file=sys.stderr, flush=True)
+            row = {"file": name, "shaped_a_rule": any(s in name for s in SHAPED_RULES)}
+            rows.append(row)
+            t0 = time.monotonic()
+            try:
+                ext = extractor.extract(recording.read_csv(path))
+            except recording.RecordingError as exc:
+                row.update(learned=False, refusal=exc.kind, message=str(exc))
+                continue
+            row["extract_s"] = round(time.monotonic() - t0, 2)
+            rec_from, rec_to = recorded_places(ext, cell)
+            frm, to = choose_route(cell, ext.arm, rec_from, rec_to)
+            row.update(arm=ext.arm, object=ext.object_type, recorded=f"{rec_from}->{rec_to}",
+                       keyframes="".join(SHORT.get(s.kind, "?") for s in ext.steps),
+                       kept=len(ext.steps), dropped=len(ext.dropped),
+                       jitter=sum(1 for c in ext.dropped if "jitter" in c.why),
+                       table_z=round(ext.table_z, 3))
+            # each recording on its own: no actions or problems of the previous ones
+            for n in stack.core("list_actions").names:
+                stack.core("delete_action", action=n)
+            for n in stack.core("list_problems").names:
+                stack.core("delete_problem", problem=n)
+            t1 = time.monotonic()
+            learner.set_recorded_scene(ext)
+            res = learner.learn(os.path.abspath(path), f"learned-{k + 1}")
+            row["learn_s"] = round(time.monotonic() - t1, 1)
+            row["learned"] = bool(res.success)
+            picture(stack, args.pictures, f"{k + 1:02d}-learned", name)
+            if not res.success:
+                row.update(refusal=res.refusal, message=res.message,
+                           truth_after=[(lm.name, [round(c, 3) for c in lm.position])
+                                        for lm in stack.ground_truth()])
+                continue
+            row["warnings"] = list(res.warnings)
+            a = res.action
+            row["pre"] = len(a.preconditions)
+            row["eff"] = len(a.effects)
+            row["params"] = ", ".join(f"{p.name} - {p.type}" for p in a.parameters)
+            route, tried = reachable_route(cell, ext.arm, rosmsg.action_from_msg(a), kin,
+                                           ext.object_type, rec_from, rec_to)
+            row["unreachable"] = [f"{f}->{t}" for f, t, why in tried if why]
+            if route is not None:
+                frm, to = route
+            t2 = time.monotonic()
+            v = learner.verify(a.name, ext.object_type, frm, to, problem=f"verify-{k + 1}")
+            row["verify_s"] = round(time.monotonic() - t2, 1)
+            picture(stack, args.pictures, f"{k + 1:02d}-verified", f"{name}: {frm} -> {to}")
+            row.update(checked=f"{frm}->{to}", error_m=None if v.object_error_m != v.object_error_m
+                       else round(v.object_error_m, 4), ok=v.ok, message=v.message,
+                       plan="; ".join(v.plan), execution=v.execution,
+                       corrections=v.corrections)
+    total = time.monotonic() - t_all
+    for k in kin.values():
+        k.close()
+
+    ok = sum(1 for r in rows if r.get("ok"))
+    shaped = [r for r in rows if r["shaped_a_rule"]]
+    rest = [r for r in rows if not r["shaped_a_rule"]]
+    sep = " | " if args.markdown else "  "
+    head = ["recording", "arm", "recorded", "keyframes", "kept", "dropped (jitter)", "table z",
+            "learned", "out of reach", "checked", "error cm", "on goal (truth)",
+            "core's own check"]
+    lines = [sep.join(head)]
+    if args.markdown:
+        lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        short = r["file"].replace("-interop-traj", "")[:34] + ("*" if r["shaped_a_rule"] else "")
+        cells = [short, r.get("arm", ""), r.get("recorded", ""), r.get("keyframes", ""),
+                 str(r.get("kept", "")), f"{r.get('dropped', '')} ({r.get('jitter', '')})",
+                 str(r.get("table_z", "")), "yes" if r.get("learned") else
+                 f"no: {r.get('refusal', '')}", ", ".join(r.get("unreachable", [])) or "-",
+                 r.get("checked", ""),
+                 "" if r.get("error_m") is None else f"{r['error_m'] * 100:.1f}",
+                 "yes" if r.get("ok") else "NO",
+                 "" if "execution" not in r else
+                 ("ok" if r["execution"] == "succeeded" else "mismatch")]
+        lines.append(("| " + " | ".join(cells) + " |") if args.markdown else sep.join(cells))
+    out.write("\n".join(lines) + "\n")
+    out.write("\nkeyframes: A approach, G grasp, c close, L lift, t turn, p pause, P place "
+              "approach, R release, o open, T retreat. * = a file that shaped an extraction "
+              "rule.\n")
+    out.write(f"verified on ground truth: {ok}/{len(rows)} (files that shaped a rule: "
+              f"{sum(1 for r in shaped if r.get('ok'))}/{len(shaped)}, the others: "
+              f"{sum(1 for r in rest if r.get('ok'))}/{len(rest)}); {total / 60:.1f} min in "
+              f"all, load {load:.1f} at the start\n")
+    for r in rows:
+        if not r.get("ok") or r.get("execution", "succeeded") != "succeeded":
+            out.write(f"{r['file']}: {r.get('message', '')}\n")
+    out.flush()
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0 if ok == len(rows) else 1
+
+
+def picture(stack, folder, stem, title):
+    if not folder:
+        return
+    os.makedirs(folder, exist_ok=True)
+    try:
+        stack.snapshot(os.path.join(folder, stem + ".png"), title)
+    except Exception as exc:             # noqa: BLE001 (a missing picture is only said)
+        print(f"  no picture: {exc}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
