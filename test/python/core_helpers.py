@@ -307,3 +307,53 @@ def make_core(path, world):
         return PlanExecutor(domain, vocabulary, {"left": kin, "right": kin},
                             TableWorldArms(world, kin), world, SPEED_FRACTION)
     return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
+
+
+class BaxterTable(TableWorld):
+    """TableWorld whose hands are Baxter's tool frames (joints -> FK): boxes are (type, x, y,
+    yaw) on the table; a trajectory puts the arm at its last point."""
+
+    def __init__(self, kin, boxes):
+        super().__init__([])
+        self.kin = kin
+        self.q = {"left": [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0],
+                  "right": [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0]}
+        for i, (t, x, y, yaw) in enumerate(boxes):
+            self.boxes[f"b{i}"] = [t, x, y, PAD_TOP, yaw]
+        for arm in self.q:
+            self.move_hand(arm, self.kin[arm].fk(self.q[arm]))
+
+    def tool_pose(self, arm):
+        p, q = self.kin[arm].fk(self.q[arm])
+        return tuple(float(v) for v in p), tuple(float(v) for v in q)
+
+    def joints(self, arm):
+        return list(self.q[arm])
+
+
+class BaxterArms(ArmDriver):
+    def __init__(self, world):
+        self.world = world
+        self.moves = 0
+
+    def joints(self, arm):
+        return self.world.joints(arm)
+
+    def follow(self, arm, joint_names, points, should_stop):
+        if should_stop():
+            raise Cancelled()
+        self.moves += 1
+        self.world.q[arm] = list(points[-1].positions)
+        self.world.move_hand(arm, self.world.kin[arm].fk(self.world.q[arm]))
+
+
+def baxter_core(path, kin, world, recordings_dirs=()):
+    """A TeachingCore over a BaxterTable: Baxter's kinematics for execution and for learning
+    from recordings (kin: arm -> iropro.kinematics.ArmKinematics)."""
+    vocabulary = CELL.vocabulary()
+    arms = BaxterArms(world)
+
+    def factory(domain):
+        return PlanExecutor(domain, vocabulary, kin, arms, world, SPEED_FRACTION)
+    return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory,
+                        kinematics=lambda: kin, recordings_dirs=recordings_dirs)

@@ -81,6 +81,9 @@ class InProcessCore(CoreClient):
             "show_hints": lambda r: c.show_hints(r.get("problem", "")),
             "detect_world": lambda r: c.detect_world(),
             "stop": lambda r: c.stop(),
+            "list_recordings": lambda r: c.list_recordings(),
+            "learn_demo": lambda r: c.learn_recording(r["path"], r.get("name", ""),
+                                                      r.get("object_type", "")),
         }
 
     def attach(self, controller: GuiController):
@@ -105,7 +108,7 @@ class InProcessCore(CoreClient):
             return Reply(False, str(exc))
         return Reply(True, r.message, list(r.warnings), list(r.lines), list(r.names), r.action,
                      r.problem, r.state, [f"{k}: {v}" for k, v in r.notes.items()],
-                     plan_view(r.solution))
+                     plan_view(r.solution), report=list(r.report))
 
     def execute(self, problem, check_perception, done):
         """Synchronous here: progress as the execute action's feedback would give it."""

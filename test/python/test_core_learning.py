@@ -11,15 +11,12 @@ import math
 import os
 
 import pytest
-from core_helpers import CELL, PAD_TOP, SPEED_FRACTION, TableWorld, breadth_first_planner
+from core_helpers import CELL, PAD_TOP, BaxterTable, baxter_core
 
 from iropro import recording
 from iropro.core import keyframe_extraction as kx
 from iropro.core.errors import CoreError
-from iropro.core.execution import ArmDriver, Cancelled, PlanExecutor
 from iropro.core.from_recording import SCENE, RecordingRefused
-from iropro.core.session import TeachingCore
-from iropro.core.store import Store
 from iropro.domain import Predicate
 from iropro.kinematics import ArmKinematics
 
@@ -38,53 +35,6 @@ def kin():
         m.close()
 
 
-class BaxterTable(TableWorld):
-    """TableWorld whose hands are Baxter's tool frames (joints -> FK)."""
-
-    def __init__(self, kin, boxes):
-        super().__init__([])
-        self.kin = kin
-        self.q = {"left": [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0],
-                  "right": [0.0, -0.55, 0.0, 0.75, 0.0, 1.26, 0.0]}
-        for i, (t, x, y, yaw) in enumerate(boxes):
-            self.boxes[f"b{i}"] = [t, x, y, PAD_TOP, yaw]
-        for arm in self.q:
-            self.move_hand(arm, self.kin[arm].fk(self.q[arm]))
-
-    def tool_pose(self, arm):
-        p, q = self.kin[arm].fk(self.q[arm])
-        return tuple(float(v) for v in p), tuple(float(v) for v in q)
-
-    def joints(self, arm):
-        return list(self.q[arm])
-
-
-class BaxterArms(ArmDriver):
-    def __init__(self, world):
-        self.world = world
-        self.moves = 0
-
-    def joints(self, arm):
-        return self.world.joints(arm)
-
-    def follow(self, arm, joint_names, points, should_stop):
-        if should_stop():
-            raise Cancelled()
-        self.moves += 1
-        self.world.q[arm] = list(points[-1].positions)
-        self.world.move_hand(arm, self.world.kin[arm].fk(self.world.q[arm]))
-
-
-def core_for(tmp_path, kin, world):
-    vocabulary = CELL.vocabulary()
-    arms = BaxterArms(world)
-
-    def factory(domain):
-        return PlanExecutor(domain, vocabulary, kin, arms, world, SPEED_FRACTION)
-    return TeachingCore(CELL, Store(str(tmp_path / "core.db")), world, breadth_first_planner(),
-                        factory, kinematics=lambda: kin)
-
-
 def recorded_spot(kin, path):
     ext = kx.KeyframeExtractor(CELL, kin).extract(recording.read_csv(path))
     x, y, _, yaw = ext.object_pose
@@ -100,7 +50,7 @@ def nearest_position(x, y):
 def test_a_recording_becomes_the_thesis_move(tmp_path, kin, path, obj_type):
     ext, x, y, yaw = recorded_spot(kin, path)
     world = BaxterTable(kin, [(obj_type, x, y, yaw)])
-    core = core_for(tmp_path, kin, world)
+    core = baxter_core(tmp_path / 'core.db', kin, world)
     r = core.learn_recording(path)
     a = r.action
     name = "move-electric-roof" if obj_type == "roof" else "move-vacuum-base"
@@ -132,7 +82,7 @@ def test_the_learned_action_moves_the_object_to_another_place(tmp_path, kin):
     """The problem it was not recorded on: the base from posA to posB (recorded posB -> posM)."""
     ext, x, y, yaw = recorded_spot(kin, BASE)
     world = BaxterTable(kin, [("base", x, y, yaw)])
-    core = core_for(tmp_path, kin, world)
+    core = baxter_core(tmp_path / 'core.db', kin, world)
     core.learn_recording(BASE, name="move-base")
     ax, ay = CELL.positions["posA"]
     world.boxes["b0"] = ["base", ax, ay, PAD_TOP, 0.0]
@@ -152,7 +102,7 @@ def test_the_learned_action_moves_the_object_to_another_place(tmp_path, kin):
 def test_a_second_learning_of_the_same_file_gets_a_new_name(tmp_path, kin):
     ext, x, y, yaw = recorded_spot(kin, ROOF)
     world = BaxterTable(kin, [("roof", x, y, yaw)])
-    core = core_for(tmp_path, kin, world)
+    core = baxter_core(tmp_path / 'core.db', kin, world)
     core.learn_recording(ROOF)
     world.boxes["b0"] = ["roof", x, y, PAD_TOP, yaw]
     assert core.learn_recording(ROOF).action.name == "move-electric-roof-2"
@@ -162,7 +112,7 @@ def test_a_second_learning_of_the_same_file_gets_a_new_name(tmp_path, kin):
 
 def test_no_object_where_the_recording_grasps_is_refused_with_where_to_put_it(tmp_path, kin):
     world = BaxterTable(kin, [("roof", *CELL.positions["posC"], 0.0)])
-    core = core_for(tmp_path, kin, world)
+    core = baxter_core(tmp_path / 'core.db', kin, world)
     with pytest.raises(RecordingRefused) as e:
         core.learn_recording(ROOF)
     assert e.value.kind == SCENE and "put it there" in str(e.value) and "a roof at (0.7" in \
@@ -172,7 +122,7 @@ def test_no_object_where_the_recording_grasps_is_refused_with_where_to_put_it(tm
 
 def test_bad_recordings_are_refused_before_anything_moves(tmp_path, kin):
     world = BaxterTable(kin, [])
-    core = core_for(tmp_path, kin, world)
+    core = baxter_core(tmp_path / 'core.db', kin, world)
     f = tmp_path / "no-grasp.csv"
     rec = recording.read_csv(ROOF)
     rec.gripper["left"][:] = 96.0

@@ -26,6 +26,7 @@ class Reply:
     notes: List[str] = field(default_factory=list)
     plan: Optional[PlanView] = None
     shelf: Optional[ShelfView] = None
+    report: List[str] = field(default_factory=list)     # learn_demo: what the recording gave
 
 
 class CoreClient:

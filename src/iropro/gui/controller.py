@@ -24,7 +24,7 @@ DETECTING = ("detect_world", "detect_conditions", "start_demo", "stop_demo",
 DEMONSTRATING = ("detect_conditions", "start_demo", "stop_demo")
 # what takes long enough that the user should see "busy" (the node runs them in its worker)
 SLOW = ("replay", "solve", "start_demo", "stop_demo", "detect_conditions",
-        "detect_initial_state", "detect_world", "replay_demo")
+        "detect_initial_state", "detect_world", "replay_demo", "learn")
 
 
 def is_slow(cmd: Command) -> bool:
@@ -86,6 +86,12 @@ class GuiController:
             r = self.client.call(service)
             if r.success:
                 setattr(self.view, attr, list(r.names))
+
+    def refresh_recordings(self) -> None:
+        """The recordings the core can learn from (its folders; read at start and Refresh)."""
+        r = self.client.call("list_recordings")
+        if r.success:
+            self.view.recordings = list(r.names)
 
     # ---- commands -----------------------------------------------------------------------------
     def run(self, cmd: Command, source: str = "") -> None:
@@ -231,6 +237,20 @@ class GuiController:
         reply = self.client.call("stop")
         self._said(reply)
 
+    def _learn(self, cmd: Command) -> None:
+        """Learn an action from a recording: the core re-enacts it on the table as it is."""
+        path = cmd.get("path", "")
+        self.display.relaxed = {arm: False for arm in self.display.relaxed}
+        reply = self.client.call("learn_demo", path=path, name="")
+        if reply.success:
+            if reply.description:
+                self.view.action_lines = list(reply.description)
+            self.view.demo_lines = list(reply.report)
+            self.display.focus = "demonstration"
+        self._said(reply)
+        self.refresh_names()
+        self.refresh_recordings()
+
     def _replay(self, cmd: Command) -> None:
         action = cmd.get("action")
         self.display.relaxed = {arm: False for arm in self.display.relaxed}
@@ -275,6 +295,7 @@ class GuiController:
     def _refresh(self, cmd: Command) -> None:
         self.refresher()
         self.refresh_names()
+        self.refresh_recordings()
         self.say("read everything from the core again", "ok")
 
     def _explain(self, cmd: Command) -> None:

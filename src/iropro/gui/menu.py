@@ -195,6 +195,7 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
     for arm in ("left", "right"):
         new.add(f"on {arm_label(cell, arm)}: named {generated}",
                 core("add_action", action=generated, arm=arm))
+    recordings_menu(m.sub("Learn from a recording"), view)
     a = view.action
     name = _saved_items_entries(
         m, "action", existing, a.name if a is not None else "", "demonstrations",
@@ -205,6 +206,29 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
     demonstration_menu(m.sub("Demonstration"), a, cell)
     conditions_menu(m.sub("Conditions"), a, vocabulary)
     parameters_menu(m.sub("Parameters"), a, vocabulary)
+
+
+def recordings_menu(m: MenuNode, view: CoreView) -> None:
+    """The recordings the core knows, grouped by the action their file names (the study's
+    files by move-electric-roof / move-vacuum-base); each learns a new action from it."""
+    if not view.recordings:
+        m.add("(no recordings: the core lists the .csv files of its ~recordings_dirs)",
+              explain("no recordings to learn from: put .csv recordings in the core's "
+                      "recordings folders (~recordings_dirs), or record one: a demonstration "
+                      "is saved as one when it stops; then View > Refresh"))
+        return
+    m.add("the robot re-enacts the recording on the table as it is: its object must stand "
+          "where the recording grasps it", explain(
+              "learning from a recording: the robot moves the object as the recording did, "
+              "the scene before and after gives the conditions; in the simulator, "
+              "rosrun iropro learn_demo FILE sets the table first"))
+    groups: Dict[str, List[str]] = {}
+    for path in view.recordings:
+        groups.setdefault(names.recording_group(path), []).append(path)
+    for group, paths in groups.items():
+        node = m.sub(f"{group} ({len(paths)})") if len(groups) > 1 else m
+        for path in paths:
+            node.add(names.recording_title(path), command("learn", path=path))
 
 
 def demonstration_menu(m: MenuNode, a: ActionModel, cell) -> None:

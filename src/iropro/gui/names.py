@@ -124,3 +124,19 @@ def problem_name_suggestions(problem: Problem, existing: Sequence[str],
         if len(out) >= limit:
             break
     return out
+
+
+def recording_group(path: str) -> str:
+    """The action a recording's file name says (the study's names: move-vacuum-base)."""
+    from ..core.keyframe_extraction import action_name_for
+    return action_name_for(path)
+
+
+def recording_title(path: str) -> str:
+    """A recording's menu title: its file name, the study's long ids shortened."""
+    import os
+    stem = os.path.splitext(os.path.basename(path))[0]
+    stem = re.sub(r"-interop-traj", "", stem)
+    stem = re.sub(r"-[0-9a-f]{24}", "", stem)
+    folder = os.path.basename(os.path.dirname(path))
+    return f"{stem} ({folder})" if folder else stem

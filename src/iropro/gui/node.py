@@ -134,6 +134,7 @@ class GuiNode:
         threading.Thread(target=self._work, name="gui-worker", daemon=True).start()
         threading.Thread(target=self._draw_loop, name="gui-draw", daemon=True).start()
         self.controller.refresh_names()
+        self.controller.refresh_recordings()
         self.touch()
         rospy.loginfo("gui: interactive markers on /%s (feedback /%s/feedback), panels on "
                       "/%s/panels, driving %s", self.server_name, self.server_name,

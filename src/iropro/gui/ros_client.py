@@ -19,7 +19,7 @@ from .view import PlanView, ShelfProposal, ShelfView
 ACTION_SERVICES = ("list_actions", "add_action", "open_action", "save_action", "quit_action",
                    "rename_action", "copy_action", "delete_action", "detect_conditions",
                    "generate_action", "start_demo", "save_pose", "gripper", "stop_demo",
-                   "replay_demo")
+                   "replay_demo", "list_recordings")
 EDIT_SERVICES = ("add_condition", "delete_condition", "negate_condition", "change_type",
                  "add_initial_fact", "delete_initial_fact", "add_goal", "delete_goal",
                  "change_object_type")
@@ -44,6 +44,7 @@ def service_types(core_ns: str) -> Dict[str, Tuple[str, type]]:
     out["show_hints"] = (f"{core_ns}/show_hints", S.Solve)
     out["detect_world"] = (f"{core_ns}/detect_world", S.Detect)
     out["describe"] = (f"{core_ns}/describe", S.Describe)
+    out["learn_demo"] = (f"{core_ns}/learn_demo", S.LearnDemo)
     out["relax_arm"] = (f"{core_ns}/relax_arm", S.SetRelaxed)
     out["stop"] = (f"{core_ns}/stop", Trigger)
     return out
@@ -109,6 +110,7 @@ class RosCoreClient(CoreClient):
         r.description = list(getattr(res, "description", []))
         r.names = list(getattr(res, "names", []))
         r.notes = list(getattr(res, "notes", []))
+        r.report = list(getattr(res, "report", []))
         a = getattr(res, "action", None)
         if a is not None and a.name:
             r.action = rosmsg.action_from_msg(a)

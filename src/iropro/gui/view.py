@@ -84,6 +84,7 @@ class CoreView:
     world: Optional[WorldState] = None
     world_notes: List[str] = field(default_factory=list)      # "obj1: why its type and place"
     demo_lines: List[str] = field(default_factory=list)       # the last demonstration reply
+    recordings: List[str] = field(default_factory=list)       # recordings to learn from (paths)
     shelf: Optional[ShelfView] = None
     progress: Progress = field(default_factory=Progress)
 

@@ -85,9 +85,9 @@ def main(argv=None) -> int:
     kin = {}
     try:
         cell = workcell.load()
+        rec = recording.read_csv(args.file)         # a bad file is refused before anything
         kin = {a: ArmKinematics(a) for a in ("left", "right")}
-        ext = kx.KeyframeExtractor(cell, kin).extract(recording.read_csv(args.file),
-                                                      args.object_type)
+        ext = kx.KeyframeExtractor(cell, kin).extract(rec, args.object_type)
     except recording.RecordingError as exc:
         print(f"learn_demo: refused: {exc}", file=sys.stderr, flush=True)
         return finish(2, result_json(None, refusal=exc.kind, message=str(exc)))
