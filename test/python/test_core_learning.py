@@ -135,3 +135,19 @@ def test_bad_recordings_are_refused_before_anything_moves(tmp_path, kin):
         core.learn_recording(str(tmp_path / "empty.csv"))
     assert e.value.kind == recording.MALFORMED and "empty.csv:1:" in str(e.value)
     assert world.detections == 0 and core.list_actions().names == []
+
+
+def test_an_object_a_little_elsewhere_is_learned_relative_to_where_it_was_recorded(tmp_path,
+                                                                                     kin):
+    """4 cm off the recorded spot (within the 7 cm that counts as the same place): the poses
+    are relative to where the recording had it, so the re-enactment takes it where it is."""
+    ext, x, y, yaw = recorded_spot(kin, BASE)
+    world = BaxterTable(kin, [("base", x + 0.04, y, yaw)])
+    core = baxter_core(tmp_path / "core.db", kin, world)
+    r = core.learn_recording(BASE)
+    assert any("4.0 cm" in w and "where the recording had it" in w for w in r.warnings)
+    (_, bx, by, _, _), = world.boxes.values()
+    assert nearest_position(bx, by) == "posM"
+    grasp = [k for k in r.action.keyframes if k.kind == "pose"][1]
+    assert grasp.reference == "?obj"
+    assert math.hypot(grasp.position[0], grasp.position[1]) < 0.01   # centred on the base
