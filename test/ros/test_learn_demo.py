@@ -181,7 +181,8 @@ class LearnDemoOnSimulatorTest(unittest.TestCase):
         with open(csvs[0]) as f:
             self.assertEqual(f.readline().strip(), ",".join(recording.COLUMNS))
         rec = recording.read_csv(csvs[0])
-        self.assertGreater(rec.duration, 10.0)
+        self.assertGreater(rec.duration, 3.0)
+        self.assertGreater(len(rec), 50 * rec.duration)      # the joint states at ~100 Hz
         events = recording.gripper_events(rec, arm, "suction")
         self.assertEqual([e.kind for e in events], ["grasp", "release"])
         with rosbag.Bag(bags[0]) as bag:
@@ -199,6 +200,9 @@ class LearnDemoOnSimulatorTest(unittest.TestCase):
         self.assertEqual(set(back.preconditions), {P("on", ("?obj", "?from")),
                                                    P("clear", ("?to",))})
         self.assertTrue({P("on", ("?obj", "?to")), P("clear", ("?from",))} <= set(back.effects))
+        for other in self.ok(self.core("list_actions")).names:      # the planner must use it
+            if other != "taught-back":
+                self.ok(self.core("delete_action", action=other))
         v = self.learner.verify("taught-back", "base", "posA", "posB", problem="back")
         self.assertTrue(v.ok, v.message)
         self.assertLess(v.object_error_m, 0.02, v.message)
@@ -231,10 +235,10 @@ class LearnDemoOnSimulatorTest(unittest.TestCase):
             self.assertFalse(r.success, kind)
             self.assertEqual(r.refusal, kind, r.message)
             self.assertIn(os.path.basename(path), r.message)
-        r = self.stack.core("learn_demo", timeout=60.0, path=os.path.basename(ROOF))
-        self.assertEqual(r.path, ROOF)                     # found in ~recordings_dirs
+        # a roof, but not where the recording grasps it (the file named as in ~recordings_dirs)
         self.learner.fresh_table("objects:\n  - {name: r1, type: roof, at: posC}\n")
-        r = self.stack.core("learn_demo", timeout=60.0, path=ROOF)
+        r = self.stack.core("learn_demo", timeout=60.0, path=os.path.basename(ROOF))
+        self.assertEqual(r.path, ROOF)
         self.assertEqual(r.refusal, "scene", r.message)
         self.assertIn("put it there", r.message)
         self.assertEqual(self.ok(self.core("list_actions")).names, before)

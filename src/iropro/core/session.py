@@ -583,12 +583,16 @@ class TeachingCore:
             obj = match_object(ext, p.state, self.cell.perception["on_position_threshold"])
             learn_type = object_type or (obj.type if obj.type in self.cell.object_types
                                          else ext.object_type)
+            notes: List[str] = []
+            if not object_type and learn_type != ext.object_type:
+                notes.append(f"perception sees a {learn_type} where the recording grasps (its "
+                             f"name or gripper suggested a {ext.object_type}): learned for a "
+                             f"{learn_type}")
             if learn_type != ext.object_type:
                 try:
                     ext = extractor.extract(rec, learn_type)
                 except recording.RecordingError as exc:
                     raise RecordingRefused(exc.kind, str(exc)) from None
-            notes: List[str] = []
             if obj.type != learn_type:
                 # perception could not tell (or was told otherwise): the recording says what
                 # it is, as a user's "change type to" would
