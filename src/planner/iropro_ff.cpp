@@ -1,4 +1,5 @@
 // iropro_ff -o DOMAIN -f PROBLEM [-t SECONDS] [-m MB] [--plan-file FILE] [-q]
+//           [--optimal [--optimal-time SECONDS]]
 //
 // FF-style command line: progress on stdout, the plan in IPC format in FILE. Exit codes: 0 plan
 // found (including the empty plan), 1 input error, 2 proved unsolvable, 3 time or memory limit.
@@ -22,12 +23,18 @@ namespace {
 
 const char* kUsage =
     "usage: iropro_ff -o DOMAIN -f PROBLEM [-t SECONDS] [-m MB] [--plan-file FILE] [-q]\n"
+    "                 [--optimal [--optimal-time SECONDS]]\n"
     "  -o DOMAIN          PDDL domain file\n"
     "  -f PROBLEM         PDDL problem file\n"
     "  -t SECONDS         time limit (default: none)\n"
     "  -m MB              memory limit in MB (default: 4096)\n"
     "  --plan-file FILE   write the plan there, one (action args...) per line\n"
     "  -q                 quiet: no progress, only the outcome line\n"
+    "  --optimal          a shortest plan: A* with LM-cut; if it runs out of its budget, the\n"
+    "                     satisficing search answers and a warning says so\n"
+    "  --optimal-time S   seconds for the optimal search (default and at most: half of -t;\n"
+    "                     without -t, none: A* runs until it is done)\n"
+    "  --optimal-heuristic lmcut|hmax   admissible heuristic of the optimal search (default lmcut)\n"
     "search variants (for experiments; the defaults are FF's):\n"
     "  --no-ehc           skip enforced hill-climbing, run the complete search only\n"
     "  --ehc-all          enforced hill-climbing over all operators, not only helpful ones\n"
@@ -76,7 +83,18 @@ int main(int argc, char** argv) {
       (void)what;
       return argv[++i];
     };
-    if (a == "--plateau") {
+    if (a == "--optimal") {
+      variants.optimal = true;
+    } else if (a == "--optimal-time") {
+      double s = 0;
+      if (i + 1 >= argc || !parseNumber(argv[++i], s)) return usageError("--optimal-time needs a number of seconds");
+      variants.optimal_time_limit_s = s;
+    } else if (a == "--optimal-heuristic") {
+      const std::string v = i + 1 < argc ? argv[++i] : "";
+      if (v == "lmcut") variants.optimal_heuristic = PlannerOptions::OptimalHeuristic::kLmCut;
+      else if (v == "hmax") variants.optimal_heuristic = PlannerOptions::OptimalHeuristic::kHMax;
+      else return usageError("--optimal-heuristic needs lmcut or hmax, got '" + v + "'");
+    } else if (a == "--plateau") {
       double n = 0;
       if (i + 1 >= argc || !parseNumber(argv[++i], n)) return usageError("--plateau needs a number of evaluations");
       variants.plateau_limit = uint64_t(n);
@@ -137,6 +155,7 @@ int main(int argc, char** argv) {
   }
   if (quiet) {
     std::printf("%s\n", r.message.c_str());
+    for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
     std::printf("peak memory: %.0f kB\n", SearchLimits::peakResidentMb() * 1024.0);
     for (const std::string& u : r.unreachable_goals) std::printf("unreachable goal: %s\n", u.c_str());
   }

@@ -1,10 +1,15 @@
 #include "iropro/planner/planner.h"
 
+#include <malloc.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <new>
 #include <stdexcept>
 
+#include "iropro/planner/admissible_heuristics.h"
+#include "iropro/planner/astar_search.h"
 #include "iropro/planner/enforced_hill_climbing.h"
 #include "iropro/planner/ff_heuristic.h"
 #include "iropro/planner/goal_agenda.h"
@@ -49,7 +54,58 @@ std::string ms(double seconds) {
 }
 }  // namespace
 
+bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, PlannerResult& r) const {
+  double budget = options_.optimal_time_limit_s;
+  if (options_.time_limit_s > 0 && (budget <= 0 || budget > options_.time_limit_s / 2))
+    budget = options_.time_limit_s / 2;
+  // Half of the memory too: what A* leaves behind must not starve the fallback.
+  const std::size_t memory = options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0;
+  SearchLimits optimal_limits(budget, memory);
+  std::unique_ptr<Heuristic> h;
+  if (options_.optimal_heuristic == PlannerOptions::OptimalHeuristic::kHMax) h = std::make_unique<HMaxHeuristic>(*task);
+  else h = std::make_unique<LmCutHeuristic>(*task);
+  std::string stopped;
+  {
+    AStarSearch astar(*task, *h, optimal_limits);
+    astar.setProgressCallback(progress_);
+    try {
+      const SearchStatus st = astar.search();
+      r.search.add(astar.statistics());
+      r.search.initial_h = astar.statistics().initial_h;
+      r.solved_by = astar.name();
+      if (st == SearchStatus::kSolved) {
+        for (int op : astar.plan()) r.steps.push_back(PlanStep{task->operatorName(op), task->operatorArguments(op)});
+        r.outcome = PlanOutcome::kPlanFound;
+        r.optimal = true;
+      } else {
+        r.outcome = PlanOutcome::kUnsolvable;
+        r.message = "no plan exists: " + astar.name() + " visited all " + std::to_string(r.search.expanded) +
+                    " reachable states that are not dead ends";
+      }
+      return true;
+    } catch (const LimitExceeded& e) {
+      r.search.add(astar.statistics());
+      r.search.initial_h = astar.statistics().initial_h;
+      char what[160];
+      if (e.kind() == LimitExceeded::kTime)
+        std::snprintf(what, sizeof what, "its time budget of %.3g s", budget);
+      else
+        std::snprintf(what, sizeof what, "its memory budget of %zu MB", memory);
+      stopped = "no shortest plan proved: " + astar.name() + " used up " + what + " after " +
+                std::to_string(astar.statistics().expanded) + " expansions (a shortest plan has at least " +
+                std::to_string(astar.lowerBound()) + " steps); the plan comes from the satisficing search " +
+                "and may be longer than necessary";
+    }
+  }
+  h.reset();
+  malloc_trim(0);  // give A*'s states back before the fallback's memory checks
+  r.warnings.push_back(stopped);
+  report(stopped);
+  return false;
+}
+
 void Planner::search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const {
+  if (options_.optimal && searchOptimal(task, r)) return;
   FFHeuristic h(*task);
   auto finish = [&](const SearchEngine& engine) {
     r.search.add(engine.statistics());
@@ -171,6 +227,7 @@ PlannerResult Planner::solve(std::string_view domain_text, const std::string& do
     if (satisfiesGoal(*task, init.data())) {
       r.outcome = PlanOutcome::kEmptyPlan;
       r.solved_by = "initial state";
+      r.optimal = true;
       r.message = "the goal already holds in the initial state: the plan is empty";
       r.impossible_actions.clear();
       report(r.message);
@@ -188,7 +245,8 @@ PlannerResult Planner::solve(std::string_view domain_text, const std::string& do
     r.search_seconds = since(ts);
     if (r.outcome == PlanOutcome::kPlanFound) {
       r.impossible_actions.clear();
-      r.message = "plan found: " + std::to_string(r.steps.size()) + " steps by " + r.solved_by;
+      r.message = "plan found: " + std::to_string(r.steps.size()) + " steps by " + r.solved_by +
+                  (r.optimal ? " (proved shortest)" : "");
     }
   } catch (const LimitExceeded& e) {
     r.outcome = e.kind() == LimitExceeded::kTime ? PlanOutcome::kTimeLimit : PlanOutcome::kMemoryLimit;

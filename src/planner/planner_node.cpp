@@ -5,6 +5,8 @@
 // Private parameters (defaults in launch/planner.launch):
 //   ~time_limit       seconds per request when the request says 0
 //   ~memory_limit_mb  resident-memory budget of this process while planning
+//   ~optimal_time_limit  seconds for the optimal search of a request that asks for a shortest
+//                        plan and says 0 (then the satisficing search answers, with a warning)
 #include <ros/ros.h>
 
 #include "iropro/Plan.h"
@@ -19,9 +21,10 @@ class PlannerService {
     int mem = 2048;
     pnh.param("memory_limit_mb", mem, 2048);
     memory_limit_mb_ = mem > 0 ? std::size_t(mem) : 0;
+    pnh.param("optimal_time_limit", optimal_time_limit_, 3.0);
     server_ = pnh.advertiseService("plan", &PlannerService::plan, this);
-    ROS_INFO("planner: serving %s (time limit %.1f s, memory limit %zu MB)", server_.getService().c_str(),
-             time_limit_, memory_limit_mb_);
+    ROS_INFO("planner: serving %s (time limit %.1f s, optimal search %.1f s, memory limit %zu MB)",
+             server_.getService().c_str(), time_limit_, optimal_time_limit_, memory_limit_mb_);
   }
 
  private:
@@ -30,6 +33,8 @@ class PlannerService {
     PlannerOptions opt;
     opt.time_limit_s = req.time_limit > 0 ? req.time_limit : time_limit_;
     opt.memory_limit_mb = memory_limit_mb_;
+    opt.optimal = req.optimal;
+    opt.optimal_time_limit_s = req.optimal_time_limit > 0 ? req.optimal_time_limit : optimal_time_limit_;
     Planner planner(opt);
     planner.setProgressCallback([](const std::string& line) { ROS_DEBUG("planner: %s", line.c_str()); });
     PlannerResult r = planner.solve(req.domain_pddl, "domain", req.problem_pddl, "problem");
@@ -47,6 +52,7 @@ class PlannerService {
     res.impossible_actions = r.impossible_actions;
     res.seconds = r.seconds;
     res.expanded_states = r.search.expanded;
+    res.optimal = r.optimal;
     if (r.outcome == PlanOutcome::kParseError)
       ROS_WARN("planner: %s", r.message.c_str());
     else
@@ -56,6 +62,7 @@ class PlannerService {
   }
 
   double time_limit_ = 10.0;
+  double optimal_time_limit_ = 3.0;
   std::size_t memory_limit_mb_ = 2048;
   ros::ServiceServer server_;
 };

@@ -110,6 +110,42 @@ TEST_F(CliTest, InputErrorsExitOne) {
   EXPECT_NE(r.out.find("-t needs a number of seconds, got soon"), std::string::npos);
 }
 
+TEST_F(CliTest, OptimalModeAndItsFallback) {
+  // The house in its shortest form, said so on the outcome line; the plan file validates.
+  CliRun r = ff("-o " + thesis("domain") + " -f " + thesis("house") + " --optimal -q --plan-file " + path("h.plan"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("by A* with LM-cut (proved shortest)"), std::string::npos) << r.out;
+  LiftedTask task = parseTask(readFile(thesis("domain")), "d", readFile(thesis("house")), "p");
+  auto v = PlanValidator(task).validateText(readFile(path("h.plan")));
+  EXPECT_TRUE(v.valid) << v.error;
+  r = ff("-o " + thesis("domain") + " -f " + thesis("house") + " --optimal --optimal-heuristic hmax -q");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("by A* with h_max (proved shortest)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("plan found: " + std::to_string(v.steps) + " steps"), std::string::npos) << r.out;
+
+  // Gripper with 40 balls: A* cannot finish in 0.05 s; the satisficing plan comes with a warning.
+  std::string g = "(define (problem g) (:domain gripper-strips) (:objects rooma roomb left right";
+  for (int i = 1; i <= 40; ++i) g += " ball" + std::to_string(i);
+  g += ") (:init (room rooma) (room roomb) (gripper left) (gripper right) (at-robby rooma) (free left) (free right)";
+  for (int i = 1; i <= 40; ++i) g += " (ball ball" + std::to_string(i) + ") (at ball" + std::to_string(i) + " rooma)";
+  g += ") (:goal (and";
+  for (int i = 1; i <= 40; ++i) g += " (at ball" + std::to_string(i) + " roomb)";
+  g += ")))";
+  r = ff("-o " + dataPath("ipc/gripper/domain.pddl") + " -f " + write("g40.pddl", g) +
+         " -t 20 --optimal --optimal-time 0.05 -q --plan-file " + path("g.plan"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: no shortest plan proved"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("proved shortest)"), std::string::npos) << r.out;
+  EXPECT_FALSE(readFile(path("g.plan")).empty());
+
+  r = ff("-o " + thesis("domain") + " -f " + thesis("swap") + " --optimal --optimal-time later");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--optimal-time needs a number of seconds"), std::string::npos) << r.out;
+  r = ff("-o " + thesis("domain") + " -f " + thesis("swap") + " --optimal-heuristic blind");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--optimal-heuristic needs lmcut or hmax, got 'blind'"), std::string::npos) << r.out;
+}
+
 TEST_F(CliTest, LimitsExitThree) {
   // Hanoi with 18 discs needs 262143 moves: no chance in 0.3 s.
   std::string p = "(define (problem h) (:domain hanoi) (:objects p1 p2 p3";

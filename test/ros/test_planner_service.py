@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The planner node answers /planner/plan: a plan (checked by the validator), an unsolvable task
-with its hint material, a parse error with its location, and a request's own time limit."""
+with its hint material, a parse error with its location, a request's own time limit, and the
+optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out)."""
 import os
 import subprocess
 import tempfile
@@ -36,6 +37,20 @@ HANOI_DOMAIN = """(define (domain hanoi) (:requirements :strips)
   (:action move :parameters (?disc ?from ?to)
     :precondition (and (smaller ?to ?disc) (on ?disc ?from) (clear ?disc) (clear ?to))
     :effect (and (clear ?from) (on ?disc ?to) (not (on ?disc ?from)) (not (clear ?to)))))"""
+
+
+def gripper(n):
+    balls = [f"ball{i}" for i in range(1, n + 1)]
+    init = ["(room rooma)", "(room roomb)", "(gripper left)", "(gripper right)", "(at-robby rooma)",
+            "(free left)", "(free right)"] + [f"(ball {b}) (at {b} rooma)" for b in balls]
+    goal = " ".join(f"(at {b} roomb)" for b in balls)
+    return (f"(define (problem g) (:domain gripper-strips) (:objects rooma roomb left right "
+            f"{' '.join(balls)}) (:init {' '.join(init)}) (:goal (and {goal})))")
+
+
+def read_ipc(rel):
+    with open(os.path.join(HERE, "..", "data", "ipc", rel)) as f:
+        return f.read()
 
 
 class PlannerServiceTest(unittest.TestCase):
@@ -107,6 +122,33 @@ class PlannerServiceTest(unittest.TestCase):
         # The node is still there afterwards.
         resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=read("house.pddl")))
         self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+
+    def test_optimal_plan_is_proved_shortest(self):
+        domain, problem = read("domain.pddl"), read("house.pddl")
+        sat = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem))
+        self.assertFalse(sat.optimal)      # not asked for
+        resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True,
+                                     optimal_time_limit=5.0))
+        self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+        self.assertTrue(resp.optimal, resp.message)
+        self.assertIn("(proved shortest)", resp.message)
+        self.assertLessEqual(len(resp.steps), len(sat.steps))
+        self.validate(domain, problem, resp.steps)
+
+    def test_optimal_falls_back_with_a_warning(self):
+        domain, problem = read_ipc("gripper/domain.pddl"), gripper(40)
+        resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True,
+                                     optimal_time_limit=0.05))
+        self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+        self.assertFalse(resp.optimal)
+        warning = [w for w in resp.warnings if w.startswith("no shortest plan proved")]
+        self.assertEqual(len(warning), 1, resp.warnings)
+        self.assertIn("time budget of 0.05 s", warning[0])
+        self.validate(domain, problem, resp.steps)
+        # optimal_time_limit 0: the node's ~optimal_time_limit (0.2 s in planner_service.test).
+        resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True))
+        self.assertFalse(resp.optimal)
+        self.assertTrue(any("time budget of 0.2 s" in w for w in resp.warnings), resp.warnings)
 
 
 if __name__ == "__main__":

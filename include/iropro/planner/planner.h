@@ -1,7 +1,8 @@
 #pragma once
 // The planner as one call: PDDL text in, an outcome out. Parse, ground (relaxed reachability may
 // already prove the task unsolvable), then FF's strategy: enforced hill-climbing with helpful
-// operators, and if that gives up, a complete greedy best-first search. Every way of not finding a
+// operators, and if that gives up, a complete greedy best-first search. In optimal mode an A*
+// search with an admissible heuristic runs first, within a time budget of its own. Every way of not finding a
 // plan is a distinct outcome, and the ones that mean "no plan" carry hint material.
 #include <cstdint>
 #include <memory>
@@ -42,6 +43,14 @@ struct PlannerOptions {
   bool goal_agenda = true;           ///< EHC reaches ordered groups of goals one after another
   uint64_t plateau_limit = 20000;    ///< EHC hands over after a plateau this large (0 = never)
   bool best_first_fallback = true;   ///< the complete search after EHC gives up
+  /// A shortest plan: A* with an admissible heuristic first; when it runs out of its budget the
+  /// satisficing search above takes over (PlannerResult::optimal says which one answered).
+  bool optimal = false;
+  /// Seconds for the optimal search (<= 0: no budget of its own). With a time limit it never
+  /// gets more than half of it, so the satisficing fallback always has time.
+  double optimal_time_limit_s = 0;
+  enum class OptimalHeuristic { kLmCut, kHMax };
+  OptimalHeuristic optimal_heuristic = OptimalHeuristic::kLmCut;
 };
 
 struct PlannerResult {
@@ -56,6 +65,7 @@ struct PlannerResult {
   SearchStatistics search;
   GroundingStatistics grounding;
   std::string solved_by;  ///< which stage settled the outcome
+  bool optimal = false;   ///< the plan is proved shortest (A* finished, or the plan is empty)
 };
 
 class Planner {
@@ -72,6 +82,9 @@ class Planner {
     if (progress_) progress_(line);
   }
   void search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const;
+  /// True when the optimal search settled the outcome; false (with a warning) when it ran out of
+  /// its budget and the satisficing search must answer.
+  bool searchOptimal(const std::shared_ptr<const GroundTask>& task, PlannerResult& r) const;
 
   PlannerOptions options_;
   ProgressCallback progress_;

@@ -212,8 +212,9 @@ class RosArms(ArmDriver):
 
 def ros_planner(service: str, margin: float):
     """The planner callable over /planner/plan: unreachable -> PlannerUnavailable, no answer in
-    time_limit + margin -> PlannerTimeout."""
-    def plan(domain_pddl, problem_pddl, time_limit):
+    time_limit + margin -> PlannerTimeout. `optimal` asks for a shortest plan (the planner's A*
+    gets `optimal_time_limit` s of the time limit, 0 = the node's default, then falls back)."""
+    def plan(domain_pddl, problem_pddl, time_limit, optimal=False, optimal_time_limit=0.0):
         try:
             rospy.wait_for_service(service, timeout=2.0)
         except rospy.ROSException:
@@ -224,7 +225,8 @@ def ros_planner(service: str, margin: float):
         def call():
             try:
                 box["res"] = proxy(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
-                                   time_limit=time_limit)
+                                   time_limit=time_limit, optimal=bool(optimal),
+                                   optimal_time_limit=float(optimal_time_limit))
             except Exception as exc:      # noqa: BLE001 (reported below)
                 box["err"] = exc
         worker = threading.Thread(target=call, daemon=True)
@@ -237,7 +239,8 @@ def ros_planner(service: str, margin: float):
         r = box["res"]
         return solving.PlannerReply(r.outcome, [(s.action, tuple(s.args)) for s in r.steps],
                                     r.message, list(r.warnings), list(r.unreachable_goals),
-                                    list(r.impossible_actions), r.seconds, r.expanded_states)
+                                    list(r.impossible_actions), r.seconds, r.expanded_states,
+                                    r.optimal)
     return plan
 
 

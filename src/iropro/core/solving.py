@@ -52,6 +52,7 @@ class PlannerReply:
     impossible_actions: List[str] = field(default_factory=list)
     seconds: float = 0.0
     expanded_states: int = 0
+    optimal: bool = False       # the planner proved the plan shortest (asked for with optimal=True)
 
 
 @dataclass
