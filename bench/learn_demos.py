@@ -43,6 +43,10 @@ def main():
     ap.add_argument("--markdown", action="store_true", help="print the table as markdown")
     ap.add_argument("--pictures", default="", help="camera pictures after learning and after "
                                                    "the verification, in this folder")
+    ap.add_argument("--plots", default="", help="a plot per recording of the tool path with "
+                                                "the keyframes kept and dropped, in this folder")
+    ap.add_argument("--plots-only", action="store_true",
+                    help="only the plots (no simulator): the extraction alone")
     args = ap.parse_args()
     files = args.files or sorted(glob.glob(os.path.join(HERE, "..", "test", "data", "demos",
                                                         "*.csv")))
@@ -67,6 +71,11 @@ def main():
     rows = []
     load = os.getloadavg()[0]
     t_all = time.monotonic()
+    if args.plots_only:
+        for path in files:
+            ext = extractor.extract(recording.read_csv(path))
+            out.write(plot(ext, recording.read_csv(path), kin, args.plots or ".") + "\n")
+        return 0
     with PrivateStack() as private:
         private.start(say=lambda s: print(s, file=sys.stderr))
         rospy.init_node("bench_learn_demos", anonymous=True, disable_signals=True)
@@ -86,6 +95,8 @@ def main():
                 row.update(learned=False, refusal=exc.kind, message=str(exc))
                 continue
             row["extract_s"] = round(time.monotonic() - t0, 2)
+            if args.plots:
+                plot(ext, recording.read_csv(path), kin, args.plots)
             rec_from, rec_to = recorded_places(ext, cell)
             frm, to = choose_route(cell, ext.arm, rec_from, rec_to)
             row.update(arm=ext.arm, object=ext.object_type, recorded=f"{rec_from}->{rec_to}",
@@ -169,6 +180,45 @@ def main():
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
     return 0 if ok == len(rows) else 1
+
+
+def plot(ext, rec, kin, folder):
+    """The tool's height and distance travelled over time, the gripper, and every candidate:
+    kept keyframes as dots (labelled), dropped ones as crosses."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    os.makedirs(folder, exist_ok=True)
+    k = max(1, len(rec) // 1500)
+    t = rec.times[::k]
+    pts = np.array([np.asarray(kin[ext.arm].fk(list(q))[0]) for q in rec.joints[ext.arm][::k]])
+    fig, ax = plt.subplots(figsize=(11, 3.6))
+    ax.plot(t, pts[:, 2], color="0.3", lw=1, label="tool z (m)")
+    ax.plot(t, pts[:, 0] - 0.6, color="0.7", lw=1, label="tool x - 0.6 (m)")
+    g = rec.gripper[ext.arm][::k]
+    ax.fill_between(t, -0.25, -0.25 + 0.05 * (g < (50 if ext.gripper == "claw" else 99.5)),
+                    color="tab:orange", alpha=0.4, label="gripper closed / on")
+    for s in ext.steps:
+        if s.candidate is None:
+            continue
+        c = s.candidate
+        ax.plot(c.time, c.tool[0][2], "o", color="tab:blue")
+        ax.annotate(SHORT.get(c.kind, "?"), (c.time, c.tool[0][2]), textcoords="offset points",
+                    xytext=(0, 6), ha="center", fontsize=8, color="tab:blue")
+    for c in ext.dropped:
+        j = min(len(t) - 1, int(np.searchsorted(t, c.time)))
+        ax.plot(c.time, pts[j, 2], "x", color="tab:red", ms=5)
+    ax.set_xlabel("time (s)")
+    ax.set_ylim(-0.26, max(0.25, float(pts[:, 2].max()) + 0.03))
+    ax.set_title(f"{os.path.basename(ext.source)[:70]}: {len(ext.steps)} keyframes kept (dots), "
+                 f"{len(ext.dropped)} dropped (crosses)", fontsize=9)
+    ax.legend(loc="upper right", fontsize=7)
+    fig.tight_layout()
+    out = os.path.join(folder, os.path.splitext(os.path.basename(ext.source))[0][:60] + ".png")
+    fig.savefig(out, dpi=80)
+    plt.close(fig)
+    return out
 
 
 def picture(stack, folder, stem, title):

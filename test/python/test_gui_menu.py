@@ -96,7 +96,7 @@ def test_generated_names_follow_the_logs_and_the_cores_rule():
 def test_with_nothing_open_only_new_and_open_are_offered():
     root = main(CoreView(action_names=["move"]))
     acts = [c.title for c in root.find("Actions").children]
-    assert acts[:3] == ["New action", "Open", "Delete"]
+    assert acts[:4] == ["New action", "Learn from a recording", "Open", "Delete"]
     assert root.find("Actions", "Conditions") is None
     new = root.find("Actions", "New action").children
     assert [c.command.get("arm") for c in new] == ["left", "right"]

@@ -417,7 +417,9 @@ class TeachingCore:
             if arm != a.arm:
                 a.arm = arm
                 self._put_action(a)
-        self.robot.start_recording()
+        start = getattr(self.robot, "start_recording", None)    # robots that cannot log lack it
+        if start is not None:
+            start()
         self.on_world(self.world)
         return Reply(f"demonstrating {a.name} on the {arm} arm: move the arm and save poses",
                      p.warnings, action=a, state=p.state, notes=p.notes,
@@ -493,8 +495,11 @@ class TeachingCore:
     def _save_recording(self, action: str):
         """The continuous recording of the demonstration that just stopped, as files (a failure
         to write them is said, the demonstration itself is kept)."""
+        stop = getattr(self.robot, "stop_recording", None)
+        if stop is None:
+            return [], ""
         try:
-            files = self.robot.stop_recording(action)
+            files = stop(action)
         except (OSError, CoreError) as exc:
             return [], f" (its motion could not be saved: {exc})"
         if not files:
