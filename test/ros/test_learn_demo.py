@@ -32,7 +32,6 @@ from iropro.kinematics import ArmKinematics
 from iropro.rosmsg import action_from_msg, landmark_from_msg, pose_msg
 from iropro.scenario.learning import Learner
 from iropro.scenario.ros_stack import RosStack
-from iropro.srv import ActionCommand, LearnDemo, SetRelaxed
 
 CELL = workcell.load()
 DEMOS = package_path("test", "data", "demos")

@@ -417,12 +417,16 @@ class TeachingCore:
             if arm != a.arm:
                 a.arm = arm
                 self._put_action(a)
+        warnings = list(p.warnings)
         start = getattr(self.robot, "start_recording", None)    # robots that cannot log lack it
         if start is not None:
-            start()
+            try:
+                start()
+            except (OSError, ImportError, CoreError) as exc:   # the demonstration goes on
+                warnings.append(f"the motion will not be saved as a recording: {exc}")
         self.on_world(self.world)
         return Reply(f"demonstrating {a.name} on the {arm} arm: move the arm and save poses",
-                     p.warnings, action=a, state=p.state, notes=p.notes,
+                     warnings, action=a, state=p.state, notes=p.notes,
                      lines=language.describe_state(self.vocabulary, p.state, with_reasons=True))
 
     def save_pose(self, arm: str = "", reference: str = "") -> Reply:
