@@ -9,7 +9,8 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs visualization_msgs trajectory_msgs
-  actionlib_msgs actionlib tf2 tf2_ros tf2_geometry_msgs tf2_eigen pcl_conversions message_generation)
+  actionlib_msgs actionlib tf2 tf2_ros tf2_geometry_msgs tf2_eigen pcl_conversions message_generation
+  control_msgs baxter_core_msgs)
 
 catkin_python_setup()
 

@@ -26,6 +26,8 @@
   <depend>trajectory_msgs</depend>
   <depend>actionlib_msgs</depend>
   <depend>actionlib</depend>
+  <depend>control_msgs</depend>
+  <depend>baxter_core_msgs</depend>
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>

@@ -1,21 +1,35 @@
 <launch>
-  <!-- The teaching core: every user operation as a service under /iropro_core/, plan execution
-       as the action /iropro_core/execute. docs/CORE_API.md is the contract. -->
+  <!-- The teaching core: every user operation as a service under iropro_core/, plan execution
+       as the action iropro_core/execute. docs/CORE_API.md is the contract. It drives the robot
+       only through the robot's own interface (robot/...: a Baxter or the simulator) and
+       perception through an iropro/Segment service. Respawned when it dies: its work is in
+       the database. -->
   <arg name="db_path" default=""/>            <!-- empty: $ROS_HOME/iropro.db -->
-  <arg name="perception" default="segment"/>  <!-- segment | ground_truth (simulator only) -->
+  <arg name="perception" default="segment"/>  <!-- segment (the camera) | ground_truth (simulator only) -->
   <arg name="workcell_file" default=""/>
-  <node pkg="iropro" type="iropro_core" name="iropro_core" output="screen">
+  <arg name="robot_namespace" default="robot"/>  <!-- where the robot's topics are (relative, or /robot) -->
+
+  <!-- ground truth: a stand-in for tabletop_segmentation that asks the simulator -->
+  <node if="$(eval perception == 'ground_truth')" pkg="iropro" type="ground_truth_segmentation"
+        name="ground_truth_segmentation" respawn="true" respawn_delay="1">
+    <param name="ground_truth_service" value="sim/get_ground_truth"/>
+  </node>
+
+  <node pkg="iropro" type="iropro_core" name="iropro_core" output="screen" respawn="true"
+        respawn_delay="2">
     <param name="db_path" value="$(arg db_path)"/>
     <param name="workcell_file" value="$(arg workcell_file)"/>
     <param name="domain_name" value="iropro"/>
-    <param name="perception" value="$(arg perception)"/>
-    <param name="segment_service" value="/tabletop_segmentation/segment"/>
+    <param name="segment_service" value="tabletop_segmentation/segment"
+           if="$(eval perception == 'segment')"/>
+    <param name="segment_service" value="ground_truth_segmentation/segment"
+           if="$(eval perception == 'ground_truth')"/>
+    <param name="trust_types" value="$(eval perception == 'ground_truth')"/>
     <param name="segment_timeout" value="5.0"/>
-    <param name="ground_truth_service" value="/sim/get_ground_truth"/>
-    <param name="gripper_service" value="/sim/gripper"/>
-    <param name="relax_service" value="/sim/set_relaxed"/>
-    <param name="arm_namespace" value="/robot/limb"/>
-    <param name="planner_service" value="/planner/plan"/>
+    <param name="robot_namespace" value="$(arg robot_namespace)"/>
+    <param name="enable_robot" value="true"/>      <!-- enable a disabled robot before moving it -->
+    <param name="zero_g_timeout" value="1.0"/>     <!-- s: zero-g ends this long after the core stops -->
+    <param name="planner_service" value="planner/plan"/>
     <param name="planner_time_limit" value="10.0"/>
     <param name="planner_call_margin" value="5.0"/>
     <param name="trajectory_margin" value="10.0"/>

@@ -28,7 +28,7 @@
   <include file="$(find iropro)/launch/core.launch">
     <arg name="db_path" value="$(arg db_path)"/>
   </include>
-  <node pkg="iropro" type="workcell_node" name="workcell"/>
+  <node pkg="iropro" type="workcell_node" name="workcell" respawn="true"/>
 
   <node if="$(arg run)" pkg="iropro" type="run_scenario" name="run_scenario" output="screen"
         required="true" args="$(arg scenario) --report '$(arg report)'"/>

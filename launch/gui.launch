@@ -1,15 +1,22 @@
 <launch>
   <!-- The rviz teaching interface (docs/GUI.md): an interactive-marker server on /iropro_gui
        (rviz: InteractiveMarkers display, update topic /iropro_gui/update) and text panels on
-       /iropro_gui/panels (MarkerArray). It drives only iropro_core's services and action. -->
+       /iropro_gui/panels (MarkerArray). It drives only iropro_core's services and action.
+       Dragging a gripper marker: drag:=hand (simulation) pushes the zero-g arm with the
+       simulated person's hand (sim/teach_target/<arm>); drag:=robot (a real robot, or the
+       simulator driven as one) sends the pose to the core, which moves the arm there (IK and
+       the arm's trajectory action: iropro_core/gripper_target/<arm>). -->
   <arg name="user" default=""/>                   <!-- shown in the status panel (empty: $USER) -->
   <arg name="check_perception" default="true"/>   <!-- execution compares the scene after each step -->
   <arg name="workcell_file" default=""/>          <!-- empty: config/workcell.yaml -->
-  <node pkg="iropro" type="gui_node" name="gui" output="screen">
+  <arg name="drag" default="hand"/>               <!-- hand (simulator) | robot -->
+  <node pkg="iropro" type="gui_node" name="gui" output="screen" respawn="true" respawn_delay="2">
     <param name="server_name" value="iropro_gui"/>          <!-- topics /iropro_gui/update, /feedback, /panels -->
-    <param name="core_namespace" value="/iropro_core"/>
-    <param name="shelf_namespace" value="/shelf"/>
-    <param name="teach_topic_prefix" value="/sim/teach_target"/>   <!-- + /left, /right: drags of a relaxed arm -->
+    <param name="core_namespace" value="iropro_core"/>
+    <param name="shelf_namespace" value="shelf"/>
+    <param name="drag" value="$(arg drag)"/>
+    <param name="teach_topic_prefix" value="sim/teach_target"/>   <!-- drag:=hand: + /left, /right -->
+    <param name="target_topic_prefix" value="iropro_core/gripper_target"/>   <!-- drag:=robot -->
     <param name="frame" value="base"/>
     <param name="workcell_file" value="$(arg workcell_file)"/>
     <param name="user" value="$(arg user)"/>

@@ -4,12 +4,13 @@
        latest result is latched on ~result, rviz boxes and labels on ~markers.
        Defaults are the work cell's (config/workcell.yaml, perception); params:=mosd loads the
        settings for the recorded mOSD / PCL clouds (config/perception_mosd.yaml) on top. -->
-  <arg name="cloud" default="/camera/depth_registered/points"/>
+  <arg name="cloud" default="camera/depth_registered/points"/>  <!-- the Kinect driver's registered cloud -->
   <arg name="params" default="workcell"/>            <!-- workcell | mosd -->
   <arg name="continuous" default="false"/>           <!-- also segment incoming clouds unasked -->
   <arg name="output" default="screen"/>
 
-  <node pkg="iropro" type="tabletop_segmentation" name="tabletop_segmentation" output="$(arg output)">
+  <node pkg="iropro" type="tabletop_segmentation" name="tabletop_segmentation" output="$(arg output)"
+        respawn="true" respawn_delay="1">
     <remap from="~cloud" to="$(arg cloud)"/>
     <!-- the node -->
     <param name="target_frame" value="base"/>                 <!-- landmarks are in base (REP 105) -->

@@ -1,5 +1,9 @@
 <launch>
-  <!-- The simulated work cell: pybullet Baxter (node `sim`), its TF via robot_state_publisher. -->
+  <!-- The simulated work cell: a pybullet Baxter (node `sim`) offering the robot's own
+       interface under robot/ (joint states, enable state, per-arm trajectory action and joint
+       commands, grippers: docs/SIMULATOR.md), the simulated Kinect under camera/, and its TF
+       through robot_state_publisher. Every name is relative: include it in a <group ns="...">
+       to run a cell under a namespace. -->
   <arg name="gui" default="false"/>                <!-- a pybullet window; headless (DIRECT) by default -->
   <arg name="camera_rate" default="10.0"/>         <!-- Hz of simulated time -->
   <arg name="camera_width" default="320"/>         <!-- 320x240 or 640x480 -->
@@ -8,12 +12,14 @@
   <arg name="publish_clock" default="true"/>       <!-- /clock; the other nodes then run on sim time -->
   <arg name="realtime" default="true"/>            <!-- false: as fast as the machine allows -->
   <arg name="workcell_file" default=""/>           <!-- empty: config/workcell.yaml -->
+  <arg name="start_enabled" default="false"/>      <!-- false: disabled at start, like a Baxter after power-up -->
 
   <param name="/use_sim_time" value="$(arg publish_clock)"/>
   <param name="robot_description" textfile="$(find iropro)/urdf/baxter.urdf"/>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
-    <remap from="joint_states" to="/robot/joint_states"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
+        respawn="true" respawn_delay="1">
+    <remap from="joint_states" to="robot/joint_states"/>
     <param name="publish_frequency" value="50.0"/>
   </node>
 
@@ -28,5 +34,8 @@
     <param name="physics_rate" value="240.0"/>
     <param name="joint_state_rate" value="100.0"/>
     <param name="workcell_file" value="$(arg workcell_file)"/>
+    <param name="start_enabled" value="$(arg start_enabled)"/>
+    <param name="robot_namespace" value="robot"/>  <!-- the robot's topics: robot/... as on a Baxter -->
+    <param name="camera_namespace" value="camera"/>
   </node>
 </launch>

@@ -15,11 +15,27 @@ mkdir -p "$WS/src"
 mkdir -p "$PKG"
 for entry in "$ROOT"/*; do
   name="$(basename "$entry")"
-  case "$name" in ws|reports) continue ;; esac
+  case "$name" in ws|reports|interfaces) continue ;; esac
   [ "$(readlink "$PKG/$name" 2>/dev/null)" = "$entry" ] || ln -sfn "$entry" "$PKG/$name"
 done
 for link in "$PKG"/*; do
-  [ -L "$link" ] && [ ! -e "$link" ] && rm "$link"
+  [ -L "$link" ] && { [ ! -e "$link" ] || [ "$(basename "$link")" = interfaces ]; } && rm "$link"
+done
+# The robot's message packages (interfaces/: baxter_core_msgs, control_msgs) sit beside iropro,
+# unless the system already has a package of that name (then the real one is used).
+for dir in "$ROOT"/interfaces/*/; do
+  name="$(basename "$dir")"
+  [ -f "$dir/package.xml" ] || continue
+  system=""
+  for prefix in /usr /opt/ros/*; do
+    [ -f "$prefix/share/$name/package.xml" ] && system="$prefix" && break
+  done
+  if [ -n "$system" ]; then
+    [ -L "$WS/src/$name" ] && rm "$WS/src/$name"
+    echo "[build] $name: using the system's ($system/share/$name)"
+  elif [ "$(readlink "$WS/src/$name" 2>/dev/null)" != "${dir%/}" ]; then
+    ln -sfn "${dir%/}" "$WS/src/$name"
+  fi
 done
 cd "$WS"
 ARGS=(-j"${IROPRO_JOBS:-2}" -DPYTHON_EXECUTABLE="$IROPRO_VENV/bin/python3" -DCMAKE_BUILD_TYPE=Release)
@@ -27,9 +43,10 @@ LOG="$WS/build.log"
 
 layout_hash() {
   # What catkin only notices at configure time: the file lists it globs and the CMake files.
-  (cd "$ROOT" && { find msg srv action scripts test -type f 2>/dev/null | sort;
+  (cd "$ROOT" && { find msg srv action scripts test interfaces -type f 2>/dev/null | sort;
                    find . -name CMakeLists.txt -not -path './ws/*' -print0 | sort -z | xargs -0 cat;
-                   cat package.xml setup.py; echo "$IROPRO_VENV"; } | sha1sum | cut -d' ' -f1)
+                   find . -name package.xml -not -path './ws/*' -print0 | sort -z | xargs -0 cat;
+                   cat setup.py; echo "$IROPRO_VENV"; } | sha1sum | cut -d' ' -f1)
 }
 
 run_make() {

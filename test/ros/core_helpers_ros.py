@@ -31,3 +31,25 @@ def kill_core(proc, sig=signal.SIGKILL):
     except ProcessLookupError:
         pass
     proc.wait(timeout=30)
+
+
+def simulator_users(sim_ns="/sim"):
+    """Which nodes used the simulator's own interface (not the robot's): callers of its
+    services and publishers to its teach target (from the simulator's ~callers), and
+    publishers/subscribers of any topic under sim_ns (from the master). {node: [what]}."""
+    import json
+    import rosgraph
+    from std_srvs.srv import Trigger
+    users = {}
+    rospy.wait_for_service(f"{sim_ns}/callers", timeout=10)
+    for what, nodes in json.loads(rospy.ServiceProxy(f"{sim_ns}/callers", Trigger)().message
+                                  ).items():
+        for n in nodes:
+            users.setdefault(n, []).append(what)
+    pubs, subs, _ = rosgraph.Master(rospy.get_name()).getSystemState()
+    for topic, nodes in pubs + subs:
+        if topic.startswith(sim_ns + "/"):
+            for n in nodes:
+                if n != sim_ns:
+                    users.setdefault(n, []).append(topic)
+    return users

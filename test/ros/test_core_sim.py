@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""The teaching cycle of the thesis on the simulator, through the core's services only.
+"""The teaching cycle of the thesis on the simulator, through the core's services only; the core
+reaches the simulator only through the robot's own interfaces (at the end, the simulator's
+record of who used its own services and topics must not name the core).
 
 1. A base on posA. A scripted demonstration with the same calls the GUI makes: start_demo,
    relax the right arm, push the gripper with /sim/teach_target/right and save_pose at each
@@ -25,7 +27,7 @@ import actionlib
 import rospy
 import rostest
 import tf2_ros
-from core_helpers_ros import kill_core, start_core
+from core_helpers_ros import kill_core, simulator_users, start_core
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
@@ -256,6 +258,11 @@ class CoreOnSimulatorTest(unittest.TestCase):
         js = rospy.wait_for_message("/robot/joint_states", JointState, timeout=10)
         speeds = [abs(v) for n, v in zip(js.name, js.velocity) if n.startswith(ARM + "_")]
         self.assertLess(max(speeds), 0.05, f"the {ARM} arm is still moving: {speeds}")
+        # 7. the core used nothing of the simulator but the robot's interface
+        users = simulator_users()
+        self.assertIn(rospy.get_name(), users, "the record of the simulator's users is empty")
+        self.assertNotIn("/iropro_core", users, f"the core used the simulator's own "
+                                                f"interface: {users.get('/iropro_core')}")
 
 
 if __name__ == "__main__":

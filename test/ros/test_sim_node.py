@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
-"""sim.launch over ROS: joint states, TF, camera, trajectory action, grippers, teaching, scenes."""
+"""sim.launch over ROS, as a Baxter: joint states, TF, camera, enable state, trajectory action,
+joint commands (zero-g teaching), grippers through their command/state topics; and the
+simulator's own services (scenes, ground truth, the simulated person's hand)."""
+import json
 import time
 import unittest
 
@@ -9,19 +12,25 @@ import rospy
 import rostest
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
+from baxter_core_msgs.msg import (AssemblyState, EndEffectorCommand, EndEffectorProperties,
+                                  EndEffectorState, JointCommand)
+from control_msgs.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryGoal,
+                              FollowJointTrajectoryResult)
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import CameraInfo, Image, JointState, PointCloud2
+from std_msgs.msg import Bool, Empty, Float64
 from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectoryPoint
 
 from iropro import workcell
+from iropro.baxter import interface as bx
+from iropro.baxter.client import BaxterRobot, RobotError
 from iropro.kinematics import ArmKinematics, rotation_matrix
-from iropro.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryGoal,
-                        FollowJointTrajectoryResult, GripperState, LandmarkArray)
-from iropro.srv import GetLandmarks, LoadScene, SetGripper, SetRelaxed
+from iropro.msg import LandmarkArray
+from iropro.srv import GetLandmarks, LoadScene
 
 CELL = workcell.load()
-LEFT = [f"left_{s}" for s in ("s0", "s1", "e0", "e1", "w0", "w1", "w2")]
+LEFT = bx.joint_names("left")
 
 
 def matrix(t):
@@ -32,15 +41,32 @@ def matrix(t):
     return T
 
 
+def wait_until(cond, seconds):
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if cond():
+            return True
+        time.sleep(0.05)
+    return cond()
+
+
+class Latest:
+    """The newest message on a topic."""
+
+    def __init__(self, topic, msg_type):
+        self.msg = None
+        self.sub = rospy.Subscriber(topic, msg_type, self._on, queue_size=1)
+
+    def _on(self, msg):
+        self.msg = msg
+
+
 class SimNodeTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_sim_node")
-        for s in ("/sim/gripper", "/sim/set_relaxed", "/sim/load_scene", "/sim/reset",
-                  "/sim/get_ground_truth"):
+        for s in ("/sim/load_scene", "/sim/reset", "/sim/get_ground_truth", "/sim/callers"):
             rospy.wait_for_service(s, timeout=60)
-        cls.gripper = rospy.ServiceProxy("/sim/gripper", SetGripper)
-        cls.relax = rospy.ServiceProxy("/sim/set_relaxed", SetRelaxed)
         cls.load = rospy.ServiceProxy("/sim/load_scene", LoadScene)
         cls.reset = rospy.ServiceProxy("/sim/reset", Trigger)
         cls.truth = rospy.ServiceProxy("/sim/get_ground_truth", GetLandmarks)
@@ -50,9 +76,37 @@ class SimNodeTest(unittest.TestCase):
                                                 FollowJointTrajectoryAction)
         assert cls.left.wait_for_server(rospy.Duration(60))
         cls.kin = ArmKinematics("left")
+        cls.state = Latest("/robot/state", AssemblyState)
+        cls.grip = {a: Latest(f"/robot/end_effector/{a}_gripper/state", EndEffectorState)
+                    for a in ("left", "right")}
+        cls.pub_enable = rospy.Publisher("/robot/set_super_enable", Bool, queue_size=1)
+        cls.pub_stop = rospy.Publisher("/robot/set_super_stop", Empty, queue_size=1)
+        cls.pub_reset = rospy.Publisher("/robot/set_super_reset", Empty, queue_size=1)
+        cls.pub_cmd = rospy.Publisher("/robot/limb/left/joint_command", JointCommand,
+                                      queue_size=10)
+        cls.pub_timeout = rospy.Publisher("/robot/limb/left/joint_command_timeout", Float64,
+                                          queue_size=1, latch=True)
+        cls.pub_grip = {a: rospy.Publisher(f"/robot/end_effector/{a}_gripper/command",
+                                           EndEffectorCommand, queue_size=10)
+                        for a in ("left", "right")}
+        cls.teach = rospy.Publisher("/sim/teach_target/left", PoseStamped, queue_size=1)
+        for pub in (cls.pub_enable, cls.pub_cmd, cls.teach) + tuple(cls.pub_grip.values()):
+            assert wait_until(lambda: pub.get_num_connections() > 0, 20), pub.resolved_name
+        assert wait_until(lambda: cls.state.msg is not None, 20)
+        cls.started_disabled = not cls.state.msg.enabled
+        cls.seq = 0
 
     def setUp(self):
         self.assertTrue(self.reset().success)
+        self.enable(True)
+        # TF lags the reset by a few messages: wait until it shows the arm where it is now
+        self.assertTrue(wait_until(lambda: np.linalg.norm(
+            self.tool() - self.kin.fk(self.joints())[0]) < 0.002, 10))
+
+    def enable(self, on):
+        self.pub_enable.publish(Bool(on))
+        self.assertTrue(wait_until(lambda: self.state.msg.enabled == on, 10),
+                        f"the robot did not become {'enabled' if on else 'disabled'}")
 
     def joints(self, names=LEFT):
         msg = rospy.wait_for_message("/robot/joint_states", JointState, timeout=10)
@@ -62,15 +116,37 @@ class SimNodeTest(unittest.TestCase):
         t = self.tf.lookup_transform("base", frame, rospy.Time(0), rospy.Duration(10)).transform
         return np.array([t.translation.x, t.translation.y, t.translation.z])
 
-    def wait_until(self, cond, seconds):
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
-            if cond():
-                return True
-            time.sleep(0.1)
-        return False
+    def send_grip(self, arm, command, args="", hw_id=None):
+        """A raw EndEffectorCommand; returns the first state that echoes it (None: none did)."""
+        SimNodeTest.seq += 1
+        seq = SimNodeTest.seq
+        ident = self.grip[arm].msg.id if hw_id is None else hw_id
+        self.pub_grip[arm].publish(EndEffectorCommand(id=ident, command=command, args=args,
+                                                      sender="test", sequence=seq))
+        ok = wait_until(lambda: self.grip[arm].msg.command_sequence == seq, 3.0)
+        return self.grip[arm].msg if ok else None
 
     # ------------------------------------------------------------------------------------------
+    def test_the_robot_starts_disabled_and_refuses_to_move_until_enabled(self):
+        self.assertTrue(self.started_disabled, "a Baxter is disabled after power-up")
+        self.enable(False)
+        self.left.send_goal(self.goal([(1.0, self.joints())]))
+        self.assertTrue(self.left.wait_for_result(rospy.Duration(10)))
+        self.assertEqual(self.left.get_state(), GoalStatus.REJECTED)
+        self.assertIn("not enabled", self.left.get_result().error_string)
+        self.enable(True)
+        # a stop disables it; enabling is refused until a reset
+        self.pub_stop.publish(Empty())
+        self.assertTrue(wait_until(lambda: self.state.msg.stopped, 10))
+        self.assertFalse(self.state.msg.enabled)
+        self.pub_enable.publish(Bool(True))
+        rospy.sleep(0.5)
+        self.assertFalse(self.state.msg.enabled)
+        self.pub_reset.publish(Empty())
+        self.assertTrue(wait_until(lambda: not self.state.msg.stopped, 10))
+        self.enable(True)
+        self.assertTrue(self.state.msg.ready)
+
     def test_joint_states_name_every_joint(self):
         msg = rospy.wait_for_message("/robot/joint_states", JointState, timeout=10)
         expected = set(LEFT) | {n.replace("left", "right") for n in LEFT} | {
@@ -85,7 +161,8 @@ class SimNodeTest(unittest.TestCase):
         p, _ = self.kin.fk(q)
         self.assertLess(np.linalg.norm(self.tool() - p), 0.002)
         self.assertLess(np.linalg.norm(self.tool() - CELL.arms["left"].start_position), 0.005)
-        self.assertLess(np.linalg.norm(self.tool("right_gripper") - CELL.arms["right"].start_position), 0.005)
+        self.assertLess(np.linalg.norm(self.tool("right_gripper") -
+                                       CELL.arms["right"].start_position), 0.005)
 
     def test_camera_gives_an_organized_metric_cloud_on_the_table(self):
         cloud = rospy.wait_for_message("/camera/depth_registered/points", PointCloud2, timeout=30)
@@ -164,52 +241,153 @@ class SimNodeTest(unittest.TestCase):
         self.assertGreater(stopped[0] - q0[0], 0.05)
         self.assertLess(stopped[0], q1[0] - 0.2)
 
-    def test_gripper_service(self):
-        r = self.gripper(arm="left", command="position", position=40.0)
-        self.assertTrue(r.success, r.message)
-        self.assertEqual(r.state.kind, GripperState.KIND_CLAW)
-        self.assertAlmostEqual(r.state.position, 40.0, delta=2.0)
-        r = self.gripper(arm="left", command="position", position=140.0)
-        self.assertFalse(r.success)
-        self.assertIn("0 (closed) .. 100", r.message)
-        self.assertFalse(self.gripper(arm="left", command="squeeze").success)
-        self.assertFalse(self.gripper(arm="middle", command="open").success)
-        r = self.gripper(arm="right", command="close")
-        self.assertTrue(r.success)
-        self.assertEqual((r.state.kind, r.state.position, r.state.holding), ("suction", 100.0, False))
-        state = rospy.wait_for_message("/robot/end_effector/right/state", GripperState, timeout=10)
-        self.assertEqual(state.position, 100.0)
-        self.assertTrue(self.gripper(arm="right", command="open").success)
+    def test_position_mode_joint_command_moves_and_holds_the_arm(self):
+        q0 = self.joints()
+        q1 = q0.copy()
+        q1[1] -= 0.2                                  # left_s1 only
+        self.pub_cmd.publish(JointCommand(mode=bx.POSITION_MODE, command=[q1[1]],
+                                          names=["left_s1"]))
+        self.assertTrue(wait_until(lambda: np.max(np.abs(self.joints() - q1)) < 0.01, 15),
+                        f"joints {self.joints()}, wanted {q1}")
+        rospy.sleep(0.5)
+        self.assertLess(np.max(np.abs(self.joints() - q1)), 0.01)
+        # a command naming a joint of another limb is ignored as a whole
+        self.pub_cmd.publish(JointCommand(mode=bx.POSITION_MODE, command=[0.0, 0.0],
+                                          names=["left_s0", "right_s0"]))
+        rospy.sleep(1.0)
+        self.assertLess(np.max(np.abs(self.joints() - q1)), 0.01)
 
-    def test_relaxed_arm_follows_the_teach_target_and_a_held_one_does_not(self):
-        pub = rospy.Publisher("/sim/teach_target/left", PoseStamped, queue_size=1)
-        self.assertTrue(self.wait_until(lambda: pub.get_num_connections() > 0, 10))
-        t = self.tf.lookup_transform("base", "left_gripper", rospy.Time(0), rospy.Duration(10)).transform
+    def test_gripper_topics_calibrate_go_and_refuse_bad_commands(self):
+        props = rospy.wait_for_message("/robot/end_effector/left_gripper/properties",
+                                       EndEffectorProperties, timeout=10)
+        self.assertEqual(props.ui_type, bx.ELECTRIC_GRIPPER)
+        right = rospy.wait_for_message("/robot/end_effector/right_gripper/properties",
+                                       EndEffectorProperties, timeout=10)
+        self.assertEqual(right.ui_type, bx.SUCTION_CUP_GRIPPER)
+        self.assertTrue(wait_until(lambda: self.grip["left"].msg is not None, 10))
+        self.assertEqual(self.grip["left"].msg.id, props.id)
+        s = self.send_grip("left", "clear_calibration")
+        self.assertEqual(s.calibrated, bx.STATE_FALSE)
+        s = self.send_grip("left", "go", json.dumps({"position": 40.0}))
+        self.assertEqual(s.error, bx.STATE_TRUE, "an uncalibrated gripper must not move")
+        s = self.send_grip("left", "calibrate")
+        self.assertEqual((s.calibrated, s.error), (bx.STATE_TRUE, bx.STATE_FALSE))
+        self.send_grip("left", "go", json.dumps({"position": 40.0}))
+        self.assertTrue(wait_until(lambda: self.grip["left"].msg.moving == bx.STATE_FALSE, 5))
+        self.assertAlmostEqual(self.grip["left"].msg.position, 40.0, delta=2.0)
+        for cmd, args in (("go", json.dumps({"position": 140.0})), ("squeeze", ""),
+                          ("go", "not json"), ("go", "{}")):
+            s = self.send_grip("left", cmd, args)
+            self.assertEqual(s.error, bx.STATE_TRUE, (cmd, args))
+        self.assertAlmostEqual(self.grip["left"].msg.position, 40.0, delta=2.0)
+        self.assertIsNone(self.send_grip("left", "go", json.dumps({"position": 90.0}),
+                                         hw_id=12345), "a command for another id is ignored")
+        # the suction cup: sucks, finds nothing (missed after its attempt), releases
+        s = self.send_grip("right", "go", json.dumps({"grip_attempt_seconds": 0.5}))
+        self.assertTrue(json.loads(s.state)["sucking"])
+        self.assertTrue(wait_until(lambda: self.grip["right"].msg.missed == bx.STATE_TRUE, 5))
+        self.assertEqual(self.grip["right"].msg.gripping, bx.STATE_FALSE)
+        s = self.send_grip("right", "release")
+        self.assertFalse(json.loads(s.state)["sucking"])
+        # disabled: commands are not carried out
+        self.enable(False)
+        s = self.send_grip("left", "go", json.dumps({"position": 90.0}))
+        self.assertEqual(s.enabled, bx.STATE_FALSE)
+        rospy.sleep(0.5)
+        self.assertAlmostEqual(self.grip["left"].msg.position, 40.0, delta=2.0)
+
+    def test_zero_g_lets_the_hand_move_the_arm_until_the_torque_stream_stops(self):
+        t = self.tf.lookup_transform("base", "left_gripper", rospy.Time(0),
+                                     rospy.Duration(10)).transform
         target = PoseStamped()
         target.header.frame_id = "base"
         target.pose.position.x = t.translation.x + 0.05
         target.pose.position.y = t.translation.y - 0.15
         target.pose.position.z = t.translation.z - 0.10
         target.pose.orientation = t.rotation
+        goal = np.array([target.pose.position.x, target.pose.position.y, target.pose.position.z])
         start = self.tool()
-        pub.publish(target)                            # not relaxed: ignored
+        self.teach.publish(target)                     # held (position mode): ignored
         rospy.sleep(1.0)
         self.assertLess(np.linalg.norm(self.tool() - start), 0.003)
-        self.assertTrue(self.relax(arm="left", relaxed=True).success)
-        for frame, x in (("camera_link", target.pose.position.x), ("base", float("nan"))):
-            bad = PoseStamped()
-            bad.header.frame_id = frame
-            bad.pose.position.x, bad.pose.position.y = x, target.pose.position.y
-            bad.pose.position.z, bad.pose.orientation = target.pose.position.z, t.rotation
-            pub.publish(bad)                           # wrong frame / not finite: ignored
-            rospy.sleep(0.7)
-            self.assertLess(np.linalg.norm(self.tool() - start), 0.003, frame)
-        goal = np.array([target.pose.position.x, target.pose.position.y, target.pose.position.z])
-        pub.publish(target)
-        self.assertTrue(self.wait_until(lambda: np.linalg.norm(self.tool() - goal) < 0.01, 20),
-                        f"tool at {self.tool()}, target {goal}")
-        self.assertTrue(self.relax(arm="left", relaxed=False).success)
-        self.assertFalse(self.relax(arm="middle", relaxed=True).success)
+        zero = JointCommand(mode=bx.TORQUE_MODE, command=[0.0] * 7, names=LEFT)
+        push = JointCommand(mode=bx.TORQUE_MODE, command=[0.0] * 6 + [1.0], names=LEFT)
+        self.pub_timeout.publish(Float64(0.5))
+        self.pub_cmd.publish(push)                     # real torques are not simulated
+        rospy.sleep(0.3)
+        self.teach.publish(target)
+        rospy.sleep(0.7)
+        self.assertLess(np.linalg.norm(self.tool() - start), 0.003)
+        stream_until = [time.monotonic() + 30.0]
+
+        def stream():
+            while time.monotonic() < stream_until[0] and not rospy.is_shutdown():
+                self.pub_cmd.publish(zero)
+                time.sleep(0.05)
+        import threading
+        th = threading.Thread(target=stream, daemon=True)
+        th.start()
+        try:
+            rospy.sleep(0.3)
+            for frame, x in (("camera_link", target.pose.position.x), ("base", float("nan"))):
+                bad = PoseStamped()
+                bad.header.frame_id = frame
+                bad.pose.position.x, bad.pose.position.y = x, target.pose.position.y
+                bad.pose.position.z, bad.pose.orientation = target.pose.position.z, t.rotation
+                self.teach.publish(bad)                # wrong frame / not finite: ignored
+                rospy.sleep(0.5)
+                self.assertLess(np.linalg.norm(self.tool() - start), 0.003, frame)
+
+            def pushed():
+                self.teach.publish(target)
+                return np.linalg.norm(self.tool() - goal) < 0.01
+            self.assertTrue(wait_until(pushed, 20), f"tool at {self.tool()}, target {goal}")
+        finally:
+            stream_until[0] = 0.0
+            th.join()
+        # the stream stopped: after the timeout the arm holds, and the hand cannot move it
+        rospy.sleep(1.0)
+        here = self.tool()
+        target.pose.position.z += 0.08
+        self.teach.publish(target)
+        rospy.sleep(1.0)
+        self.assertLess(np.linalg.norm(self.tool() - here), 0.003)
+
+    def test_client_library_drives_grippers_and_zero_g(self):
+        robot = BaxterRobot()
+        self.enable(False)
+        robot.ensure_enabled()                          # enables a disabled robot
+        self.assertTrue(self.state.msg.enabled)
+        self.assertFalse(robot.grippers["left"].command("close"), "the claw closed on nothing")
+        self.assertLess(self.grip["left"].msg.position, 2.0)
+        self.assertFalse(robot.grippers["left"].command("open"))
+        self.assertGreater(self.grip["left"].msg.position, 98.0)
+        self.assertFalse(robot.grippers["right"].command("close"), "the cup sealed on nothing")
+        self.assertFalse(robot.grippers["right"].command("open"))
+        with self.assertRaises(RobotError):
+            robot.grippers["right"].command("position", 50.0)
+        limb = robot.limbs["left"]
+        limb.relax()
+        start = self.tool()
+        target = PoseStamped()
+        target.header.frame_id = "base"
+        target.pose.position.x, target.pose.position.y = start[0], start[1] + 0.1
+        target.pose.position.z = start[2]
+        t = self.tf.lookup_transform("base", "left_gripper", rospy.Time(0),
+                                     rospy.Duration(10)).transform
+        target.pose.orientation = t.rotation
+
+        def pushed():
+            self.teach.publish(target)
+            return abs(self.tool()[1] - (start[1] + 0.1)) < 0.01
+        self.assertTrue(wait_until(pushed, 20), "the zero-g arm did not follow the hand")
+        limb.hold()
+        rospy.sleep(0.3)
+        here = self.tool()
+        target.pose.position.y -= 0.1
+        self.teach.publish(target)
+        rospy.sleep(1.0)
+        self.assertLess(np.linalg.norm(self.tool() - here), 0.003, "a held arm moved")
 
     def test_load_scene_ground_truth_and_bad_scenes(self):
         r = self.load(scene_yaml="objects:\n  - {name: c1, type: cube, at: posM}\n"
@@ -235,6 +413,8 @@ class SimNodeTest(unittest.TestCase):
         self.assertIn(":3:", bad.message)
         self.assertEqual(len(self.truth().landmarks.landmarks), 2)       # the scene is unchanged
         self.assertFalse(self.load(path="/nonexistent/scene.yaml").success)
+        callers = json.loads(rospy.ServiceProxy("/sim/callers", Trigger)().message)
+        self.assertIn(rospy.get_name(), callers["load_scene"])
 
 
 if __name__ == "__main__":

@@ -1,10 +1,11 @@
 """iropro_core: the teaching core as a ROS node (a thin shell over iropro.core.session).
 
 Every user operation is a service under ~ (docs/CORE_API.md lists them with their fields and
-errors); plan execution is the actionlib server ~execute. The robot is reached through the
-interfaces of docs/ARCHITECTURE.md: tabletop segmentation (or the simulator's ground truth),
-TF for the gripper tool frames, /robot/joint_states, /sim/gripper, /sim/set_relaxed, the
-FollowJointTrajectory servers per arm, and the planner's /planner/plan.
+errors); plan execution is the actionlib server ~execute. The robot is reached only through its
+own interfaces (iropro.baxter: joint states, enable state, per-arm trajectory action and joint
+commands, the grippers' topics; robot_ros.py is the adapter), perception through an
+iropro/Segment service, TF for the gripper tool frames, and the planner's plan service. Every
+name is relative (or private), so the stack runs under a namespace.
 """
 from __future__ import annotations
 
@@ -14,9 +15,7 @@ import traceback
 import actionlib
 import rospy
 import tf2_ros
-from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger, TriggerResponse
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 from .. import rosmsg, workcell, yamlio
 from .. import msg as M
@@ -24,190 +23,11 @@ from .. import srv as S
 from ..domain import DomainError, Predicate
 from . import solving
 from .errors import CoreError
-from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, PlanExecutor
-from .session import Reply, Robot, TeachingCore
+from ..baxter.client import BaxterRobot
+from .execution import PlanExecutor
+from .robot_ros import ARMS, GripperTargets, RosArms, RosRobot  # noqa: F401 (shelf uses them)
+from .session import Reply, TeachingCore
 from .store import Store, default_path
-
-ARMS = ("left", "right")
-JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
-
-
-# --------------------------------------------------------------------------------------------
-# The robot over ROS
-# --------------------------------------------------------------------------------------------
-class RosRobot(Robot, GripperDriver):
-    def __init__(self, cell, perception: str, segment_service: str, segment_timeout: float,
-                 ground_truth_service: str, gripper_service: str, tf_buffer):
-        self.cell = cell
-        self.perception = perception
-        self.trusts_types = perception == "ground_truth"
-        self.segment_service = segment_service
-        self.segment_timeout = segment_timeout
-        self.ground_truth_service = ground_truth_service
-        self.gripper_service = gripper_service
-        self.tf = tf_buffer
-        self._joints = {}
-        self._speeds = {}
-        self._stamp = None
-        self._holding = {}
-        self._lock = threading.Lock()
-        rospy.Subscriber("/robot/joint_states", JointState, self._on_joints, queue_size=5)
-
-    def _on_joints(self, msg: JointState):
-        with self._lock:
-            for n, p in zip(msg.name, msg.position):
-                self._joints[n] = p
-            for n, v in zip(msg.name, msg.velocity):
-                self._speeds[n] = v
-            self._stamp = msg.header.stamp
-
-    def wait_still(self, arm, timeout=1.5, speed=0.02):
-        """Until the arm's joints are (almost) at rest, so the next motion starts from where
-        the arm really is."""
-        names = self.joint_names(arm)
-        deadline = rospy.get_rostime() + rospy.Duration.from_sec(timeout)
-        while not rospy.is_shutdown() and rospy.get_rostime() < deadline:
-            with self._lock:
-                v = [abs(self._speeds.get(n, 0.0)) for n in names]
-            if v and max(v) < speed:
-                return
-            rospy.sleep(0.02)
-
-    def joint_names(self, arm):
-        """The arm's joints in the order iropro.kinematics uses (left_s0 ... left_w2)."""
-        return [f"{arm}_{j}" for j in JOINTS]
-
-    # Robot
-    def detect(self):
-        name = self.segment_service if self.perception == "segment" else self.ground_truth_service
-        try:
-            rospy.wait_for_service(name, timeout=2.0)
-        except rospy.ROSException:
-            raise CoreError(f"perception is not running: no service {name}") from None
-        try:
-            if self.perception == "segment":
-                res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout).result
-                if res.status not in (M.SegmentationResult.OK, M.SegmentationResult.NO_OBJECTS):
-                    raise CoreError(f"perception failed: {res.message}")
-                lms = list(res.objects)
-            else:
-                lms = [lm for lm in rospy.ServiceProxy(name, S.GetLandmarks)().landmarks.landmarks
-                       if lm.kind == M.Landmark.KIND_OBJECT]
-        except rospy.ServiceException as exc:
-            raise CoreError(f"perception call {name} failed: {exc}") from None
-        out = []
-        for m in lms:
-            frame = m.pose.header.frame_id or self.cell.frame
-            if frame != self.cell.frame:
-                m.pose = self._to_base(m.pose)
-            out.append(rosmsg.landmark_from_msg(m))
-        return out
-
-    def _to_base(self, pose_stamped):
-        import tf2_geometry_msgs  # noqa: F401  (registers PoseStamped with tf2)
-        try:
-            return self.tf.transform(pose_stamped, self.cell.frame, rospy.Duration(1.0))
-        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
-                tf2_ros.ConnectivityException) as exc:
-            raise CoreError(f"cannot put a landmark from {pose_stamped.header.frame_id} into "
-                            f"{self.cell.frame}: {exc}") from None
-
-    def tool_pose(self, arm):
-        frame = self.cell.arms[arm].tool_frame
-        try:
-            t = self.tf.lookup_transform(self.cell.frame, frame, rospy.Time(0),
-                                         rospy.Duration(1.0)).transform
-        except (tf2_ros.LookupException, tf2_ros.ExtrapolationException,
-                tf2_ros.ConnectivityException) as exc:
-            raise CoreError(f"where is the {arm} gripper? no transform {self.cell.frame} -> "
-                            f"{frame}: {exc}") from None
-        return ((t.translation.x, t.translation.y, t.translation.z),
-                (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w))
-
-    def joints(self, arm):
-        names = self.joint_names(arm)
-        with self._lock:
-            missing = [n for n in names if n not in self._joints]
-            if missing:
-                raise CoreError(f"no joint states for the {arm} arm yet ({', '.join(missing)})")
-            return [self._joints[n] for n in names]
-
-    def gripper(self, arm, command, position):
-        try:
-            rospy.wait_for_service(self.gripper_service, timeout=2.0)
-            res = rospy.ServiceProxy(self.gripper_service, S.SetGripper)(
-                arm=arm, command=command, position=float(position))
-        except (rospy.ROSException, rospy.ServiceException) as exc:
-            raise CoreError(f"the {arm} gripper does not answer ({self.gripper_service}): "
-                            f"{exc}") from None
-        if not res.success:
-            raise CoreError(f"the {arm} gripper refused '{command}': {res.message}")
-        self._holding[arm] = bool(res.state.holding)
-        return res.state.held_object
-
-    def holds(self, arm):
-        return self._holding.get(arm)
-
-    # GripperDriver (execution)
-    def command(self, arm, command, position):
-        try:
-            self.gripper(arm, command, position)
-        except CoreError as exc:
-            raise MotionError(str(exc)) from None
-
-
-class RosArms(ArmDriver):
-    """FollowJointTrajectory clients, one per arm; cancel stops the arm."""
-
-    def __init__(self, robot: RosRobot, namespace: str, margin: float, goal_tolerance: float):
-        self.robot = robot
-        self.margin = margin
-        self.goal_tolerance = goal_tolerance
-        self.clients = {a: actionlib.SimpleActionClient(
-            f"{namespace}/{a}/follow_joint_trajectory", M.FollowJointTrajectoryAction)
-            for a in ARMS}
-
-    def joints(self, arm):
-        return self.robot.joints(arm)
-
-    def follow(self, arm, joint_names, points, should_stop):
-        client = self.clients[arm]
-        if not client.wait_for_server(rospy.Duration(2.0)):
-            raise MotionError(f"the {arm} arm's trajectory server is not running")
-        goal = M.FollowJointTrajectoryGoal()
-        traj = JointTrajectory()
-        traj.joint_names = list(joint_names)
-        for p in points:
-            traj.points.append(JointTrajectoryPoint(
-                positions=p.positions, velocities=p.velocities, accelerations=p.accelerations,
-                time_from_start=rospy.Duration.from_sec(p.time)))
-        goal.trajectory = traj
-        # the keyframe is reached when every joint is within goal_tolerance (the default of a
-        # driver may be loose: 0.02 rad at the shoulder is 2 cm at the gripper)
-        goal.goal_tolerance = [M.JointTolerance(name=n, position=self.goal_tolerance)
-                               for n in joint_names]
-        goal.goal_time_tolerance = rospy.Duration.from_sec(2.0)
-        client.send_goal(goal)
-        deadline = rospy.get_rostime() + rospy.Duration.from_sec(points[-1].time + self.margin)
-        rate = rospy.Rate(50)
-        while not rospy.is_shutdown():
-            if client.wait_for_result(rospy.Duration(0.02)):
-                break
-            if should_stop():
-                client.cancel_goal()
-                client.wait_for_result(rospy.Duration(2.0))
-                raise Cancelled()
-            if rospy.get_rostime() > deadline:
-                client.cancel_goal()
-                raise MotionError(f"the {arm} arm did not finish its motion in time")
-            rate.sleep()
-        res = client.get_result()
-        if res is None:
-            raise MotionError(f"the {arm} arm's trajectory ended without a result "
-                              f"({client.get_goal_status_text()})")
-        if res.error_code != M.FollowJointTrajectoryResult.SUCCESSFUL:
-            raise MotionError(f"the {arm} arm failed: {res.error_string or res.error_code}")
-        self.robot.wait_still(arm)
 
 
 def ros_planner(service: str, margin: float):
@@ -297,25 +117,27 @@ class CoreNode:
         db_path = p("db_path", "") or default_path()
         tf_buffer = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(tf_buffer)
-        self.robot = RosRobot(self.cell, p("perception", "segment"),
-                              p("segment_service", "/tabletop_segmentation/segment"),
-                              float(p("segment_timeout", 5.0)),
-                              p("ground_truth_service", "/sim/get_ground_truth"),
-                              p("gripper_service", "/sim/gripper"), tf_buffer)
-        self.relax_service = p("relax_service", "/sim/set_relaxed")
-        self.arms = RosArms(self.robot, p("arm_namespace", "/robot/limb"),
-                            float(p("trajectory_margin", 10.0)),
+        self.baxter = BaxterRobot(p("robot_namespace", "robot"),
+                                  auto_enable=bool(p("enable_robot", True)),
+                                  zero_g_timeout=float(p("zero_g_timeout", 1.0)))
+        self.robot = RosRobot(self.cell, self.baxter,
+                              p("segment_service", "tabletop_segmentation/segment"),
+                              float(p("segment_timeout", 5.0)), tf_buffer,
+                              trust_types=bool(p("trust_types", False)))
+        self.arms = RosArms(self.robot, float(p("trajectory_margin", 10.0)),
                             float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
-                                 ros_planner(p("planner_service", "/planner/plan"),
+                                 ros_planner(p("planner_service", "planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
                                  self._executor, p("domain_name", "iropro"),
                                  float(p("planner_time_limit", 10.0)),
                                  float(p("grasp_distance", 0.03)))
         self._publishers()
         self._services()
+        self._targets = GripperTargets(self.robot, self.arms, self._arm_model,
+                                       self.speed_fraction, self.cell.frame)
         self._server = actionlib.SimpleActionServer("~execute", M.ExecutePlanAction,
                                                     self._execute, auto_start=False)
         self._server.start()
@@ -324,38 +146,33 @@ class CoreNode:
                       len(self.core.store.action_names(self.core.domain_name)),
                       len(self.core.store.problem_names(self.core.domain_name)))
 
-    def _executor(self, domain):
-        if self._kinematics is None:
-            try:
-                from ..kinematics import ArmKinematics
-            except ImportError:
-                raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
-                                "which is not installed") from None
-            try:
-                self._kinematics = {a: ArmKinematics(a) for a in ARMS}
-            except ValueError as exc:
-                raise CoreError(f"cannot load the arm models: {exc}") from None
-            for a, k in self._kinematics.items():
-                if list(k.joint_names) != self.robot.joint_names(a):
-                    raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
-                                    f"{self.robot.joint_names(a)}")
-        self._hold_arms()
-        return PlanExecutor(domain, self.core.vocabulary, self._kinematics, self.arms,
-                            self.robot, self.speed_fraction)
-
-    def _hold_arms(self):
-        """A relaxed (teaching) arm refuses trajectories: hold both before the robot moves.
-        Hardware without the simulator's relax service simply has none to call."""
+    def _arm_model(self, arm):
+        """A new model of one arm (each holds a pybullet client), checked against the robot."""
         try:
-            rospy.wait_for_service(self.relax_service, timeout=0.5)
-        except rospy.ROSException:
-            return
-        proxy = rospy.ServiceProxy(self.relax_service, S.SetRelaxed)
-        for arm in ARMS:
-            try:
-                proxy(arm, False)
-            except rospy.ServiceException as exc:
-                rospy.logwarn("iropro_core: could not hold the %s arm: %s", arm, exc)
+            from ..kinematics import ArmKinematics
+        except ImportError:
+            raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
+                            "which is not installed") from None
+        try:
+            k = ArmKinematics(arm)
+        except ValueError as exc:
+            raise CoreError(f"cannot load the arm models: {exc}") from None
+        if list(k.joint_names) != list(self.robot.joint_names(arm)):
+            raise CoreError(f"the {arm} arm model's joints {k.joint_names} are not "
+                            f"{self.robot.joint_names(arm)}")
+        return k
+
+    def kinematics(self, arm):
+        """Execution's arm models, loaded on first use."""
+        if self._kinematics is None:
+            self._kinematics = {a: self._arm_model(a) for a in ARMS}
+        return self._kinematics[arm]
+
+    def _executor(self, domain):
+        kins = {a: self.kinematics(a) for a in ARMS}
+        self.robot.hold_all()        # a relaxed (teaching) arm does not follow trajectories
+        return PlanExecutor(domain, self.core.vocabulary, kins, self.arms,
+                            self.robot, self.speed_fraction)
 
     # ---- topics -------------------------------------------------------------------------------
     def _publishers(self):
@@ -480,12 +297,14 @@ class CoreNode:
         return res
 
     def _relax(self, req):
-        """Forwarded to the simulator, so a GUI can drive teaching through the core alone."""
+        """Zero-gravity teaching on or off, through the robot's joint commands."""
+        if req.arm not in ARMS:
+            return S.SetRelaxedResponse(False, f"unknown arm '{req.arm}' (left or right)")
         try:
-            rospy.wait_for_service(self.relax_service, timeout=2.0)
-            return rospy.ServiceProxy(self.relax_service, S.SetRelaxed)(req.arm, req.relaxed)
-        except (rospy.ROSException, rospy.ServiceException) as exc:
-            return S.SetRelaxedResponse(False, f"{self.relax_service} does not answer: {exc}")
+            return S.SetRelaxedResponse(True, self.robot.relax(req.arm, bool(req.relaxed)))
+        except CoreError as exc:
+            rospy.logwarn("relax_arm refused: %s", exc)
+            return S.SetRelaxedResponse(False, str(exc))
 
     # ---- execution ----------------------------------------------------------------------------
     def _execute(self, goal):

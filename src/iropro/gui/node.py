@@ -3,7 +3,11 @@
 It moves messages and nothing else: rviz's feedback becomes Commands (menu.py) run by the
 GuiController against the core's services (ros_client.py); the core's latched topics become the
 CoreView; menus, markers and panels are rebuilt from it (menu.py, markers.py, panels.py). Drags
-of a gripper marker become /sim/teach_target/<arm> poses while that arm is relaxed.
+of a gripper marker go where ~drag says: `hand` (simulation) publishes them as the simulated
+person's hand (sim/teach_target/<arm>) while that arm is relaxed; `robot` sends them to the core
+(iropro_core/gripper_target/<arm>), which moves the arm there through the robot's trajectory
+action, so dragging works on a real robot too. Names are relative (the stack may run under a
+namespace).
 
 Threads: rospy callbacks only record what happened and mark the display dirty; one worker runs
 the (possibly long) core calls one at a time; a drawing thread republishes what changed and
@@ -75,9 +79,15 @@ class GuiNode:
         self.vocabulary = self.cell.vocabulary()
         self.frame = p("frame", self.cell.frame)
         self.server_name = p("server_name", "iropro_gui")
-        self.core_ns = p("core_namespace", "/iropro_core").rstrip("/")
-        self.shelf_ns = p("shelf_namespace", "/shelf").rstrip("/")
-        self.teach_prefix = p("teach_topic_prefix", "/sim/teach_target").rstrip("/")
+        self.core_ns = p("core_namespace", "iropro_core").rstrip("/")
+        self.shelf_ns = p("shelf_namespace", "shelf").rstrip("/")
+        self.drag_mode = p("drag", "hand")
+        if self.drag_mode not in ("hand", "robot"):
+            raise ParamError(f"~drag must be hand (the simulated person pushes the arm) or "
+                             f"robot (the core moves the arm), got {self.drag_mode!r}")
+        self.teach_prefix = (p("teach_topic_prefix", "sim/teach_target") if
+                             self.drag_mode == "hand" else
+                             p("target_topic_prefix", "iropro_core/gripper_target")).rstrip("/")
         self.menu_position = vector_param("menu_position", [0.6, -1.55, 0.25])
         self.pose_rate = float(p("pose_rate", 5.0))
         self.reach_timeout = float(p("reach_timeout", 3.0))
@@ -108,9 +118,9 @@ class GuiNode:
         self.busy = ""
         self.busy_source = ""
         self.server = InteractiveMarkerServer(self.server_name)
-        self.pub_panels = rospy.Publisher(f"/{self.server_name}/panels", MarkerArray,
+        self.pub_panels = rospy.Publisher(f"{self.server_name}/panels", MarkerArray,
                                           queue_size=1, latch=True)
-        self.pub_status = rospy.Publisher(f"/{self.server_name}/status", M.GuiStatus,
+        self.pub_status = rospy.Publisher(f"{self.server_name}/status", M.GuiStatus,
                                           queue_size=20, latch=True)
         self.status_number = 0
         self.pending_status: List = []
@@ -135,9 +145,11 @@ class GuiNode:
         threading.Thread(target=self._draw_loop, name="gui-draw", daemon=True).start()
         self.controller.refresh_names()
         self.touch()
-        rospy.loginfo("gui: interactive markers on /%s (feedback /%s/feedback), panels on "
-                      "/%s/panels, driving %s", self.server_name, self.server_name,
-                      self.server_name, self.core_ns)
+        server = rospy.resolve_name(self.server_name)
+        rospy.loginfo("gui: interactive markers on %s (feedback %s/feedback), panels on "
+                      "%s/panels, driving %s; drags: %s (%s/<arm>)", server, server, server,
+                      rospy.resolve_name(self.core_ns), self.drag_mode,
+                      rospy.resolve_name(self.teach_prefix))
 
     def _publish_status(self, status):
         """Queued, and sent after the redraw that shows it: whoever hears a status can rely on
@@ -299,12 +311,13 @@ class GuiNode:
         if feedback.event_type == InteractiveMarkerFeedback.POSE_UPDATE:
             self._drag(arm, feedback)
         elif feedback.event_type == InteractiveMarkerFeedback.MOUSE_UP:
-            if not self.controller.display.relaxed.get(arm, False):
+            if self.drag_mode == "hand" and not self.controller.display.relaxed.get(arm, False):
                 self._snap(arm)
 
     def _drag(self, arm, feedback):
         self.last_pose_feedback[arm] = time.time()
-        if self.controller.drag_refused(arm):
+        # the simulated hand moves only a relaxed arm; the core moves a held one (robot)
+        if self.drag_mode == "hand" and self.controller.drag_refused(arm):
             self.drags[arm] = None
             self._snap(arm)
             self.touch()
@@ -367,7 +380,7 @@ class GuiNode:
                                menu.position_menu(lm.name, display))
             self.server.applyChanges()
             shown = panels.all_panels(view, display, self.vocabulary, self.cell)
-            key = [(p.name, p.focused, [(l.text, l.color, l.scale) for l in p.lines])
+            key = [(p.name, p.focused, [(ln.text, ln.color, ln.scale) for ln in p.lines])
                    for p in shown]
             if key != self.last_panels:
                 self.last_panels = key

@@ -68,7 +68,7 @@ def shelf_view(m) -> ShelfView:
 
 
 class RosCoreClient(CoreClient):
-    def __init__(self, core_ns: str = "/iropro_core", shelf_ns: str = "/shelf",
+    def __init__(self, core_ns: str = "iropro_core", shelf_ns: str = "shelf",
                  wait: float = 2.0):
         self.core_ns = core_ns.rstrip("/")
         self.shelf_ns = shelf_ns.rstrip("/")

@@ -14,8 +14,9 @@ import time
 from .. import PACKAGE_ROOT, workcell, yamlio
 from .format import load_catalog
 
-NEEDED = ("/iropro_core/list_actions", "/sim/load_scene", "/sim/get_ground_truth",
-          "/planner/plan", "/tabletop_segmentation/segment")
+# relative: the stack's own, in this node's namespace
+NEEDED = ("iropro_core/list_actions", "sim/load_scene", "sim/get_ground_truth",
+          "planner/plan", "tabletop_segmentation/segment")
 
 
 def parse_args(argv):

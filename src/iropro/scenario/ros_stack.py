@@ -1,5 +1,7 @@
-"""The Stack over ROS: the teaching core's services and action, the simulator's teaching
-interface (the relaxed arm follows /sim/teach_target/<arm>), its scene, ground truth and camera.
+"""The Stack over ROS: the teaching core's services and action, the simulated person's hand
+(sim/teach_target/<arm>: it pushes the arm the core put in zero-g), the simulator's scene and
+ground truth, and the camera. Names are relative, so a stack under a namespace is driven from
+inside it.
 
 Every call has a wall-clock deadline (the simulator's clock may run faster or slower than the
 wall, and stops when the simulator does): a service call runs in a worker thread that is given
@@ -74,16 +76,16 @@ def call_with_deadline(_service: str, _srv_type, _timeout: float, **request):
 
 
 class RosStack(Stack):
-    def __init__(self, cell, core_ns: str = "/iropro_core",
-                 camera_topic: str = "/camera/rgb/image_color",
-                 info_topic: str = "/camera/rgb/camera_info"):
+    def __init__(self, cell, core_ns: str = "iropro_core",
+                 camera_topic: str = "camera/rgb/image_color",
+                 info_topic: str = "camera/rgb/camera_info"):
         self.cell = cell
         self.core_ns = core_ns.rstrip("/")
         self.camera_topic = camera_topic
         self.info_topic = info_topic
         self.tf = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(self.tf)
-        self._teach = {arm: rospy.Publisher(f"/sim/teach_target/{arm}", PoseStamped,
+        self._teach = {arm: rospy.Publisher(f"sim/teach_target/{arm}", PoseStamped,
                                             queue_size=1) for arm in ("left", "right")}
         self._exec = actionlib.SimpleActionClient(f"{self.core_ns}/execute", M.ExecutePlanAction)
 
@@ -142,12 +144,12 @@ class RosStack(Stack):
 
     # ---- the simulator ------------------------------------------------------------------------
     def load_scene(self, scene_yaml: str) -> None:
-        r = call_with_deadline("/sim/load_scene", S.LoadScene, 30.0, scene_yaml=scene_yaml)
+        r = call_with_deadline("sim/load_scene", S.LoadScene, 30.0, scene_yaml=scene_yaml)
         if not r.success:
             raise StackError(f"the simulator refused the scene: {r.message}")
 
     def ground_truth(self) -> List[Landmark]:
-        r = call_with_deadline("/sim/get_ground_truth", S.GetLandmarks, 15.0)
+        r = call_with_deadline("sim/get_ground_truth", S.GetLandmarks, 15.0)
         return [_landmark(m) for m in r.landmarks.landmarks if m.kind == M.Landmark.KIND_OBJECT]
 
     def tool_pose(self, arm: str) -> paths.Pose:

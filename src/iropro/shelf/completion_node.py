@@ -6,13 +6,15 @@ pick from the supply spot and a place on the shelf board, recorded by iropro_cor
 through the core's ~export (a JSON bundle: no second writer on the core's database). The grid
 comes from the shelf node's ~confirm; scenes are detected through the core's ~detect_world, so
 object names and the shelf node's view stay the ones the core publishes. The arms are driven the
-way iropro_core drives them (its RosArms / RosRobot and PlanExecutor: IK for every keyframe of a
-placement before the arm moves, minimum-jerk trajectories to /robot/limb/<arm>/...).
+way iropro_core drives them (its RosArms / RosRobot over the robot's own interfaces and
+PlanExecutor: IK for every keyframe of a placement before the arm moves, minimum-jerk
+trajectories to robot/limb/<arm>/follow_joint_trajectory). An arm the core keeps in zero-g for
+teaching is held through the core's ~relax_arm first (the core owns teaching mode).
 
 Params (defaults in launch/shelf_completion.launch): ~config_file and the shelf config sections
 (board/top, board/center, board/size, board/yaw: the board the result is checked on),
-~workcell_file, ~confirm_service, ~detect_service, ~export_service, ~gripper_service,
-~relax_service, ~arm_namespace, ~trajectory_margin, ~goal_tolerance, ~speed_fraction,
+~workcell_file, ~confirm_service, ~detect_service, ~export_service, ~relax_service,
+~robot_namespace, ~trajectory_margin, ~goal_tolerance, ~speed_fraction,
 ~tolerance (m, the check), ~supply_timeout (s to wait for the supply to refill),
 ~supply_poll (s).
 """
@@ -34,7 +36,9 @@ from .. import msg as M
 from .. import srv as S
 from ..core.errors import CoreError
 from ..core.execution import PlanExecutor
-from ..core.node import RosArms, RosRobot, end_goal
+from ..baxter.client import BaxterRobot
+from ..core.node import end_goal
+from ..core.robot_ros import RosArms, RosRobot
 from . import config as shelf_config
 from .completion import (CompletionError, CompletionPlanner, ShelfCompleter, TargetCell,
                          drop_unreachable_rows, latest_demonstrations, place_demonstration)
@@ -58,20 +62,20 @@ class CompletionNode:
         self.cfg = load_config()
         self.board = ShelfBoard.from_settings(self.cfg.board)
         self.cell = workcell.load(p("workcell_file", "") or None)
-        self.confirm_service = p("confirm_service", "/shelf/confirm")
-        self.detect_service = p("detect_service", "/iropro_core/detect_world")
-        self.export_service = p("export_service", "/iropro_core/export")
-        self.relax_service = p("relax_service", "/sim/set_relaxed")
+        self.confirm_service = p("confirm_service", "shelf/confirm")
+        self.detect_service = p("detect_service", "iropro_core/detect_world")
+        self.export_service = p("export_service", "iropro_core/export")
+        self.relax_service = p("relax_service", "iropro_core/relax_arm")
         self.tolerance = float(p("tolerance", 0.01))
         self.supply_timeout = float(p("supply_timeout", 10.0))
         self.supply_poll = float(p("supply_poll", 0.5))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         tf_buffer = tf2_ros.Buffer()
         self._tf_listener = tf2_ros.TransformListener(tf_buffer)
-        self.robot = RosRobot(self.cell, "ground_truth", "", 1.0, "",
-                              p("gripper_service", "/sim/gripper"), tf_buffer)
-        self.arms = RosArms(self.robot, p("arm_namespace", "/robot/limb"),
-                            float(p("trajectory_margin", 10.0)), float(p("goal_tolerance", 0.005)))
+        self.robot = RosRobot(self.cell, BaxterRobot(p("robot_namespace", "robot")), "", 1.0,
+                              tf_buffer)
+        self.arms = RosArms(self.robot, float(p("trajectory_margin", 10.0)),
+                            float(p("goal_tolerance", 0.005)))
         self._kinematics = None
         self._busy = threading.Lock()
         self._server = actionlib.SimpleActionServer("~complete", M.CompleteShelfAction,
@@ -138,7 +142,8 @@ class CompletionNode:
                             self.robot, self.speed_fraction)
 
     def _hold(self, arms):
-        """An arm left relaxed after teaching refuses trajectories: hold it first."""
+        """An arm the core keeps relaxed for teaching refuses trajectories: the core holds it
+        first (nothing to do when no core runs)."""
         try:
             rospy.wait_for_service(self.relax_service, timeout=0.5)
         except rospy.ROSException:

@@ -1,4 +1,15 @@
-"""The simulator's ROS face (scripts/sim_node runs SimNode): topics, services, actions.
+"""The simulator's ROS face (scripts/sim_node runs SimNode): a Baxter's own interface, the
+simulated Kinect, and the simulator's own services for scenes, ground truth and the person.
+
+What a real Baxter offers, with the same names and message types (iropro.baxter.interface lists
+them), under ~robot_namespace (default `robot`, relative, so /robot/... in the root namespace):
+joint states, the robot's enable state and its enable/stop/reset commands, per arm the
+FollowJointTrajectory action, joint commands (position mode; torque mode with zero torques is
+zero-gravity teaching) with their timeout and speed ratio, and per gripper its command, state
+and properties topics. The camera publishes under ~camera_namespace (default `camera`) what an
+OpenNI driver does. The rest is the simulator's and private (~, so /sim/... for node `sim`):
+~load_scene, ~reset, ~get_ground_truth, ~ground_truth, ~callers, and ~teach_target/<arm>, the
+hand of the simulated person who pushes a zero-g arm (on a real robot the person moves the arm).
 
 One thread owns the simulation. Every pybullet call happens in it (the EGL renderer's context
 is bound to that thread), including scene loads and gripper commands: ROS callbacks put work on
@@ -8,10 +19,12 @@ rejects and finishes goals.
 """
 from __future__ import annotations
 
+import json
 import math
 import queue
 import threading
 import time
+from collections import defaultdict
 from typing import Callable, Dict, Optional
 
 import numpy as np
@@ -19,29 +32,35 @@ import rospy
 import actionlib
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
+from baxter_core_msgs.msg import (AssemblyState, EndEffectorCommand, EndEffectorProperties,
+                                  EndEffectorState, JointCommand)
+from control_msgs.msg import (FollowJointTrajectoryAction, FollowJointTrajectoryFeedback,
+                              FollowJointTrajectoryResult)
 from geometry_msgs.msg import PoseStamped, TransformStamped
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import CameraInfo, Image, JointState, PointCloud2, PointField
+from std_msgs.msg import Bool, Empty, Float64
 from std_srvs.srv import Trigger, TriggerResponse
 from trajectory_msgs.msg import JointTrajectoryPoint
 
 from .. import workcell, yamlio
-from ..msg import (FollowJointTrajectoryAction, FollowJointTrajectoryFeedback,
-                   FollowJointTrajectoryResult, GripperState, LandmarkArray)
+from ..baxter import interface as bx
+from ..msg import LandmarkArray
 from ..rosmsg import landmark_to_msg
-from ..srv import (GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse, SetGripper,
-                   SetGripperResponse, SetRelaxed, SetRelaxedResponse)
+from ..srv import GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse
+from . import baxter as robot_mod
 from . import camera as camera_mod
 from . import scene as scene_mod
 from .simulator import ARMS, Simulator
-from .trajectory import Goal, GoalRejected, INVALID_JOINTS, TrajectoryPoint
+from .trajectory import Goal, GoalRejected, INVALID_GOAL, INVALID_JOINTS, TrajectoryPoint
 
 CLOCK_PERIOD = 0.01          # s of sim time between /clock messages (100 Hz)
 GRIPPER_STATE_PERIOD = 0.05  # 20 Hz
+ROBOT_STATE_PERIOD = 0.05    # 20 Hz
 FEEDBACK_PERIOD = 0.05       # 20 Hz
 GROUND_TRUTH_PERIOD = 0.2    # 5 Hz, only while someone listens
-GRIPPER_SETTLE_TIMEOUT = 1.5  # s of sim time a gripper command may take before the reply
 CALL_TIMEOUT = 30.0          # s of wall time a service waits for the simulation thread
+DEFAULT_SPEED_RATIO = 0.3    # of the joint velocity limits, for position-mode commands (Baxter's)
 
 
 class SimThread:
@@ -99,8 +118,8 @@ def cloud_message(frame, frame_id, stamp) -> PointCloud2:
     msg = PointCloud2()
     msg.header.stamp, msg.header.frame_id = stamp, frame_id
     msg.height, msg.width = h, w
-    msg.fields = [PointField("x", 0, PointField.FLOAT32, 1), PointField("y", 4, PointField.FLOAT32, 1),
-                  PointField("z", 8, PointField.FLOAT32, 1), PointField("rgb", 12, PointField.FLOAT32, 1)]
+    msg.fields = [PointField(name, 4 * i, PointField.FLOAT32, 1)
+                  for i, name in enumerate(("x", "y", "z", "rgb"))]
     msg.is_bigendian = False
     msg.point_step = 16
     msg.row_step = 16 * w
@@ -143,18 +162,26 @@ def goal_from_msg(msg, to_sim_time) -> Goal:
                 msg.goal_time_tolerance.to_sec())
 
 
+def caller_of(msg) -> str:
+    """The node that sent a request or message (rospy keeps the connection header)."""
+    return getattr(msg, "_connection_header", {}).get("callerid", "?")
+
+
 class SimNode:
     def __init__(self):
-        self.gui = rospy.get_param("~gui", False)
-        self.camera_rate = float(rospy.get_param("~camera_rate", 10.0))
-        width = int(rospy.get_param("~camera_width", 320))
-        height = int(rospy.get_param("~camera_height", 240))
-        self.publish_clock = rospy.get_param("~publish_clock", True)
-        self.realtime = rospy.get_param("~realtime", True)
-        physics_rate = float(rospy.get_param("~physics_rate", 240.0))
-        self.joint_state_period = 1.0 / float(rospy.get_param("~joint_state_rate", 100.0))
-        scene_path = rospy.get_param("~scene", "")
-        cell_path = rospy.get_param("~workcell_file", "") or None
+        p = lambda n, d: rospy.get_param("~" + n, d)   # noqa: E731
+        self.gui = p("gui", False)
+        self.camera_rate = float(p("camera_rate", 10.0))
+        width = int(p("camera_width", 320))
+        height = int(p("camera_height", 240))
+        self.publish_clock = p("publish_clock", True)
+        self.realtime = p("realtime", True)
+        physics_rate = float(p("physics_rate", 240.0))
+        self.joint_state_period = 1.0 / float(p("joint_state_rate", 100.0))
+        scene_path = p("scene", "")
+        cell_path = p("workcell_file", "") or None
+        self.names = bx.Names(p("robot_namespace", bx.DEFAULT_NAMESPACE))
+        camera_ns = p("camera_namespace", "camera").rstrip("/")
         self.cell = workcell.load(cell_path)
         self.scene = scene_mod.load_file(scene_path, self.cell) if scene_path else None
         self.sim = Simulator(self.cell, scene=self.scene, gui=self.gui, camera_width=width,
@@ -166,40 +193,73 @@ class SimNode:
         self._joints: Dict[str, np.ndarray] = {arm: self.sim.arm_joints(arm) for arm in ARMS}
         self._relaxed = {arm: False for arm in ARMS}
         self._goals: Dict[str, Optional[actionlib.ServerGoalHandle]] = {arm: None for arm in ARMS}
+        self._callers: Dict[str, set] = defaultdict(set)
+        # the robot's controller (iropro.sim.baxter): enable state, limb modes, end effectors
+        self.robot = robot_mod.RobotState(enabled=bool(p("start_enabled", False)))
+        self.limbs = {arm: robot_mod.LimbControl(arm) for arm in ARMS}
+        self.speed_ratio = {arm: DEFAULT_SPEED_RATIO for arm in ARMS}
+        self.effectors = {arm: robot_mod.EndEffector(
+            arm, robot_mod.gripper_kind(self.cell.arms[arm].gripper)) for arm in ARMS}
 
         latch = dict(queue_size=1)
-        self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=10) if self.publish_clock else None
-        self.pub_joints = rospy.Publisher("/robot/joint_states", JointState, queue_size=10)
-        self.pub_cloud = rospy.Publisher("/camera/depth_registered/points", PointCloud2, **latch)
-        self.pub_image = rospy.Publisher("/camera/rgb/image_color", Image, **latch)
-        self.pub_info = rospy.Publisher("/camera/rgb/camera_info", CameraInfo, **latch)
-        self.pub_truth = rospy.Publisher("/sim/ground_truth", LandmarkArray, queue_size=1)
-        self.pub_gripper = {arm: rospy.Publisher(f"/robot/end_effector/{arm}/state", GripperState,
+        n = self.names
+        # /clock is global by ROS convention (every node's sim time listens there)
+        self.pub_clock = (rospy.Publisher("/clock", Clock, queue_size=10)
+                          if self.publish_clock else None)
+        self.pub_joints = rospy.Publisher(n.joint_states(), JointState, queue_size=10)
+        self.pub_state = rospy.Publisher(n.state(), AssemblyState, queue_size=5)
+        self.pub_cloud = rospy.Publisher(f"{camera_ns}/depth_registered/points", PointCloud2,
+                                         **latch)
+        self.pub_image = rospy.Publisher(f"{camera_ns}/rgb/image_color", Image, **latch)
+        self.pub_info = rospy.Publisher(f"{camera_ns}/rgb/camera_info", CameraInfo, **latch)
+        self.pub_truth = rospy.Publisher("~ground_truth", LandmarkArray, queue_size=1)
+        self.pub_gripper = {arm: rospy.Publisher(n.gripper(arm, "state"), EndEffectorState,
                                                  queue_size=5) for arm in ARMS}
+        self.pub_properties = {arm: rospy.Publisher(n.gripper(arm, "properties"),
+                                                    EndEffectorProperties, queue_size=1,
+                                                    latch=True) for arm in ARMS}
+        for arm in ARMS:
+            self.pub_properties[arm].publish(
+                EndEffectorProperties(**self.effectors[arm].properties()))
         self._static_tf()
 
-        rospy.Service("/sim/gripper", SetGripper, self.srv_gripper)
-        rospy.Service("/sim/set_relaxed", SetRelaxed, self.srv_relaxed)
-        rospy.Service("/sim/load_scene", LoadScene, self.srv_load_scene)
-        rospy.Service("/sim/reset", Trigger, self.srv_reset)
-        rospy.Service("/sim/get_ground_truth", GetLandmarks, self.srv_ground_truth)
+        rospy.Subscriber(n.enable(), Bool, self.on_enable, queue_size=5)
+        rospy.Subscriber(n.stop(), Empty, self.on_stop, queue_size=5)
+        rospy.Subscriber(n.reset(), Empty, self.on_reset, queue_size=5)
         for arm in ARMS:
-            rospy.Subscriber(f"/sim/teach_target/{arm}", PoseStamped, self.on_teach_target,
-                             callback_args=arm, queue_size=1)
+            rospy.Subscriber(n.joint_command(arm), JointCommand, self.on_joint_command,
+                             callback_args=arm, queue_size=5)
+            rospy.Subscriber(n.command_timeout(arm), Float64, self.on_command_timeout,
+                             callback_args=arm, queue_size=5)
+            rospy.Subscriber(n.speed_ratio(arm), Float64, self.on_speed_ratio,
+                             callback_args=arm, queue_size=5)
+            rospy.Subscriber(n.gripper(arm, "command"), EndEffectorCommand,
+                             self.on_gripper_command, callback_args=arm, queue_size=10)
         self.servers = {}
         for arm in ARMS:
             server = actionlib.ActionServer(
-                f"/robot/limb/{arm}/follow_joint_trajectory", FollowJointTrajectoryAction,
+                n.trajectory(arm), FollowJointTrajectoryAction,
                 lambda gh, a=arm: self.thread.post(lambda: self._start_goal(a, gh)),
                 lambda gh, a=arm: self.thread.post(lambda: self._cancel_goal(a, gh)),
                 auto_start=False)
             server.start()
             self.servers[arm] = server
+
+        # the simulator's own services and the simulated person's hand
+        rospy.Service("~load_scene", LoadScene, self.srv_load_scene)
+        rospy.Service("~reset", Trigger, self.srv_reset)
+        rospy.Service("~get_ground_truth", GetLandmarks, self.srv_ground_truth)
+        rospy.Service("~callers", Trigger, self.srv_callers)
+        for arm in ARMS:
+            rospy.Subscriber(f"~teach_target/{arm}", PoseStamped, self.on_teach_target,
+                             callback_args=arm, queue_size=1)
         rospy.loginfo("sim: %s, camera %dx%d at %.1f Hz (%s renderer), physics %.0f Hz, %s, "
-                      "scene %s (%d objects)", "GUI" if self.gui else "headless", width, height,
-                      self.camera_rate, self.sim.world.renderer, physics_rate,
-                      "real time" if self.realtime else "as fast as possible",
-                      scene_path or "(empty)", len(self.sim.scene))
+                      "scene %s (%d objects); robot %s, interface under %s", "GUI" if self.gui
+                      else "headless", width, height, self.camera_rate, self.sim.world.renderer,
+                      physics_rate, "real time" if self.realtime else "as fast as possible",
+                      scene_path or "(empty)", len(self.sim.scene),
+                      "enabled" if self.robot.enabled else "disabled (set_super_enable)",
+                      rospy.resolve_name(n.ns))
 
     # -- time ---------------------------------------------------------------------------------
     def stamp(self):
@@ -212,6 +272,8 @@ class SimNode:
         return self.sim.time + (stamp - rospy.Time.now()).to_sec()
 
     def _static_tf(self):
+        """The simulated Kinect's frames. On the robot, the calibration publishes base ->
+        camera_link and the camera driver the optical frame; here the simulator is both."""
         cam = self.cell.camera
         (xyz, quat), (oxyz, oquat) = camera_mod.mount_pose(cam)
         out = []
@@ -231,6 +293,7 @@ class SimNode:
     def spin(self):
         sim = self.sim
         next_clock = next_joints = next_camera = next_gripper = next_feedback = next_truth = 0.0
+        next_state = 0.0
         camera_period = 1.0 / self.camera_rate if self.camera_rate > 0 else float("inf")
         wall0, sim0 = time.monotonic(), sim.time
         report_wall, report_sim = wall0, sim0
@@ -245,11 +308,15 @@ class SimNode:
                 self._publish_joints()
                 next_joints = t + self.joint_state_period
             if t >= next_feedback:
+                self._watchdog()
                 self._goal_updates()
                 next_feedback = t + FEEDBACK_PERIOD
             if t >= next_gripper:
                 self._publish_grippers()
                 next_gripper = t + GRIPPER_STATE_PERIOD
+            if t >= next_state:
+                self.pub_state.publish(AssemblyState(**self.robot.fields()))
+                next_state = t + ROBOT_STATE_PERIOD
             if t >= next_truth:
                 if self.pub_truth.get_num_connections():
                     self.pub_truth.publish(self._truth_msg())
@@ -283,14 +350,9 @@ class SimNode:
     def _publish_grippers(self):
         stamp = self.stamp()
         for arm in ARMS:
-            self.pub_gripper[arm].publish(self._gripper_msg(arm, stamp))
-
-    def _gripper_msg(self, arm, stamp=None):
-        s = self.sim.gripper_state(arm)
-        msg = GripperState(arm=arm, kind=s["kind"], position=float(s["position"]),
-                           holding=bool(s["holding"]), held_object=s["held_object"])
-        msg.header.stamp = stamp or self.stamp()
-        return msg
+            msg = EndEffectorState(**self.effectors[arm].fields(self.sim, self.robot.enabled))
+            msg.timestamp = stamp
+            self.pub_gripper[arm].publish(msg)
 
     def _truth_msg(self):
         msg = LandmarkArray()
@@ -305,12 +367,117 @@ class SimNode:
         stamp = self.stamp()
         self.pub_cloud.publish(cloud_message(frame, self.optical_frame, stamp))
         self.pub_image.publish(image_message(frame, self.optical_frame, stamp))
-        self.pub_info.publish(camera_info_message(self.sim.camera.intrinsics, self.optical_frame, stamp))
+        self.pub_info.publish(camera_info_message(self.sim.camera.intrinsics, self.optical_frame,
+                                                  stamp))
+
+    # -- the robot's state (simulation thread) ----------------------------------------------------
+    def _set_relaxed(self, arm, relaxed, why=""):
+        if relaxed and self._goals[arm] is not None:
+            self._end_goal(arm, "aborted", -1, "the arm was put in torque mode (zero-g)")
+        self.sim.set_relaxed(arm, relaxed)
+        with self._snap_lock:
+            changed = self._relaxed[arm] != bool(relaxed)
+            self._relaxed[arm] = bool(relaxed)
+        if changed:
+            rospy.loginfo("sim: %s arm %s%s", arm, "in zero-g (torque mode)" if relaxed
+                          else "holding its position", f" ({why})" if why else "")
+
+    def _end_goal(self, arm, how, code, text):
+        gh = self._goals[arm]
+        if gh is None:
+            return
+        result = FollowJointTrajectoryResult(error_code=code, error_string=text)
+        if how == "aborted":
+            gh.set_aborted(result, text)
+        else:
+            gh.set_canceled(result, text)
+        self._goals[arm] = None
+        self.sim.cancel(arm)
+
+    def _disable_effects(self, why):
+        """Disabling or stopping: trajectories end, zero-g ends, the arms hold still."""
+        for arm in ARMS:
+            self._end_goal(arm, "aborted", -1, f"the robot was {why}")
+            self.limbs[arm].leave()
+            if self._relaxed[arm]:
+                self._set_relaxed(arm, False, f"the robot was {why}")
+
+    def _watchdog(self):
+        now = time.monotonic()
+        for arm in ARMS:
+            if self.limbs[arm].expired(now):
+                self._set_relaxed(arm, False, f"no torque command for "
+                                              f"{self.limbs[arm].timeout:.2f} s")
+
+    def on_enable(self, msg):
+        def run():
+            was = self.robot.enabled
+            what = self.robot.enable(msg.data)
+            if was and not self.robot.enabled:
+                self._disable_effects("disabled")
+            rospy.loginfo("sim: robot %s", what)
+        self.thread.post(run)
+
+    def on_stop(self, _msg):
+        def run():
+            self.robot.stop()
+            self._disable_effects("stopped")
+            rospy.logwarn("sim: robot stopped (set_super_stop): reset and enable it to go on")
+        self.thread.post(run)
+
+    def on_reset(self, _msg):
+        self.thread.post(lambda: rospy.loginfo("sim: robot %s", self.robot.reset()))
+
+    def on_command_timeout(self, msg, arm):
+        why = self.limbs[arm].set_timeout(msg.data)
+        if why:
+            rospy.logwarn("sim: %s", why)
+
+    def on_speed_ratio(self, msg, arm):
+        v = msg.data
+        self.speed_ratio[arm] = min(max(v, 0.0), 1.0) if math.isfinite(v) else DEFAULT_SPEED_RATIO
+
+    def on_joint_command(self, msg, arm):
+        now = time.monotonic()
+
+        def run():
+            d = self.limbs[arm].command(msg.mode, list(msg.names), list(msg.command),
+                                        self.sim.arm_joints(arm), now, self.robot.enabled)
+            if d.action == "ignore":
+                rospy.logwarn_throttle(5.0, f"sim: {arm} joint command ignored: {d.why}")
+            elif d.action == "relax":
+                if not self._relaxed[arm]:
+                    self._set_relaxed(arm, True, "zero torques")
+            else:
+                self._end_goal(arm, "aborted", -1, "replaced by a position-mode joint command")
+                if self._relaxed[arm]:
+                    self._set_relaxed(arm, False, "position command")
+                self.sim.move_joints(arm, d.joints, self.speed_ratio[arm] or DEFAULT_SPEED_RATIO)
+        self.thread.post(run)
+
+    def on_gripper_command(self, msg, arm):
+        def run():
+            e = self.effectors[arm]
+            if msg.id != e.hardware_id:
+                rospy.logwarn_throttle(5.0, f"sim: {arm} gripper command for id {msg.id} "
+                                            f"ignored (this gripper is {e.hardware_id})")
+                return
+            why = e.handle(self.sim, msg.command, msg.args, msg.sender, msg.sequence,
+                           self.robot.enabled)
+            if why:
+                rospy.logwarn("sim: %s gripper '%s' not done: %s", arm, msg.command, why)
+        self.thread.post(run)
 
     # -- trajectories (simulation thread) -------------------------------------------------------
     def _start_goal(self, arm, gh):
         result = FollowJointTrajectoryResult()
         try:
+            if not self.robot.enabled:
+                raise GoalRejected(INVALID_GOAL, "the robot is not enabled "
+                                                 "(set_super_enable true)")
+            if self._relaxed[arm]:
+                raise GoalRejected(INVALID_GOAL, f"the {arm} arm is in zero-g (torque mode): "
+                                                 f"send a position command to hold it first")
             goal = goal_from_msg(gh.get_goal(), self.to_sim_time)
             self.sim.follow(arm, goal)
         except GoalRejected as exc:
@@ -330,7 +497,8 @@ class SimNode:
         self._goals[arm] = gh
 
     def _cancel_goal(self, arm, gh):
-        if self._goals[arm] is not None and self._goals[arm].get_goal_id().id == gh.get_goal_id().id:
+        current = self._goals[arm]
+        if current is not None and current.get_goal_id().id == gh.get_goal_id().id:
             self.sim.cancel(arm)
             self._goals[arm] = None
             gh.set_canceled(FollowJointTrajectoryResult(error_code=0, error_string="cancelled"),
@@ -365,42 +533,12 @@ class SimNode:
                 gh.set_aborted(result, follower.message)
             self._goals[arm] = None
 
-    # -- services (ROS threads) -----------------------------------------------------------------
-    def srv_gripper(self, req):
-        if req.arm not in ARMS:
-            return SetGripperResponse(False, f"unknown arm '{req.arm}' (left or right)", GripperState())
-        try:
-            self.thread.call(lambda: self.sim.set_gripper(req.arm, req.command, req.position))
-        except ValueError as exc:
-            return SetGripperResponse(False, str(exc), self.thread.call(lambda: self._gripper_msg(req.arm)))
-        # Answer once the fingers have stopped (or the cup had its chance to seal).
-        t_end = self.thread.call(lambda: self.sim.time) + GRIPPER_SETTLE_TIMEOUT
-        while not rospy.is_shutdown():
-            settled, t = self.thread.call(lambda: (self.sim.gripper_settled(req.arm), self.sim.time))
-            if settled or t >= t_end:
-                break
-            time.sleep(0.01)
-        state = self.thread.call(lambda: self._gripper_msg(req.arm))
-        return SetGripperResponse(True, "", state)
-
-    def srv_relaxed(self, req):
-        if req.arm not in ARMS:
-            return SetRelaxedResponse(False, f"unknown arm '{req.arm}' (left or right)")
-
-        def relax():
-            if req.relaxed and self._goals[req.arm] is not None:
-                self._goals[req.arm].set_aborted(
-                    FollowJointTrajectoryResult(error_code=-1, error_string="the arm was relaxed"),
-                    "the arm was relaxed for teaching")
-                self._goals[req.arm] = None
-            self.sim.set_relaxed(req.arm, req.relaxed)
-        self.thread.call(relax)
-        with self._snap_lock:
-            self._relaxed[req.arm] = bool(req.relaxed)
-        rospy.loginfo("sim: %s arm %s", req.arm, "relaxed (teaching)" if req.relaxed else "held")
-        return SetRelaxedResponse(True, "relaxed" if req.relaxed else "held")
+    # -- the simulator's services (ROS threads) ---------------------------------------------------
+    def _called(self, what, msg):
+        self._callers[what].add(caller_of(msg))
 
     def srv_load_scene(self, req):
+        self._called("load_scene", req)
         try:
             if req.scene_yaml.strip():
                 scene = scene_mod.load_text(req.scene_yaml, self.cell, "<scene_yaml>")
@@ -413,33 +551,44 @@ class SimNode:
             return LoadSceneResponse(False, str(exc), [])
         truth = self.thread.call(lambda: (self.sim.load_scene(scene), self.sim.ground_truth())[1])
         rospy.loginfo("sim: loaded a scene of %d objects from %s", len(scene), scene.source)
-        return LoadSceneResponse(True, f"{len(scene)} objects", [landmark_to_msg(lm) for lm in truth])
+        return LoadSceneResponse(True, f"{len(scene)} objects",
+                                 [landmark_to_msg(lm) for lm in truth])
 
-    def srv_reset(self, _req):
+    def srv_reset(self, req):
+        self._called("reset", req)
+
         def reset():
             for arm in ARMS:
-                if self._goals[arm] is not None:
-                    self._goals[arm].set_aborted(
-                        FollowJointTrajectoryResult(error_code=-1, error_string="simulator reset"),
-                        "simulator reset")
-                    self._goals[arm] = None
+                self._end_goal(arm, "aborted", -1, "simulator reset")
+                self.limbs[arm].leave()
+                self.effectors[arm].reset()
             self.sim.reset()
+            with self._snap_lock:
+                self._relaxed = {arm: False for arm in ARMS}
         self.thread.call(reset)
-        with self._snap_lock:
-            self._relaxed = {arm: False for arm in ARMS}
-        return TriggerResponse(True, f"reset: arms at the start pose, {len(self.sim.scene)} objects")
+        return TriggerResponse(True, f"reset: arms at the start pose, "
+                                     f"{len(self.sim.scene)} objects")
 
-    def srv_ground_truth(self, _req):
+    def srv_ground_truth(self, req):
+        self._called("get_ground_truth", req)
         return GetLandmarksResponse(self.thread.call(self._truth_msg))
 
-    # -- teaching (ROS thread) ------------------------------------------------------------------
+    def srv_callers(self, _req):
+        """Which nodes used the simulator's own (non-robot) services and topics: a test's
+        proof that the core and the GUI reach the simulator only as they would a robot."""
+        with self._snap_lock:
+            out = {k: sorted(v) for k, v in self._callers.items()}
+        return TriggerResponse(True, json.dumps(out, sort_keys=True))
+
+    # -- the simulated person (ROS thread) --------------------------------------------------------
     def on_teach_target(self, msg, arm):
         with self._snap_lock:
+            self._callers[f"teach_target/{arm}"].add(caller_of(msg))
             relaxed = self._relaxed[arm]
             seed = self._joints[arm].copy()
         if not relaxed:
-            rospy.logwarn_throttle(5.0, f"sim: teach target for the {arm} arm ignored: the arm is "
-                                        "not relaxed (call /sim/set_relaxed first)")
+            rospy.logwarn_throttle(5.0, f"sim: the hand cannot move the {arm} arm: it is not in "
+                                        "zero-g (torque mode with zero torques)")
             return
         if msg.header.frame_id not in ("", "base"):
             rospy.logwarn_throttle(5.0, f"sim: teach target in frame '{msg.header.frame_id}' "
@@ -456,7 +605,11 @@ class SimNode:
         if joints is None:
             rospy.logwarn_throttle(2.0, f"sim: the {arm} arm cannot follow the hand there: {why}")
             return
-        self.thread.post(lambda: self.sim.teach[arm].accept(joints))
+        self.thread.post(lambda: self._accept_teach(arm, joints))
+
+    def _accept_teach(self, arm, joints):
+        if self.sim.is_relaxed(arm):       # still: the stream may have lapsed meanwhile
+            self.sim.teach[arm].accept(joints)
 
 
 def main():

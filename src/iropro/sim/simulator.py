@@ -39,7 +39,8 @@ class Simulator:
         self.grippers = {}
         for arm in ARMS:
             kind = self.cell.arms[arm].gripper
-            self.grippers[arm] = Claw(self.world, arm) if kind == "claw" else SuctionCup(self.world, arm)
+            self.grippers[arm] = (Claw(self.world, arm) if kind == "claw"
+                                  else SuctionCup(self.world, arm))
         self.followers = {}
         for arm in ARMS:
             lower, upper, vmax, _ = self.robot.limits[arm]
@@ -166,6 +167,21 @@ class Simulator:
                                              "(set_relaxed false) before sending a trajectory")
         self.followers[arm].start(goal, self.arm_joints(arm), self.world.time)
 
+    def move_joints(self, arm, joints, speed_ratio=0.3):
+        """A position-mode joint command (Baxter's JointCommand POSITION_MODE): go to `joints`
+        (clamped to the limits) with the fastest joint at speed_ratio of its limit, then hold
+        there. Ends torque (relaxed) mode and replaces a running trajectory."""
+        self._arm(arm)
+        lower, upper, vmax, _ = self.robot.limits[arm]
+        q1 = np.minimum(np.maximum(np.asarray(joints, float), lower), upper)
+        if self.teach[arm].relaxed:
+            self.set_relaxed(arm, False)
+        q0 = self.arm_joints(arm)
+        ratio = min(max(float(speed_ratio), 0.01), 1.0)
+        duration = max(0.05, float(np.max(np.abs(q1 - q0) / (vmax * ratio))))
+        goal = Goal(list(self.robot.arm_joints[arm]), [TrajectoryPoint(duration, q1)])
+        self.followers[arm].start(goal, q0, self.world.time)
+
     def goal_to_pose(self, arm, position, orientation=DOWN, speed_fraction=0.5) -> Goal:
         """A one-point trajectory to a tool pose (IK seeded with the arm's joints), timed so
         the fastest joint runs at speed_fraction of its limit. Raises IKError."""
@@ -203,7 +219,8 @@ class Simulator:
             g.command({"open": 100.0, "close": 0.0}.get(command, position))
         else:
             if command == "position":
-                raise ValueError(f"the {arm} gripper is a suction cup: use open (off) or close (on)")
+                raise ValueError(f"the {arm} gripper is a suction cup: use open (off) or "
+                                 f"close (on)")
             g.command(command == "close")
         return g.state()
 
@@ -243,7 +260,8 @@ class Simulator:
         for name, obj in self.world.objects.items():
             pos, quat = self.world.object_pose(name)
             out.append(Landmark(name, KIND_OBJECT, obj.type, tuple(float(v) for v in pos),
-                                tuple(float(v) for v in quat), obj.size, obj.color + (1.0,), "base"))
+                                tuple(float(v) for v in quat), obj.size, obj.color + (1.0,),
+                                "base"))
         return out
 
     def capture(self):
