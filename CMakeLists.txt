@@ -8,9 +8,32 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_package(catkin REQUIRED COMPONENTS
-  roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs visualization_msgs trajectory_msgs
-  actionlib_msgs actionlib tf2 tf2_ros tf2_geometry_msgs tf2_eigen pcl_conversions message_generation
-  control_msgs baxter_core_msgs)
+  actionlib
+  actionlib_msgs
+  baxter_core_msgs
+  control_msgs
+  geometry_msgs
+  message_generation
+  pcl_conversions
+  roscpp
+  rospy
+  sensor_msgs
+  std_msgs
+  std_srvs
+  tf2
+  tf2_eigen
+  tf2_geometry_msgs
+  tf2_ros
+  trajectory_msgs
+  visualization_msgs)
+
+# System libraries of the C++ parts (perception), found here so that catkin_package exports
+# them to packages that use iropro's libraries.
+find_package(Eigen3 REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common io filters features kdtree search sample_consensus
+             segmentation surface)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
 
 catkin_python_setup()
 
@@ -18,47 +41,59 @@ catkin_python_setup()
 add_message_files(DIRECTORY msg)
 add_service_files(DIRECTORY srv)
 add_action_files(DIRECTORY action)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs trajectory_msgs actionlib_msgs)
+generate_messages(DEPENDENCIES actionlib_msgs geometry_msgs sensor_msgs std_msgs trajectory_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
-  CATKIN_DEPENDS roscpp rospy std_msgs std_srvs geometry_msgs sensor_msgs visualization_msgs
-                 trajectory_msgs actionlib_msgs actionlib tf2_ros message_runtime)
+  LIBRARIES iropro_common iropro_perception iropro_planner
+  CATKIN_DEPENDS actionlib actionlib_msgs baxter_core_msgs control_msgs geometry_msgs
+                 message_runtime pcl_conversions roscpp rospy sensor_msgs std_msgs std_srvs
+                 tf2 tf2_eigen tf2_ros trajectory_msgs visualization_msgs
+  DEPENDS EIGEN3 OpenCV PCL YAML_CPP)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
 
 # C++ components, one folder each under src/ (headers under include/iropro/<component>/).
 foreach(component common planner perception)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/CMakeLists.txt)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${component}/CMakeLists.txt")
     add_subdirectory(src/${component})
   endif()
 endforeach()
 
 # Python node entry points: every executable file in scripts/ gets a devel-space relay that runs
-# it with the configured PYTHON_EXECUTABLE (the venv), whatever python3 is first on PATH.
-file(GLOB IROPRO_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
-set(IROPRO_PY_PROGRAMS)
-foreach(script ${IROPRO_SCRIPTS})
-  if(NOT IS_DIRECTORY ${script})
-    file(RELATIVE_PATH rel ${CMAKE_CURRENT_SOURCE_DIR} ${script})
-    list(APPEND IROPRO_PY_PROGRAMS ${rel})
-  endif()
-endforeach()
-catkin_install_python(PROGRAMS ${IROPRO_PY_PROGRAMS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# it with the configured PYTHON_EXECUTABLE (the venv), whatever python3 is first on PATH, and is
+# installed to lib/iropro.
+file(GLOB IROPRO_SCRIPTS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/scripts/*")
+list(SORT IROPRO_SCRIPTS)
+#catkin_lint: ignore_once argument_error (catkin_lint does not expand the glob: the list is full)
+catkin_install_python(PROGRAMS ${IROPRO_SCRIPTS}
+                      DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(DIRECTORY launch config urdf rviz msg srv action DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY include/iropro/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+# What the nodes read at run time, found through ROS (rospkg) in <prefix>/share/iropro (msg/,
+# srv/ and action/ are installed by add_*_files). Trailing slashes: in the workspace these
+# folders are links to the checkout's, and their contents are what is installed.
+foreach(dir config launch rviz scenarios urdf)
+  install(DIRECTORY ${dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${dir})
+endforeach()
+install(DIRECTORY include/${PROJECT_NAME}/
+        DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  # The Python unit tests (pytest, no master), so that `catkin_make run_tests` and ctest run
+  # them with the rest; results in test_results/iropro/pytest-python.xml.
+  catkin_run_tests_target("pytest" "python" "pytest-python.xml"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest ${CMAKE_CURRENT_SOURCE_DIR}/test/python -q -p no:cacheprovider --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml -o junit_family=xunit1"
+    WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}")
   # Integration tests: every launch-style .test file in test/ros.
-  file(GLOB IROPRO_ROSTESTS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} test/ros/*.test)
+  file(GLOB IROPRO_ROSTESTS RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/test/ros/*.test")
+  list(SORT IROPRO_ROSTESTS)
   foreach(t ${IROPRO_ROSTESTS})
     add_rostest(${t})
   endforeach()
   # C++ unit tests live beside their component's tests: test/<component>/CMakeLists.txt.
   foreach(component foundation planner perception)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/${component}/CMakeLists.txt)
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test/${component}/CMakeLists.txt")
       add_subdirectory(test/${component})
     endif()
   endforeach()

@@ -13,6 +13,9 @@
   <arg name="user" default=""/>
   <arg name="db_path" default=""/>                 <!-- empty: $ROS_HOME/iropro.db -->
   <arg name="perception" default="segment"/>       <!-- segment (the camera) | ground_truth (simulator only) -->
+  <!-- dragging a gripper marker: hand (the simulated person pushes the zero-g arm) or robot
+       (the core moves the arm there); a real robot has no simulated hand -->
+  <arg name="drag" default="$(eval 'hand' if arg('sim') else 'robot')"/>
   <!-- simulator only -->
   <arg name="scene" default="$(find iropro)/config/scenes/default.yaml"/>
   <arg name="sim_gui" default="false"/>            <!-- a pybullet window as well -->
@@ -37,7 +40,7 @@
     </include>
     <include file="$(find iropro)/launch/gui.launch">
       <arg name="user" value="$(arg user)"/>
-      <arg name="drag" value="hand"/>
+      <arg name="drag" value="$(arg drag)"/>
     </include>
   </group>
 
@@ -54,7 +57,7 @@
     </include>
     <include file="$(find iropro)/launch/gui.launch">
       <arg name="user" value="$(arg user)"/>
-      <arg name="drag" value="robot"/>
+      <arg name="drag" value="$(arg drag)"/>
     </include>
   </group>
 

@@ -38,6 +38,11 @@ for dir in "$ROOT"/interfaces/*/; do
   fi
 done
 cd "$WS"
+# Configure as on a fresh machine, without this workspace's own devel space on the prefix path:
+# the install space's setup.bash must not chain to it (tools/install_check.sh checks that).
+CMAKE_PREFIX_PATH="$(printf '%s' "${CMAKE_PREFIX_PATH:-}" | tr ':' '\n' \
+                     | { grep -vx "$WS/devel" || true; } | paste -sd: -)"
+export CMAKE_PREFIX_PATH
 ARGS=(-j"${IROPRO_JOBS:-2}" -DPYTHON_EXECUTABLE="$IROPRO_VENV/bin/python3" -DCMAKE_BUILD_TYPE=Release)
 LOG="$WS/build.log"
 
@@ -46,7 +51,8 @@ layout_hash() {
   (cd "$ROOT" && { find msg srv action scripts test interfaces -type f 2>/dev/null | sort;
                    find . -name CMakeLists.txt -not -path './ws/*' -print0 | sort -z | xargs -0 cat;
                    find . -name package.xml -not -path './ws/*' -print0 | sort -z | xargs -0 cat;
-                   cat setup.py; echo "$IROPRO_VENV"; } | sha1sum | cut -d' ' -f1)
+                   cat setup.py; echo "$IROPRO_VENV"; echo "prefix path without devel";
+                 } | sha1sum | cut -d' ' -f1)
 }
 
 run_make() {

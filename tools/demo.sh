@@ -12,6 +12,8 @@ source "$ROOT/tools/env.sh"
 PORT="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
 export ROS_MASTER_URI="http://127.0.0.1:$PORT"
 LAUNCH="${IROPRO_DEMO_LAUNCH:-demo.launch}"
+# the report folder's default: the checkout's reports/ (run_scenario alone uses $ROS_HOME/reports)
+export IROPRO_REPORTS="${IROPRO_REPORTS:-$ROOT/reports}"
 # GL for the simulator's camera: software rendering, no screen needed.
 export LIBGL_ALWAYS_SOFTWARE=1
 echo "[demo] roslaunch iropro $LAUNCH $* (master on port $PORT)"

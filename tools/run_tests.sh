@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test of iropro: Python unit tests (pytest, no master), C++ unit tests (gtest) and ROS
-# integration tests (rostest) through ctest. Ends with one line: `N passed, N failed`.
+# integration tests (rostest), all through ctest (as `catkin_make run_tests` runs them), then the
+# install space (tools/install_check.sh). Ends with one line: `N passed, N failed`.
 # Exits non-zero when any test fails. Installs and builds first when needed.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,19 +21,18 @@ if [ -z "${DISPLAY:-}" ] && command -v Xvfb >/dev/null; then
   export DISPLAY=":$n" LIBGL_ALWAYS_SOFTWARE=1
 fi
 
-echo "[test] python unit tests (pytest)"
-python3 -m pytest "$ROOT/test/python" -q -p no:cacheprovider \
-  --junitxml="$RESULTS/iropro/pytest-python.xml" -o junit_family=xunit1
-rc_py=$?
-[ $rc_py = 5 ] && echo "[test] ERROR: pytest collected no tests" >&2
-
-echo "[test] C++ unit tests and ROS integration tests (ctest)"
+echo "[test] Python unit tests (pytest), C++ unit tests (gtest), ROS integration tests (rostest): ctest"
+# pytest is registered with catkin (CMakeLists.txt), so ctest and `catkin_make run_tests` run it
 (cd "$IROPRO_WS/build" && ctest --output-on-failure ${IROPRO_CTEST_ARGS:-})
 rc_ct=$?
+
+echo "[test] the install space (catkin_make install; smoke and demo launched from it alone)"
+"$ROOT/tools/install_check.sh" "$RESULTS/iropro/install-space.xml"
+rc_in=$?
 
 echo "[test] summary over $(find "$RESULTS" -name '*.xml' | wc -l) result files"
 python3 "$ROOT/tools/test_summary.py" "$RESULTS"
 rc_sum=$?
 rm -rf "$ROS_HOME"
-if [ $rc_py != 0 ] || [ $rc_ct != 0 ] || [ $rc_sum != 0 ]; then exit 1; fi
+if [ $rc_ct != 0 ] || [ $rc_in != 0 ] || [ $rc_sum != 0 ]; then exit 1; fi
 exit 0

@@ -22,8 +22,7 @@ APT_PKGS=(
   ros-rosgraph-msgs libros-rosgraph-msgs-dev python3-rosgraph-msgs
   # transforms, kinematics, robot model
   libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev python3-tf2-geometry-msgs python3-tf
-  libtf2-eigen-dev libeigen3-dev liborocos-kdl-dev python3-pykdl libkdl-parser-dev liburdf-dev
-  ros-robot-state-publisher
+  libtf2-eigen-dev libeigen3-dev ros-robot-state-publisher python3-rospkg python3-genmsg
   # perception
   libpcl-dev libpcl-conversions-dev libpcl-ros-dev libopencv-dev python3-opencv libyaml-cpp-dev
   # GUI
@@ -34,6 +33,8 @@ APT_PKGS=(
   xvfb imagemagick xdotool x11-utils mesa-utils
   # the simulator's camera: off-screen OpenGL through EGL (Mesa's llvmpipe without a GPU)
   libegl1 libegl-mesa0 libgl1-mesa-dri
+  # tools/lint.sh
+  catkin-lint flake8 clang-format
 )
 
 missing=()

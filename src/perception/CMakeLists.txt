@@ -1,9 +1,5 @@
 # Tabletop perception: the PCL pipeline as a library, the ROS node and the segment_pcd command.
-find_package(PCL REQUIRED COMPONENTS common io filters features kdtree search sample_consensus
-             segmentation surface)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(YAMLCPP REQUIRED yaml-cpp)
+# PCL, OpenCV and yaml-cpp are found in the top-level CMakeLists.txt (catkin_package exports them).
 
 add_library(iropro_perception
   horizontal_plane_finder.cpp
@@ -21,10 +17,10 @@ add_library(iropro_perception
   ros_conversion.cpp
   labelled_objects.cpp)
 target_include_directories(iropro_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
-                           ${YAMLCPP_INCLUDE_DIRS})
+                           ${YAML_CPP_INCLUDE_DIR})
 target_compile_definitions(iropro_perception PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(iropro_perception iropro_common ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS}
-                      ${YAMLCPP_LIBRARIES})
+                      ${YAML_CPP_LIBRARIES})
 add_dependencies(iropro_perception ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
 
 # The node (launch/perception.launch starts it as tabletop_segmentation).

@@ -18,3 +18,4 @@ add_dependencies(planner_node ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXP
 target_link_libraries(planner_node iropro_planner ${catkin_LIBRARIES})
 
 install(TARGETS iropro_ff planner_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS iropro_planner ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

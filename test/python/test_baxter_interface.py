@@ -21,7 +21,8 @@ def test_names_are_relative_to_the_robot_namespace_as_on_a_baxter():
     assert n.joint_command("right") == "robot/limb/right/joint_command"
     assert n.gripper("left", "command") == "robot/end_effector/left_gripper/command"
     assert n.state() == "robot/state" and n.enable() == "robot/set_super_enable"
-    assert bx.Names("/robot/").gripper("right", "state") == "/robot/end_effector/right_gripper/state"
+    assert bx.Names("/robot/").gripper("right", "state") == \
+        "/robot/end_effector/right_gripper/state"
     assert bx.joint_names("right") == ["right_s0", "right_s1", "right_e0", "right_e1",
                                        "right_w0", "right_w1", "right_w2"]
 
@@ -129,7 +130,8 @@ def test_the_claw_must_be_calibrated_then_goes_and_reports_a_miss(sim):
     claw = robot.EndEffector("left", bx.ELECTRIC_GRIPPER)
     assert "not calibrated" in claw.handle(sim, "go", '{"position": 30}', "t", 1, True)
     f = claw.fields(sim, True)
-    assert (f["calibrated"], f["error"], f["command_sequence"]) == (bx.STATE_FALSE, bx.STATE_TRUE, 1)
+    assert (f["calibrated"], f["error"], f["command_sequence"]) == \
+        (bx.STATE_FALSE, bx.STATE_TRUE, 1)
     assert claw.handle(sim, "calibrate", "", "t", 2, True) == ""
     assert claw.handle(sim, "go", '{"position": 30}', "t", 3, True) == ""
     settle(sim)

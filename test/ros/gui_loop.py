@@ -50,11 +50,11 @@ class User:
         return status
 
     def world(self):
-        m = rospy.wait_for_message("/iropro_core/world_state", WorldState, timeout=10)
+        m = rospy.wait_for_message("iropro_core/world_state", WorldState, timeout=10)
         return {lm.name: landmark_from_msg(lm) for lm in m.landmarks}
 
     def current_action(self):
-        return rospy.wait_for_message("/iropro_core/current_action", ActionModel, timeout=10)
+        return rospy.wait_for_message("iropro_core/current_action", ActionModel, timeout=10)
 
     def teach_move(self, dest="posC"):
         """New action on the suction arm; demonstrate taking the one base to dest."""

@@ -11,7 +11,7 @@ import os
 import sys
 import time
 
-from .. import PACKAGE_ROOT, workcell, yamlio
+from .. import workcell, yamlio
 from .format import load_catalog
 
 # relative: the stack's own, in this node's namespace
@@ -26,7 +26,8 @@ def parse_args(argv):
     ap.add_argument("--json", action="store_true",
                     help='print one line {"tasks": [...]} on stdout (progress goes to stderr)')
     ap.add_argument("--report", metavar="DIR", default=None,
-                    help="report folder (default: reports/<timestamp> in the checkout)")
+                    help="report folder (default: $IROPRO_REPORTS, or reports/ under "
+                         "$ROS_HOME, then <timestamp>)")
     ap.add_argument("--no-report", action="store_true", help="write no report folder")
     ap.add_argument("--no-step-pictures", action="store_true",
                     help="only the final picture of each task, none after each plan step")
@@ -39,7 +40,12 @@ def parse_args(argv):
 
 
 def default_report_dir() -> str:
-    return os.path.join(PACKAGE_ROOT, "reports", time.strftime("%Y%m%d-%H%M%S"))
+    """Reports go where the user can write, never into the package (an install's share is
+    read-only): $IROPRO_REPORTS (make demo sets the checkout's reports/), else
+    $ROS_HOME/reports (~/.ros/reports)."""
+    root = os.environ.get("IROPRO_REPORTS") or os.path.join(
+        os.environ.get("ROS_HOME") or os.path.join(os.path.expanduser("~"), ".ros"), "reports")
+    return os.path.join(root, time.strftime("%Y%m%d-%H%M%S"))
 
 
 def main(argv=None) -> int:
