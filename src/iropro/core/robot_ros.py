@@ -162,8 +162,10 @@ class RosArms(ArmDriver):
 
 class GripperTargets:
     """~gripper_target/<arm> (geometry_msgs/PoseStamped in base): the arm moves its gripper
-    there (IK seeded with its joints, one trajectory at speed_fraction of the joint limits); a
-    newer target replaces the one being reached. A relaxed arm is held first."""
+    there (IK seeded with its joints, one trajectory at speed_fraction of the joint limits).
+    Targets that arrive during a motion are not queued: when it ends, the arm goes to the
+    newest (a drag sends several a second; cancelling each motion would make the arm stutter).
+    A relaxed arm is held first."""
 
     def __init__(self, robot: RosRobot, arms: RosArms, make_kinematics, speed_fraction: float,
                  frame: str = "base"):
@@ -177,7 +179,6 @@ class GripperTargets:
         self.frame = frame
         self._pending: Dict[str, Optional[PoseStamped]] = {a: None for a in ARMS}
         self._cv = threading.Condition()
-        self._moving = {a: False for a in ARMS}
         for arm in ARMS:
             rospy.Subscriber(f"~gripper_target/{arm}", PoseStamped, self._on_target,
                              callback_args=arm, queue_size=1)
@@ -188,10 +189,6 @@ class GripperTargets:
         with self._cv:
             self._pending[arm] = msg
             self._cv.notify_all()
-
-    def _newer(self, arm) -> bool:
-        with self._cv:
-            return self._pending[arm] is not None
 
     def _work(self, arm):
         while not rospy.is_shutdown():
@@ -224,4 +221,4 @@ class GripperTargets:
         if self.robot.relaxed(arm):
             self.robot.relax(arm, False)
         points = min_jerk_trajectory(start, list(goal), kin.max_velocity, self.speed_fraction)
-        self.arms.follow(arm, kin.joint_names, points, lambda: self._newer(arm))
+        self.arms.follow(arm, kin.joint_names, points, rospy.is_shutdown)
