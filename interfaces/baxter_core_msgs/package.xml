@@ -4,7 +4,7 @@
   <version>1.2.0</version>
   <description>
     The part of Rethink Robotics' baxter_core_msgs that iropro uses (robot state, joint
-    commands, end effector command, state and properties, digital I/O), field for field and
+    commands, end effector command, state and properties), field for field and
     with the same MD5 sums as the robot's, so that iropro talks to a real Baxter.
   </description>
   <maintainer email="iropro@example.org">iropro developers</maintainer>

@@ -23,7 +23,6 @@ PUBLISHED = {
     "baxter_core_msgs/EndEffectorCommand": "c003234e90416f2ca02ac7837c42cbb7",
     "baxter_core_msgs/EndEffectorState": "ade777f069d738595bc19e246b8ec7a0",
     "baxter_core_msgs/EndEffectorProperties": "21b83773ab9a35216d11e427573c76cc",
-    "baxter_core_msgs/DigitalIOState": "29d0be3859dae81a66b28f167ecec98c",
     "control_msgs/JointTolerance": "f544fe9c16cf04547e135dd6063ff5be",
     "control_msgs/FollowJointTrajectoryAction": "bc4f9b743838566551c0390c65f1a248",
     "control_msgs/FollowJointTrajectoryGoal": "69636787b6ecbde4d61d711979bc7ecb",

@@ -92,7 +92,8 @@ class ShelfCompletionTest(unittest.TestCase):
         cls.tf_listener = tf2_ros.TransformListener(cls.tf)
         cls.teach = rospy.Publisher(f"/sim/teach_target/{ARM}", PoseStamped, queue_size=1)
         cls.db = os.path.join(tempfile.mkdtemp(prefix="iropro-shelf-completion-"), "iropro.db")
-        cls.proc = start_core(cls.db, perception="ground_truth")
+        cls.proc = start_core(cls.db, segment_service="ground_truth_segmentation/segment",
+                              trust_types=True)
         cls.client = actionlib.SimpleActionClient("/shelf_completion/complete",
                                                   CompleteShelfAction)
         if not cls.client.wait_for_server(rospy.Duration(60)):

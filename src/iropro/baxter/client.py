@@ -182,6 +182,9 @@ class Limb:
     def hold(self, joints: Optional[List[float]] = None) -> None:
         """Hold the arm where it is (or at `joints`): ends zero-g at once, as the SDK's
         exit_control_mode does (a position command at the current angles)."""
+        state = self.robot.state()
+        if not self._relaxed and state is not None and not state.enabled:
+            return                   # nothing to end, and a disabled robot takes no command
         q = list(joints) if joints is not None else self.robot.joints(self.side)
         self._connected(self._pub_cmd, "joint command topic")
         with self._lock:

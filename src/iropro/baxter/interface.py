@@ -18,7 +18,6 @@ runs in the root namespace, /<ns>/robot/... under a namespace), as on the robot:
     <robot>/end_effector/<side>_gripper/command     baxter_core_msgs/EndEffectorCommand
     <robot>/end_effector/<side>_gripper/state       baxter_core_msgs/EndEffectorState
     <robot>/end_effector/<side>_gripper/properties  baxter_core_msgs/EndEffectorProperties
-    <robot>/digital_io/<side>_lower_cuff/state      baxter_core_msgs/DigitalIOState
 
 Zero-gravity (kinesthetic) teaching is what a Baxter does in torque mode: joint commands in
 TORQUE_MODE with zero torques, repeated faster than the limb's command timeout, leave only the
@@ -106,9 +105,6 @@ class Names:
     def gripper(self, side, topic):
         """topic: command | state | properties."""
         return _join(self.ns, f"end_effector/{side}_gripper/{topic}")
-
-    def cuff(self, side):
-        return _join(self.ns, f"digital_io/{side}_lower_cuff/state")
 
 
 # -- gripper commands ------------------------------------------------------------------------------
