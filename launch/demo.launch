@@ -30,7 +30,7 @@
     <arg name="db_path" value="$(arg db_path)"/>
     <arg name="recordings_dir" value="$(arg recordings_dir)"/>
   </include>
-  <node pkg="iropro" type="workcell_node" name="workcell"/>
+  <node pkg="iropro" type="workcell_node" name="workcell" respawn="true"/>
 
   <node if="$(arg run)" pkg="iropro" type="run_scenario" name="run_scenario" output="screen"
         required="true" args="$(arg scenario) --report '$(arg report)'"/>

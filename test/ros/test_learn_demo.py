@@ -187,7 +187,7 @@ class LearnDemoOnSimulatorTest(unittest.TestCase):
         with rosbag.Bag(bags[0]) as bag:
             topics = bag.get_type_and_topic_info().topics
             self.assertIn("/robot/joint_states", topics)
-            self.assertIn(f"/robot/end_effector/{arm}/state", topics)
+            self.assertIn(f"/robot/end_effector/{arm}_gripper/state", topics)
             self.assertGreaterEqual(topics["/robot/joint_states"].message_count, len(rec))
         # the core lists it among the recordings it can learn from
         listed = self.ok(self.core("list_recordings"))
