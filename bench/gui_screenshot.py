@@ -157,15 +157,21 @@ def shoot(args, tmp):
     from gui_loop import User
 
     from iropro.srv import LoadScene
+    import rosgraph
     deadline = time.time() + 90
+    # wait for the launch's parameters too: a node started before /use_sim_time is set runs on
+    # the wall clock, and its pause after the markers appear (interactive_markers ignores a new
+    # client for 1 s of ROS time) is then too short whenever the simulator runs slow
     while True:
         try:
-            rospy.init_node("gui_screenshot", anonymous=True, disable_signals=True)
-            break
-        except rospy.ROSException:
-            if time.time() > deadline:
-                raise SystemExit("no ROS master came up")
-            time.sleep(0.5)
+            if rosgraph.Master("/gui_screenshot_wait").hasParam("/use_sim_time"):
+                rospy.init_node("gui_screenshot", anonymous=True, disable_signals=True)
+                break
+        except (OSError, rosgraph.MasterException, rospy.ROSException):
+            pass
+        if time.time() > deadline:
+            raise SystemExit("no ROS master (with the stack's parameters) came up")
+        time.sleep(0.5)
     t0 = time.time()
     d = GuiDriver()
     d.wait_for_markers("main_menu", "gripper_left", "gripper_right", timeout=120)

@@ -182,3 +182,15 @@ def test_position_mode_moves_the_arm_and_ends_zero_g(sim):
     assert not sim.is_relaxed("left")
     sim.run_until_idle("left", timeout=10.0)
     assert np.max(np.abs(sim.arm_joints("left") - q1)) < 0.01
+
+
+# ---- the ground-truth stand-in for tabletop perception ------------------------------------------
+def test_ground_truth_answers_like_segmentation_with_objects_only():
+    perception = pytest.importorskip("iropro.sim.perception")    # needs the generated messages
+    from iropro import msg as M
+    obj = M.Landmark(name="b1", kind=M.Landmark.KIND_OBJECT, type="base")
+    pad = M.Landmark(name="posA", kind=M.Landmark.KIND_POSITION, type="position")
+    res = perception.result_from_truth([pad, obj], 0.01)
+    assert res.status == M.SegmentationResult.OK
+    assert [o.name for o in res.objects] == ["b1"] and list(res.supported_by) == [-1]
+    assert perception.result_from_truth([pad]).status == M.SegmentationResult.NO_OBJECTS
