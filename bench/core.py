@@ -71,8 +71,8 @@ def main():
     for n in (2, 6, 12):
         b = WorldStateBuilder(CELL, ObjectTracker())
         boxes = scene(n)
-        rows.append((f"world state from {n} boxes", *timed(lambda i: b.build(boxes),
-                                                            args.repeat)))
+        rows.append((f"world state from {n} boxes",
+                     *timed(lambda i: b.build(boxes), args.repeat)))
     demo, _ = demonstrate_move()
     vocab = CELL.vocabulary()
     rows.append(("infer an action from a demonstration",

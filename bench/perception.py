@@ -197,8 +197,10 @@ def main():
             entry["max_err_cm"] = max(errs) * 100 if errs else None
             gt = f"{ev['gt_objects']}/{ev['gt_parts']}"
             matched = f"{len(ev['matches'])}/{ev['visible_gt']}"
-            err = "-" if not errs else f"{statistics.median(errs) * 100:.1f} / {max(errs) * 100:.1f}"
-            ok = "yes" if found == ev["gt_objects"] else ("parts" if found == ev["gt_parts"] else "no")
+            err = ("-" if not errs
+                   else f"{statistics.median(errs) * 100:.1f} / {max(errs) * 100:.1f}")
+            ok = ("yes" if found == ev["gt_objects"]
+                  else "parts" if found == ev["gt_parts"] else "no")
         else:
             gt = f"~{by_eye[name]} (eye)" if name in by_eye else "-"
             matched, err, ok = "-", "-", "-"

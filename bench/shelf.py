@@ -74,9 +74,9 @@ def main():
 
     def layout(count):
         x0, y0 = -board.half[0] + C / 2, -board.half[1] + C / 2
-        cells = [(r, c, l) for l in (1, 2) for r in range(2) for c in range(3)][:count]
-        return [Placement(f"obj{i}", (x0 + r * C, y0 + c * C, (l - 0.5) * H), (C, C, H))
-                for i, (r, c, l) in enumerate(cells)]
+        cells = [(r, c, level) for level in (1, 2) for r in range(2) for c in range(3)][:count]
+        return [Placement(f"obj{i}", (x0 + r * C, y0 + c * C, (level - 0.5) * H), (C, C, H))
+                for i, (r, c, level) in enumerate(cells)]
 
     layouts = [layout(k) for k in (1, 2, 4, 8, 12)]
 

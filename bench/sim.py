@@ -140,8 +140,9 @@ def measure_node(width, height, seconds):
         port = s.getsockname()[1]
     os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
     log = tempfile.NamedTemporaryFile(prefix="iropro-bench-sim-", suffix=".log", delete=False)
-    proc = subprocess.Popen(["roslaunch", "-p", str(port), "iropro", "sim.launch", "realtime:=false",
-                             f"camera_width:={width}", f"camera_height:={height}"],
+    proc = subprocess.Popen(["roslaunch", "-p", str(port), "iropro", "sim.launch",
+                             "realtime:=false", f"camera_width:={width}",
+                             f"camera_height:={height}"],
                             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     try:
         deadline = time.monotonic() + 60
@@ -217,10 +218,12 @@ def main():
     out.write(f"| camera render (TinyRenderer, CPU), median ms | {cells('tiny', '{:.1f}')} |\n")
     if messages is not None:
         out.write(f"| cloud + image messages built, median ms | {cells('pack', '{:.1f}')} |\n")
-    out.write(f"| real-time factor, camera at 10 Hz, arm moving (modules) | {cells('rtf', '{:.2f}')} |\n")
+    out.write("| real-time factor, camera at 10 Hz, arm moving (modules) | "
+              f"{cells('rtf', '{:.2f}')} |\n")
     if node:
         vals = " | ".join("n/a" if node[r][0] is None else f"{node[r][0]:.2f}" for r in RESOLUTIONS)
-        out.write(f"| real-time factor, sim_node unpaced, cloud subscribed, arms idle (ROS) | {vals} |\n")
+        out.write("| real-time factor, sim_node unpaced, cloud subscribed, arms idle (ROS) | "
+                  f"{vals} |\n")
     out.write(f"\nphysics: {rate:.0f} steps per wall second at 240 Hz = {rate / 240:.1f} x real "
               f"time with no camera (5 objects, one arm moving)\n")
     for r, (v, note) in node.items():

@@ -34,8 +34,9 @@ def cases(path):
     # on the suite: count them, or a broken test would read as "nothing failed".
     declared = sum(int(s.get("errors", 0) or 0) + int(s.get("failures", 0) or 0) for s in suites)
     for _ in range(max(0, declared - bad_cases)):
-        yield ("failed", os.path.basename(path), "the test runner reported an error outside any "
-                                                  "test case (did the test script start?)")
+        yield ("failed", os.path.basename(path),
+               "the test runner reported an error outside any test case "
+               "(did the test script start?)")
 
 
 def main():
@@ -53,7 +54,8 @@ def main():
                 failures.append((os.path.basename(f), name, why))
         for k in counts:
             counts[k] += per[k]
-        print(f"  {os.path.relpath(f, root):60s} {per['passed']:4d} passed {per['failed']:3d} failed"
+        print(f"  {os.path.relpath(f, root):60s} {per['passed']:4d} passed "
+              f"{per['failed']:3d} failed"
               + (f" {per['skipped']} skipped" if per["skipped"] else ""))
     for f, name, why in failures:
         print(f"  FAILED {f}: {name}: {why.splitlines()[0] if why else ''}")

@@ -430,7 +430,8 @@ class ActionModel:
     def ground(self, args: Sequence[str]) -> Tuple[List[Predicate], List[Predicate]]:
         """(preconditions, effects) with the parameters replaced by the given landmarks."""
         m = self.bind(args)
-        return [p.substitute(m) for p in self.preconditions], [e.substitute(m) for e in self.effects]
+        return ([p.substitute(m) for p in self.preconditions],
+                [e.substitute(m) for e in self.effects])
 
     def applicable(self, state: WorldState, args: Sequence[str]) -> bool:
         pre, _ = self.ground(args)

@@ -29,7 +29,7 @@ def _literal_block(literals: List[Predicate], indent: str) -> str:
         return "()"
     if len(literals) == 1:
         return literals[0].pddl()
-    inner = ("\n" + indent + "     ").join(l.pddl() for l in literals)
+    inner = ("\n" + indent + "     ").join(literal.pddl() for literal in literals)
     return f"(and {inner})"
 
 
@@ -223,7 +223,8 @@ class _Reader:
         return [self.literal(x, allowed_vars)]
 
     def sections(self, form, kind):
-        if not isinstance(form, _List) or len(form) < 2 or (_word(form[0]) or "").lower() != "define":
+        if (not isinstance(form, _List) or len(form) < 2
+                or (_word(form[0]) or "").lower() != "define"):
             raise self.err(form, f"expected (define ({kind} NAME) ...)")
         header = form[1]
         if not isinstance(header, _List) or len(header) != 2 or \
@@ -237,7 +238,8 @@ def read_domain(text: str, source: str = "<domain>") -> Tuple[Domain, List[str]]
     r = _Reader(source)
     forms = _parse_sexprs(text, source)
     if len(forms) != 1:
-        raise PddlError(source, 1, 1, f"expected one (define (domain ...)), found {len(forms)} forms")
+        raise PddlError(source, 1, 1,
+                        f"expected one (define (domain ...)), found {len(forms)} forms")
     name, body = r.sections(forms[0], "domain")
     requirements: Tuple[str, ...] = ()
     parents: Dict[str, Optional[str]] = {}
@@ -327,8 +329,9 @@ def _read_action(r: _Reader, sec, predicates) -> ActionModel:
     allowed = {p.name for p in params}
     pre = r.conjunction(fields[":precondition"], allowed) if ":precondition" in fields else []
     eff = r.conjunction(fields[":effect"], allowed) if ":effect" in fields else []
-    for lit, where in [(l, fields[":precondition"]) for l in pre] + \
-                      [(l, fields[":effect"]) for l in eff]:
+    located = ([(lit, fields[":precondition"]) for lit in pre]
+               + [(lit, fields[":effect"]) for lit in eff])
+    for lit, where in located:
         d = predicates.get(lit.name)
         if d is None:
             raise r.err(where, f"action '{name}': unknown predicate '{lit.name}'")

@@ -114,8 +114,8 @@ def test_a_target_out_of_reach_stops_the_step_before_the_arm_moves():
 
 def test_an_arm_failure_and_a_cancel_stop_execution_with_a_message():
     dom, prob, sol = swap_plan()
-    result = executor(dom, RecordingArms(fail_at=2)).execute(sol.steps,
-                                                              MentalModel(prob.initial_state()))
+    result = executor(dom, RecordingArms(fail_at=2)).execute(
+        sol.steps, MentalModel(prob.initial_state()))
     assert not result.success and "path tolerance violated on j2" in result.message
     arms = RecordingArms(stop_after=3)
     flag = [False]
@@ -160,8 +160,8 @@ def test_perception_agrees_before_and_after_every_step():
         where[s.args[0]] = s.args[2]
         scenes.append([at(where[o], "base", dx=0.004) for o in ("obj1", "obj2")])
     perceive, calls = scripted_camera(scenes)
-    result = executor(dom, perceive=perceive).execute(sol.steps,
-                                                       MentalModel(prob.initial_state()), True)
+    result = executor(dom, perceive=perceive).execute(
+        sol.steps, MentalModel(prob.initial_state()), True)
     assert result.success and len(calls) == 4
     # the model adopted the perceived poses
     assert result.model.landmarks["obj1"].position[0] == pytest.approx(
@@ -177,8 +177,8 @@ def test_a_mismatch_stops_execution_naming_the_fact():
     start = {"obj1": "posA", "obj2": "posB"}
     seen = [at(start["obj1"], "base"), at(start["obj2"], "base")]
     perceive, _ = scripted_camera([seen, seen])
-    result = executor(dom, perceive=perceive).execute(sol.steps,
-                                                       MentalModel(prob.initial_state()), True)
+    result = executor(dom, perceive=perceive).execute(
+        sol.steps, MentalModel(prob.initial_state()), True)
     assert not result.success and result.steps_done == 1
     assert f"the robot expected '{moved} is on {dst}' but perception does not see it" in \
         result.message
@@ -223,8 +223,8 @@ def test_at_the_edge_of_reach_a_few_millimetres_are_accepted_and_said():
     grasp_z = PAD_TOP + 0.04            # the demo's grasp height on a base
     # the arm cannot get lower than 4 mm above the grasp: strict IK fails, 4 mm is accepted
     kin = GantryKinematics(lower=(0.3, -0.9, grasp_z + 0.004, -3.0, -1, -1, -1))
-    result = executor(dom, RecordingArms(), kin).execute(sol.steps,
-                                                          MentalModel(prob.initial_state()))
+    result = executor(dom, RecordingArms(), kin).execute(
+        sol.steps, MentalModel(prob.initial_state()))
     assert result.success
     assert "keyframe 2 reached 4 mm and 0.0 deg from its target (edge of the arm's reach)" in \
         result.message and result.message.startswith("done: 3 steps; step 1/3")

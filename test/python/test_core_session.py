@@ -221,7 +221,7 @@ def test_problem_operations_and_hints(setup):
     sol = core.solve("p1").solution
     assert sol.outcome == S.NO_PLAN
     hints = core.show_hints("p1")
-    assert any("move needs 'to is clear'" in l or "posB" in l for l in hints.lines)
+    assert any("move needs 'to is clear'" in line or "posB" in line for line in hints.lines)
     core.edit_initial_state("p1", "posB is clear")
     assert core.solve("p1").solution.outcome == S.PLAN_FOUND
     core.change_object_type("p1", "obj1", "cube")

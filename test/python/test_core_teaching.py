@@ -51,7 +51,7 @@ def test_relative_then_absolute_is_the_identity():
 
 
 def test_a_pose_above_a_pad_transfers_to_the_top_of_an_object():
-    pad = [l for l in CELL.position_landmarks() if l.name == "posC"][0]
+    pad = [lm for lm in CELL.position_landmarks() if lm.name == "posC"][0]
     cube = at("posA", "cube")
     rel = geometry.relative(geometry.landmark_frame(pad), tool_above(pad, 0.06))
     on_cube = geometry.absolute(geometry.landmark_frame(cube), rel)
@@ -156,8 +156,8 @@ def test_a_demonstrated_move_is_the_thesis_move_once_the_user_adds_obj_is_clear(
     demo, _ = demonstrate_move()
     inf = infer_action("move", demo, VOCAB)
     a = inf.action
-    assert [(p.name, p.type) for p in a.parameters] == [("?obj", "base"), ("?from", "position"),
-                                                       ("?to", "position")]
+    assert [(p.name, p.type) for p in a.parameters] == [
+        ("?obj", "base"), ("?from", "position"), ("?to", "position")]
     assert inf.bindings == {"?obj": "obj1", "?from": "posA", "?to": "posC"}
     thesis = pddl.read_domain(THESIS_MOVE)[0].action("move")
     pre, eff = _rename(thesis, {"?o": "?obj", "?A": "?from", "?B": "?to"})

@@ -6,11 +6,14 @@ from iropro.kinematics import ArmKinematics, IKError, quat_angle, rotation_matri
 
 # (left joints, right joints, hand origin (left), claw endpoint, vacuum endpoint, hand quat (left))
 VECTORS = {
-    "zero": ((0, 0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 0, 0), (0.7975, 0.9925, 0.3210),
-             (0.9090, 1.1040, 0.3210), (0.8540, 1.0490, 0.3210), (-0.2706, 0.6533, 0.2706, 0.6533)),
-    "neutral": ((0, -0.55, 0, 0.75, 0, 1.26, 0), (0, -0.55, 0, 0.75, 0, 1.26, 0), (0.6339, 0.8289, 0.2194),
-                (0.6463, 0.8413, 0.0626), (0.6402, 0.8352, 0.1398), (-0.3821, 0.9225, 0.0212, 0.0512)),
-    "untuck": ((-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50), (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50),
+    "zero": ((0, 0, 0, 0, 0, 0, 0), (0, 0, 0, 0, 0, 0, 0),
+             (0.7975, 0.9925, 0.3210), (0.9090, 1.1040, 0.3210), (0.8540, 1.0490, 0.3210),
+             (-0.2706, 0.6533, 0.2706, 0.6533)),
+    "neutral": ((0, -0.55, 0, 0.75, 0, 1.26, 0), (0, -0.55, 0, 0.75, 0, 1.26, 0),
+                (0.6339, 0.8289, 0.2194), (0.6463, 0.8413, 0.0626), (0.6402, 0.8352, 0.1398),
+                (-0.3821, 0.9225, 0.0212, 0.0512)),
+    "untuck": ((-0.08, -1.0, -1.19, 1.94, 0.67, 1.03, -0.50),
+               (0.08, -1.0, 1.19, 1.94, -0.67, 1.03, 0.50),
                (0.5712, 0.1808, 0.2712), (0.5797, 0.1833, 0.1137), (0.5755, 0.1821, 0.1913),
                (0.1408, 0.9896, 0.0117, 0.0255)),
     "tuck": ((-1.0, -2.07, 3.0, 2.55, 0, 0.01, 0), (1.0, -2.07, -3.0, 2.55, 0, 0.01, 0),
@@ -58,7 +61,8 @@ def test_fk_matches_every_test_vector_within_1mm(kin, arm, name):
 
 def test_api_shape(kin):
     k = kin["left"]
-    assert k.joint_names == ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"]
+    assert k.joint_names == ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1",
+                             "left_w2"]
     assert kin["right"].tool_frame == "right_gripper" and k.tool_frame == "left_gripper"
     assert k.lower.shape == k.upper.shape == k.max_velocity.shape == (7,)
     assert k.upper[3] == pytest.approx(2.618) and k.max_velocity[6] == pytest.approx(4.0)

@@ -18,7 +18,10 @@ CELL = workcell.load()
 NEAR = CELL.perception["on_position_threshold"]     # 7 cm: "on a position" for perception
 # Where each recording's object was finally put (the study task: posB -> posM; one participant
 # re-did the grasp and put the roof by posC).
-FINAL = {"Participant14-interop-traj-move-electric-roof-5c10d0126fbe3c0c0872736a-20181212-103800.csv": "posC"}
+FINAL = {
+    "Participant14-interop-traj-move-electric-roof-5c10d0126fbe3c0c0872736a-20181212-103800.csv":
+        "posC",
+}
 
 
 def dist_xy(a, name):
@@ -47,8 +50,8 @@ def test_replay_moves_the_object_to_where_it_was_released(replayed):
     final, release = out["object_final_xyz"], out["releases"][-1]["gripper_xyz"]
     assert float(np.hypot(final[0] - release[0], final[1] - release[1])) < 0.03
     # resting upright on the (fitted) table
-    assert final[2] - out["table_z"] == pytest.approx(CELL.object_types[demo.object_type].size[2] / 2,
-                                                       abs=0.004)
+    half_height = CELL.object_types[demo.object_type].size[2] / 2
+    assert final[2] - out["table_z"] == pytest.approx(half_height, abs=0.004)
 
 
 def test_grasps_and_releases_are_at_the_task_positions(replayed):

@@ -32,7 +32,8 @@ objects:
 
 
 def test_stacked_entries_may_come_before_their_support():
-    s = load("objects:\n  - {name: top, type: cube, on: low}\n  - {name: low, type: cube, at: posA}\n")
+    s = load("objects:\n  - {name: top, type: cube, on: low}\n"
+             "  - {name: low, type: cube, at: posA}\n")
     assert {o.name: o.support for o in s} == {"top": "low", "low": "posA"}
 
 
@@ -46,21 +47,27 @@ def test_empty_scene():
 
 
 @pytest.mark.parametrize("text, line, field, words", [
-    ("objects:\n  - {name: a, type: pyramid, at: posA}\n", 2, "objects[0].type", ["'a'", "unknown type", "pyramid"]),
+    ("objects:\n  - {name: a, type: pyramid, at: posA}\n", 2,
+     "objects[0].type", ["'a'", "unknown type", "pyramid"]),
     ("objects:\n  - {name: a, type: cube, at: posA}\n  - {name: b, type: cube, on: ghost}\n", 3,
      "objects[1].on", ["'b'", "missing support", "ghost"]),
-    ("objects:\n  - {name: a, type: cube, at: posA}\n  - {name: b, type: base, x: 0.66, y: -0.32}\n", 3,
+    ("objects:\n  - {name: a, type: cube, at: posA}\n"
+     "  - {name: b, type: base, x: 0.66, y: -0.32}\n", 3,
      "objects[1]", ["'b'", "overlaps", "'a'"]),
-    ("objects:\n  - {name: a, type: cube, x: 1.2, y: 0.0}\n", 2, "objects[0]", ["'a'", "off the table"]),
-    ("objects:\n  - {name: a, type: cube, x: 1.0, y: 0.0}\n", 2, "objects[0]", ["'a'", "off the table"]),
+    ("objects:\n  - {name: a, type: cube, x: 1.2, y: 0.0}\n", 2,
+     "objects[0]", ["'a'", "off the table"]),
+    ("objects:\n  - {name: a, type: cube, x: 1.0, y: 0.0}\n", 2,
+     "objects[0]", ["'a'", "off the table"]),
     ("objects:\n  - {name: r, type: roof, at: posA}\n  - {name: c, type: cube, on: r}\n", 3,
      "objects[1].on", ["'c'", "no flat top"]),
     ("objects:\n  - {name: a, type: cube, at: posA}\n  - {name: a, type: cube, at: posC}\n", 3,
      "objects[1].name", ["'a'", "used twice"]),
     ("objects:\n  - {name: a, type: cube, at: posZ}\n", 2, "objects[0].at", ["'a'", "posZ"]),
-    ("objects:\n  - {name: a, type: cube, at: posA, on: b}\n", 2, "objects[0]", ["'a'", "exactly one"]),
+    ("objects:\n  - {name: a, type: cube, at: posA, on: b}\n", 2,
+     "objects[0]", ["'a'", "exactly one"]),
     ("objects:\n  - {name: a, type: cube, x: 0.7}\n", 2, "objects[0]", ["'a'", "'y' is missing"]),
-    ("objects:\n  - {name: a, type: cube, at: posA, colour: red}\n", 2, "objects[0].colour", ["unknown field"]),
+    ("objects:\n  - {name: a, type: cube, at: posA, colour: red}\n", 2,
+     "objects[0].colour", ["unknown field"]),
     ("objects:\n  - {name: a, type: cube, at: posA, yaw: left}\n", 2, "objects[0].yaw", ["number"]),
     ("objects:\n  - {name: a, type: cube, on: b}\n  - {name: b, type: cube, on: a}\n", 3,
      "objects[1].on", ["loops", "a -> b -> a"]),
@@ -83,7 +90,8 @@ def test_bad_scenes_say_what_and_where(text, line, field, words):
 
 def test_touching_objects_do_not_overlap():
     # two bases side by side, 4 cm wide each, centres 4 cm apart: they touch, no overlap
-    s = load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0}\n  - {name: b, type: base, x: 0.74, y: 0.0}\n")
+    s = load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0}\n"
+             "  - {name: b, type: base, x: 0.74, y: 0.0}\n")
     assert len(s) == 2
 
 
@@ -92,7 +100,8 @@ def test_rotated_footprints_are_checked():
     with pytest.raises(InputError, match="overlaps"):
         load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0, yaw: 1.5708}\n"
              "  - {name: b, type: cube, x: 0.77, y: 0.0}\n")
-    load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0}\n  - {name: b, type: cube, x: 0.77, y: 0.0}\n")
+    load("objects:\n  - {name: a, type: base, x: 0.7, y: 0.0}\n"
+         "  - {name: b, type: cube, x: 0.77, y: 0.0}\n")
 
 
 # ---- shelf boards and the supply spot (issue 8) -------------------------------------------------
@@ -110,9 +119,11 @@ def test_shelf_scene_has_a_board_and_a_supply_at_posC():
 
 def test_objects_over_a_board_stand_on_it_and_across_its_edge_are_refused():
     s = load(BOARD + "objects:\n  - {name: a, type: cube, x: 0.6, y: 0.4}\n"
-                     "  - {name: b, type: cube, on: a}\n  - {name: c, type: cube, x: 0.6, y: 0.1}\n")
+                     "  - {name: b, type: cube, on: a}\n"
+                     "  - {name: c, type: cube, x: 0.6, y: 0.1}\n")
     got = {o.name: o for o in s}
-    assert got["a"].support == "shelf" and got["a"].bottom == pytest.approx(T + 0.02 + scene.DROP_GAP)
+    assert got["a"].support == "shelf"
+    assert got["a"].bottom == pytest.approx(T + 0.02 + scene.DROP_GAP)
     assert got["b"].bottom == pytest.approx(got["a"].top + scene.DROP_GAP)
     assert got["c"].support == "table"
     with pytest.raises(InputError, match="across the edge of board 'shelf'"):
@@ -122,7 +133,8 @@ def test_objects_over_a_board_stand_on_it_and_across_its_edge_are_refused():
 @pytest.mark.parametrize("text, message", [
     (BOARD.replace("thickness: 0.02", "thickness: -1"), "must be positive"),
     (BOARD.replace("name: shelf", "name: posA"), "the name is taken"),
-    (BOARD.replace("center: [0.68, 0.45]", "center: [0.68, 0.55]"), "board 'shelf' is off the table"),
+    (BOARD.replace("center: [0.68, 0.45]", "center: [0.68, 0.55]"),
+     "board 'shelf' is off the table"),
     (BOARD.replace("}", ", colour: red}"), "unknown field 'colour'"),
     ("supply: {type: brick, at: posC}", "unknown type"),
     ("supply: {type: cube, at: posC, count: 0}", "count must be a whole number"),

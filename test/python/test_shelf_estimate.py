@@ -58,7 +58,8 @@ def test_stack_of_three_is_three_stacks(est):
 
 
 def test_full_2x2x2_block(est):
-    cubes = [cube(f"o{r}{c}{l}", r, c, l) for l in (1, 2) for r in (0, 1) for c in (0, 1)]
+    cubes = [cube(f"o{r}{c}{level}", r, c, level)
+             for level in (1, 2) for r in (0, 1) for c in (0, 1)]
     e = est.estimate(cubes)
     assert e.observed == ObservedArrangement(2, 2, 2, TOUCHING, TOUCHING)
     assert e.row_votes == (4, 0) and e.column_votes == (4, 0)
@@ -130,7 +131,8 @@ def test_object_off_the_board(est):
 def test_object_hanging_over_an_edge(est):
     e = bad(est, [cube("obj1", 0, 0), cube("obj2", 1, 0, dy=-0.03)])
     assert e.objects == ("obj2",)
-    assert "obj2 is off the shelf board: it hangs" in str(e) and "3.0 cm over the right edge" in str(e)
+    assert "obj2 is off the shelf board: it hangs" in str(e)
+    assert "3.0 cm over the right edge" in str(e)
 
 
 def test_overlapping_objects_are_both_named(est):

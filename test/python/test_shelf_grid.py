@@ -63,8 +63,8 @@ def test_a_single_object_grows_towards_the_roomier_side(board):
 
 
 def test_2x3_touching_grid(board):
-    p, _ = plan(board, A([2, 3, 1, 0, 0]), [at("obj1", X0, Y0), at("obj2", X0 + C, Y0),
-                                              at("obj3", X0, Y0 + C)], rows=2)
+    p, _ = plan(board, A([2, 3, 1, 0, 0]),
+                [at("obj1", X0, Y0), at("obj2", X0 + C, Y0), at("obj3", X0, Y0 + C)], rows=2)
     assert (p.rows, p.columns, p.stacks) == (2, 3, 1) and len(p.cells) == 6
     assert {c.occupied_by for c in p.cells} == {"", "obj1", "obj2", "obj3"}
 

@@ -1,4 +1,4 @@
-"""The simulated Kinect: organized, metric clouds in the optical frame, colours perception can use."""
+"""The simulated Kinect: organized, metric clouds (optical frame), colours perception can use."""
 import numpy as np
 import pytest
 
@@ -28,7 +28,8 @@ def frame(sim):
 
 
 def in_box(points, centre, half, zlo, zhi):
-    return ((np.abs(points[..., 0] - centre[0]) < half[0]) & (np.abs(points[..., 1] - centre[1]) < half[1])
+    return ((np.abs(points[..., 0] - centre[0]) < half[0])
+            & (np.abs(points[..., 1] - centre[1]) < half[1])
             & (points[..., 2] > zlo) & (points[..., 2] < zhi))
 
 
@@ -79,7 +80,8 @@ def test_objects_and_table_have_distinct_colours(sim, frame):
         sel = in_box(pts, (x, y), (0.015, 0.015), TABLE + 0.025, TABLE + 0.06)
         assert sel.sum() > 30, name
         means[name] = frame.rgb[sel].mean(axis=0)
-    assert np.argmax(means["cube"]) == 0 and np.argmax(means["base"]) == 2 and np.argmax(means["roof"]) == 1
+    assert np.argmax(means["cube"]) == 0 and np.argmax(means["base"]) == 2
+    assert np.argmax(means["roof"]) == 1
     names = list(means)
     for i, a in enumerate(names):
         for b in names[i + 1:]:

@@ -1,4 +1,4 @@
-"""The robot and cell models: committed URDFs are what the generator makes; numbers from the docs."""
+"""The robot and cell models: the committed URDFs are the generator's; numbers from the docs."""
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -24,8 +24,9 @@ def test_committed_urdfs_are_up_to_date():
 
 def test_arm_joint_limits_match_the_kinematics_doc():
     js = joints()
-    expect = {"s0": (-1.70168, 1.70168, 1.5), "s1": (-2.147, 1.047, 1.5), "e0": (-3.05418, 3.05418, 1.5),
-              "e1": (-0.05, 2.618, 1.5), "w0": (-3.059, 3.059, 4.0), "w1": (-1.5708, 2.094, 4.0),
+    expect = {"s0": (-1.70168, 1.70168, 1.5), "s1": (-2.147, 1.047, 1.5),
+              "e0": (-3.05418, 3.05418, 1.5), "e1": (-0.05, 2.618, 1.5),
+              "w0": (-3.059, 3.059, 4.0), "w1": (-1.5708, 2.094, 4.0),
               "w2": (-3.059, 3.059, 4.0)}
     for side in ("left", "right"):
         for s, (lo, hi, v) in expect.items():
@@ -40,7 +41,8 @@ def test_tree_has_head_pan_tool_frames_and_claw_fingers():
     js = joints()
     assert js["head_pan"].get("type") == "revolute"
     assert js["torso_t0"].get("type") == "fixed"
-    for name, parent in (("left_endpoint", "left_gripper_base"), ("right_endpoint", "right_gripper_base")):
+    for name, parent in (("left_endpoint", "left_gripper_base"),
+                         ("right_endpoint", "right_gripper_base")):
         assert js[name].find("parent").get("link") == parent
     assert js["left_endpoint"].find("child").get("link") == "left_gripper"
     assert js["right_endpoint"].find("child").get("link") == "right_gripper"

@@ -105,8 +105,10 @@ class PerceptionOnSimulatorTest(unittest.TestCase):
             # Heights and levels are all seen; of the footprint, the long side is, the short one
             # is partly hidden by what stands on the object (or, for the roof, by its own ridge).
             self.assertAlmostEqual(o.size.z, t.size.z, delta=0.01, msg=t.name)
-            self.assertAlmostEqual(o.pose.pose.position.z, t.pose.pose.position.z, delta=0.01, msg=t.name)
-            self.assertAlmostEqual(footprint(o.size)[0], footprint(t.size)[0], delta=0.01, msg=t.name)
+            self.assertAlmostEqual(o.pose.pose.position.z, t.pose.pose.position.z, delta=0.01,
+                                   msg=t.name)
+            self.assertAlmostEqual(footprint(o.size)[0], footprint(t.size)[0], delta=0.01,
+                                   msg=t.name)
             self.assertLessEqual(footprint(o.size)[1], footprint(t.size)[1] + 0.01, msg=t.name)
 
 

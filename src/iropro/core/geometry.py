@@ -45,7 +45,8 @@ def _unit(q: Sequence[float]) -> np.ndarray:
     q = np.asarray(q, dtype=float)
     n = np.linalg.norm(q)
     if not np.isfinite(n) or n < 1e-9:
-        raise ValueError(f"orientation {tuple(q)} is not a rotation (zero or non-finite quaternion)")
+        raise ValueError(f"orientation {tuple(q)} is not a rotation "
+                         "(zero or non-finite quaternion)")
     return q / n
 
 

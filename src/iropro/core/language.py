@@ -23,7 +23,7 @@ def fact(vocabulary: Vocabulary, literal: Predicate) -> str:
 
 
 def facts(vocabulary: Vocabulary, literals: Iterable[Predicate]) -> List[str]:
-    return [vocabulary.english(l) for l in literals]
+    return [vocabulary.english(literal) for literal in literals]
 
 
 def and_list(items: Sequence[str]) -> str:
@@ -141,4 +141,3 @@ def to_objects(literal: Predicate, names: Iterable[str], where: str) -> Predicat
                             f"{', '.join(known.values()) or 'none: detect the initial state'})")
         out.append(n)
     return Predicate(literal.name, tuple(out), literal.negated)
-

@@ -20,3 +20,16 @@ from .grid import GridCell, GridError, GridPlan, GridPlanner
 from .posterior import (ArrangementPosterior, Belief, InferenceError, RankedArrangement,
                         Specification, TOP_K)
 from .prior import ArrangementPrior, ArrangementSpace, dataset_distribution
+
+# The package's public names (re-exported from its modules; the tests, benches and nodes import
+# them from iropro.shelf).
+__all__ = [
+    'APART', 'COLUMN_GAP', 'COLUMNS', 'PARAMETERS', 'ROW_GAP', 'ROWS', 'STACKS', 'TOUCHING',
+    'Arrangement', 'ArrangementError', 'Bounds', 'ObservedArrangement', 'enumerate_arrangements',
+    'ShelfConfig', 'load_config',
+    'ArrangementEstimator', 'Placement', 'PlacementError', 'ShelfBoard', 'ShelfEstimate',
+    'GridCell', 'GridError', 'GridPlan', 'GridPlanner',
+    'ArrangementPosterior', 'Belief', 'InferenceError', 'RankedArrangement', 'Specification',
+    'TOP_K',
+    'ArrangementPrior', 'ArrangementSpace', 'dataset_distribution',
+]

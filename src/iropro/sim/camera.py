@@ -78,7 +78,8 @@ class Kinect:
         self.intrinsics = full.scaled(width or full.width, height or full.height)
         link, optical = mount_pose(camera_cfg)
         self.T_base_optical = _matrix(*link) @ _matrix(*optical)
-        self.renderer = pybullet.ER_BULLET_HARDWARE_OPENGL if hardware_gl else pybullet.ER_TINY_RENDERER
+        self.renderer = (pybullet.ER_BULLET_HARDWARE_OPENGL if hardware_gl
+                         else pybullet.ER_TINY_RENDERER)
         # OpenGL's eye looks down its -z with y up: flip the optical frame's y and z.
         T_gl = self.T_base_optical @ np.diag([1.0, -1.0, -1.0, 1.0])
         self._view = np.linalg.inv(T_gl).T.reshape(-1).tolist()          # column-major

@@ -26,7 +26,7 @@ from . import model
 
 CLAW_CLOSING_MARGIN = 0.0005     # m: the command must be this much tighter than the fingers
 CLAW_RELEASE_MARGIN = 0.001      # m: ... or this much wider than the held opening to let go
-NORMAL_ACROSS = 0.5              # cos 60 deg: a contact pushes across the jaw, not on a fingertip end
+NORMAL_ACROSS = 0.5              # cos 60 deg: contacts push across the jaw, not on a fingertip end
 
 SETTLE_MIN_TIME = 0.05           # s after a command before the fingers count as stopped
 SETTLE_SPEED = 0.002             # m/s
@@ -58,8 +58,9 @@ class _Holder:
         op, oq = p.getBasePositionAndOrientation(obj.body)
         inv_p, inv_q = p.invertTransform(lp, lq)
         rel_p, rel_q = p.multiplyTransforms(inv_p, inv_q, op, oq)
-        self._constraint = p.createConstraint(self.robot.body, link, obj.body, -1, pybullet.JOINT_FIXED,
-                                              (0, 0, 0), rel_p, (0, 0, 0), rel_q, (0, 0, 0, 1))
+        self._constraint = p.createConstraint(self.robot.body, link, obj.body, -1,
+                                              pybullet.JOINT_FIXED, (0, 0, 0), rel_p, (0, 0, 0),
+                                              rel_q, (0, 0, 0, 1))
         p.changeConstraint(self._constraint, maxForce=200.0)
         for name in self.contact_links:
             p.setCollisionFilterPair(self.robot.body, obj.body, self.robot.body_link(name), -1, 0)
@@ -72,7 +73,8 @@ class _Holder:
         obj = self.world.objects.get(self.held)
         if obj is not None:
             for name in self.contact_links:
-                p.setCollisionFilterPair(self.robot.body, obj.body, self.robot.body_link(name), -1, 1)
+                p.setCollisionFilterPair(self.robot.body, obj.body, self.robot.body_link(name),
+                                         -1, 1)
         self._constraint = None
         self.held = None
 
@@ -157,7 +159,7 @@ class Claw(_Holder):
         """The object both fingers press on from inside the jaw, if any."""
         p, robot = self.world.p, self.robot
         _, gq = robot.link_pose(self.attach_link)
-        across = rotation_matrix(gq)[:, 1]                       # the jaw closes along the gripper's y
+        across = rotation_matrix(gq)[:, 1]      # the jaw closes along the gripper's y
         touched = []
         for finger, outward in zip(self.fingers, (across, -across)):
             bodies = set()

@@ -123,7 +123,8 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
         raise doc.error("", "a scene file must be a mapping with an 'objects' list")
     for key in data:
         if key not in TOP_FIELDS:
-            raise doc.error(str(key), f"unknown field (a scene has: {', '.join(sorted(TOP_FIELDS))})")
+            raise doc.error(str(key),
+                            f"unknown field (a scene has: {', '.join(sorted(TOP_FIELDS))})")
     raw = data.get("objects") or []
     if not isinstance(raw, list):
         raise doc.error("objects", "must be a list of objects (each '- name: ...')")
@@ -143,18 +144,22 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
         if not isinstance(name, str) or not name.strip():
             raise doc.error(f"{f}.name", f"{label}: every object needs a name (a string)")
         if name in entries:
+            first = doc.line(f"objects[{entries[name][0]}]")
             raise doc.error(f"{f}.name", f"object '{name}': the name is used twice "
-                                         f"(first at line {doc.line(f'objects[{entries[name][0]}]')})")
+                                         f"(first at line {first})")
         if name in cell.positions:
             raise doc.error(f"{f}.name", f"object '{name}': the name is a table position")
         kind = entry.get("type")
         if kind not in cell.object_types:
             raise doc.error(f"{f}.type", f"object '{name}': unknown type {kind!r} "
                                          f"(known: {', '.join(cell.object_types)})")
-        where = [k for k in ("at", "on") if k in entry] + (["x/y"] if ("x" in entry or "y" in entry) else [])
+        where = [k for k in ("at", "on") if k in entry]
+        if "x" in entry or "y" in entry:
+            where.append("x/y")
         if len(where) != 1:
             raise doc.error(f, f"object '{name}': give exactly one of 'at: <position>', "
-                               f"'on: <object>' or 'x:' and 'y:' (got {', '.join(where) or 'none'})")
+                               "'on: <object>' or 'x:' and 'y:' "
+                               f"(got {', '.join(where) or 'none'})")
         entries[name] = (i, entry)
 
     placed: Dict[str, PlacedObject] = {}
@@ -172,7 +177,8 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
             support_name = entry["on"]
             if support_name not in entries:
                 raise doc.error(f"{f}.on", f"object '{name}' is on a missing support "
-                                           f"{support_name!r} (no object of that name in the scene)")
+                                           f"{support_name!r} "
+                                           "(no object of that name in the scene)")
             if support_name == name or support_name in chain:
                 raise doc.error(f"{f}.on", f"object '{name}': the 'on' chain loops back "
                                            f"({' -> '.join(chain + (name, support_name))})")
@@ -196,7 +202,8 @@ def parse(doc: yamlio.YamlDoc, cell) -> Scene:
             else:
                 for k in ("x", "y"):
                     if k not in entry:
-                        raise doc.error(f, f"object '{name}': '{k}' is missing (x and y go together)")
+                        raise doc.error(f, f"object '{name}': '{k}' is missing "
+                                           "(x and y go together)")
                 x = _number(doc, entry["x"], f"{f}.x", name)
                 y = _number(doc, entry["y"], f"{f}.y", name)
                 support = "table"

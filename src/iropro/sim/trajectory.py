@@ -64,7 +64,8 @@ class Feedback:
 class TrajectoryFollower:
     """One arm: validate goals, produce rate-limited setpoints, report outcome and feedback."""
 
-    IDLE, ACTIVE, SUCCEEDED, ABORTED, CANCELLED = "idle", "active", "succeeded", "aborted", "cancelled"
+    IDLE, ACTIVE, SUCCEEDED, ABORTED, CANCELLED = (
+        "idle", "active", "succeeded", "aborted", "cancelled")
 
     def __init__(self, joint_names, lower, upper, max_velocity):
         self.joint_names = list(joint_names)
@@ -126,12 +127,14 @@ class TrajectoryFollower:
             for j, name in enumerate(self.joint_names):
                 q = pt.positions[j]
                 if q < self.lower[j] - POSITION_SLACK or q > self.upper[j] + POSITION_SLACK:
-                    raise GoalRejected(INVALID_GOAL, f"point {k}: {name} = {q:.4f} rad is outside "
-                                                     f"its limits [{self.lower[j]:.4f}, {self.upper[j]:.4f}]")
-                if pt.velocities is not None and abs(pt.velocities[j]) > self.max_velocity[j] * VELOCITY_SLACK:
-                    raise GoalRejected(INVALID_GOAL, f"point {k}: {name} velocity "
-                                                     f"{pt.velocities[j]:.3f} rad/s exceeds its limit "
-                                                     f"{self.max_velocity[j]:.3f}")
+                    raise GoalRejected(INVALID_GOAL,
+                                       f"point {k}: {name} = {q:.4f} rad is outside its limits "
+                                       f"[{self.lower[j]:.4f}, {self.upper[j]:.4f}]")
+                if (pt.velocities is not None
+                        and abs(pt.velocities[j]) > self.max_velocity[j] * VELOCITY_SLACK):
+                    raise GoalRejected(INVALID_GOAL,
+                                       f"point {k}: {name} velocity {pt.velocities[j]:.3f} rad/s "
+                                       f"exceeds its limit {self.max_velocity[j]:.3f}")
         prev_q, prev_t = current, 0.0
         for k, pt in enumerate(points):
             dt = pt.time - prev_t
@@ -148,12 +151,14 @@ class TrajectoryFollower:
             prev_q, prev_t = pt.positions, pt.time
         start = goal.start_time if goal.start_time > 0 else now
         if start + points[-1].time < now - 1e-6:
-            raise GoalRejected(OLD_HEADER_TIMESTAMP, f"the trajectory ended {now - start - points[-1].time:.3f} s "
-                                                     "ago (header stamp too old)")
+            raise GoalRejected(OLD_HEADER_TIMESTAMP,
+                               f"the trajectory ended {now - start - points[-1].time:.3f} s "
+                               "ago (header stamp too old)")
         tol_names = list(goal.path_tolerance) + list(goal.goal_tolerance)
         for n in tol_names:
             if n not in self.joint_names:
-                raise GoalRejected(INVALID_JOINTS, f"tolerance for joint {n}, which is not a joint of this arm")
+                raise GoalRejected(INVALID_JOINTS,
+                                   f"tolerance for joint {n}, which is not a joint of this arm")
         return Goal(list(self.joint_names), points, start, dict(goal.path_tolerance),
                     dict(goal.goal_tolerance), goal.goal_time_tolerance)
 
@@ -191,7 +196,8 @@ class TrajectoryFollower:
                 s = (t - prev.time) / h if h > 0 else 1.0
                 s = min(max(s, 0.0), 1.0)
                 if prev.velocities is not None and pt.velocities is not None:
-                    p0, p1, v0, v1 = prev.positions, pt.positions, prev.velocities * h, pt.velocities * h
+                    p0, p1 = prev.positions, pt.positions
+                    v0, v1 = prev.velocities * h, pt.velocities * h
                     h00, h10 = 2 * s ** 3 - 3 * s ** 2 + 1, s ** 3 - 2 * s ** 2 + s
                     h01, h11 = -2 * s ** 3 + 3 * s ** 2, s ** 3 - s ** 2
                     q = h00 * p0 + h10 * v0 + h01 * p1 + h11 * v1
@@ -241,12 +247,14 @@ class TrajectoryFollower:
             if ok and np.allclose(self._setpoint, final, atol=1e-9):
                 self.state = self.SUCCEEDED
                 self.message = "reached the goal"
-            elif t > end + (g.goal_time_tolerance or DEFAULT_GOAL_TIME) + self._catch_up_time(actual):
+            elif t > (end + (g.goal_time_tolerance or DEFAULT_GOAL_TIME)
+                      + self._catch_up_time(actual)):
                 j = int(np.argmax(errs))
                 self.state = self.ABORTED
                 self.error_code = GOAL_TOLERANCE_VIOLATED
                 self.message = (f"{self.joint_names[j]} is {errs[j]:.4f} rad from the goal "
-                                f"{(g.goal_time_tolerance or DEFAULT_GOAL_TIME):.2f} s after the end")
+                                f"{(g.goal_time_tolerance or DEFAULT_GOAL_TIME):.2f} s "
+                                "after the end")
             v = np.zeros(len(self.joint_names))
         return self._setpoint, v
 
@@ -260,7 +268,8 @@ class TrajectoryFollower:
             return None
         actual = np.asarray(actual, float)
         return Feedback(list(self.joint_names), self._desired.copy(), actual,
-                        self._desired - actual, self._desired_v.copy(), np.asarray(actual_velocity, float))
+                        self._desired - actual, self._desired_v.copy(),
+                        np.asarray(actual_velocity, float))
 
     def hold(self, position):
         """Hold a position (e.g. after teaching moved the arm) with no goal active."""
