@@ -22,9 +22,8 @@ UprightBox canonicalize(const UprightBox& in) {
   return box;
 }
 
-Landmark makeLandmark(const std::string& name, const std::string& kind, const std::string& type,
-                      const UprightBox& box, const std::string& frame, float r, float g, float b,
-                      uint32_t points) {
+Landmark makeLandmark(const std::string& name, const std::string& kind, const std::string& type, const UprightBox& box,
+                      const std::string& frame, float r, float g, float b, uint32_t points) {
   Landmark lm;
   lm.name = name;
   lm.kind = kind;

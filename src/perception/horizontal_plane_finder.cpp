@@ -17,8 +17,8 @@ namespace perception {
 namespace {
 
 // Least-squares plane through `indices` (smallest eigenvector of their covariance).
-bool fitPlane(const Cloud& cloud, const pcl::Indices& indices, const Eigen::Vector3f& up,
-              Eigen::Vector3f& normal, float& offset) {
+bool fitPlane(const Cloud& cloud, const pcl::Indices& indices, const Eigen::Vector3f& up, Eigen::Vector3f& normal,
+              float& offset) {
   if (indices.size() < 3) return false;
   EIGEN_ALIGN16 Eigen::Matrix3f cov;
   Eigen::Vector4f centroid;
@@ -33,8 +33,8 @@ bool fitPlane(const Cloud& cloud, const pcl::Indices& indices, const Eigen::Vect
   return true;
 }
 
-pcl::Indices within(const Cloud& cloud, const pcl::Indices& candidates, const Eigen::Vector3f& n,
-                    float offset, float band) {
+pcl::Indices within(const Cloud& cloud, const pcl::Indices& candidates, const Eigen::Vector3f& n, float offset,
+                    float band) {
   pcl::Indices out;
   out.reserve(candidates.size());
   for (const auto i : candidates) {
@@ -46,16 +46,16 @@ pcl::Indices within(const Cloud& cloud, const pcl::Indices& candidates, const Ei
 
 }  // namespace
 
-bool HorizontalPlaneFinder::find(const Cloud& cloud, const pcl::Indices& candidates,
-                                 PlaneFit& plane, std::string* why) const {
+bool HorizontalPlaneFinder::find(const Cloud& cloud, const pcl::Indices& candidates, PlaneFit& plane,
+                                 std::string* why) const {
   auto fail = [&](const std::string& reason) {
     if (why) *why = reason;
     return false;
   };
   if (candidates.size() < min_inliers_ || candidates.size() < 3) {
     std::ostringstream os;
-    os << "only " << candidates.size() << " points to search for a plane in, fewer than the "
-       << min_inliers_ << " a table needs";
+    os << "only " << candidates.size() << " points to search for a plane in, fewer than the " << min_inliers_
+       << " a table needs";
     return fail(os.str());
   }
 
@@ -88,8 +88,8 @@ bool HorizontalPlaneFinder::find(const Cloud& cloud, const pcl::Indices& candida
   sac.segment(sample_inliers, coefficients);
   if (coefficients.values.size() != 4 || sample_inliers.indices.size() < 3) {
     std::ostringstream os;
-    os << "no plane within " << max_angle_ * 180.0 / M_PI << " deg of horizontal among "
-       << candidates.size() << " points";
+    os << "no plane within " << max_angle_ * 180.0 / M_PI << " deg of horizontal among " << candidates.size()
+       << " points";
     return fail(os.str());
   }
 
@@ -130,14 +130,14 @@ bool HorizontalPlaneFinder::find(const Cloud& cloud, const pcl::Indices& candida
   const float angle = std::acos(std::min(1.0f, std::fabs(n.dot(up_))));
   if (angle > max_angle_) {
     std::ostringstream os;
-    os << "the largest plane is tilted " << angle * 180.0 / M_PI << " deg, more than the "
-       << max_angle_ * 180.0 / M_PI << " deg allowed";
+    os << "the largest plane is tilted " << angle * 180.0 / M_PI << " deg, more than the " << max_angle_ * 180.0 / M_PI
+       << " deg allowed";
     return fail(os.str());
   }
   if (inliers.size() < min_inliers_) {
     std::ostringstream os;
-    os << "the largest horizontal plane has " << inliers.size() << " points, fewer than the "
-       << min_inliers_ << " a table needs";
+    os << "the largest horizontal plane has " << inliers.size() << " points, fewer than the " << min_inliers_
+       << " a table needs";
     return fail(os.str());
   }
   plane.normal = n;

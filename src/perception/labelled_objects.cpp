@@ -9,10 +9,8 @@
 namespace iropro {
 namespace perception {
 
-std::vector<LabelledObject> labelledObjects(const Cloud& cloud,
-                                            const pcl::PointCloud<pcl::Label>& labels,
-                                            const TableModel& table, const TabletopParams& params,
-                                            bool has_color) {
+std::vector<LabelledObject> labelledObjects(const Cloud& cloud, const pcl::PointCloud<pcl::Label>& labels,
+                                            const TableModel& table, const TabletopParams& params, bool has_color) {
   std::map<std::uint32_t, LabelledObject> by_id;
   std::map<std::uint32_t, pcl::Indices> candidates;
   const std::size_t n = std::min(cloud.size(), labels.size());
@@ -25,8 +23,8 @@ std::vector<LabelledObject> labelledObjects(const Cloud& cloud,
     ++o.labelled_points;
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
-    if (p.x < params.crop_x_min || p.x > params.crop_x_max || p.y < params.crop_y_min ||
-        p.y > params.crop_y_max || p.z < params.crop_z_min || p.z > params.crop_z_max)
+    if (p.x < params.crop_x_min || p.x > params.crop_x_max || p.y < params.crop_y_min || p.y > params.crop_y_max ||
+        p.z < params.crop_z_min || p.z > params.crop_z_max)
       continue;
     candidates[l / 10].push_back(static_cast<pcl::index_t>(i));
   }

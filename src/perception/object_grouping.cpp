@@ -76,8 +76,7 @@ std::vector<int> ConvexPatchGrouper::groupDirect(const PatchGraph& graph, int& c
     const SurfacePatch& a = graph.patches[e.first];
     const SurfacePatch& b = graph.patches[e.second];
     if (!a.valid || !b.valid) continue;
-    if (color_threshold_ > 0 &&
-        chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold_)
+    if (color_threshold_ > 0 && chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold_)
       continue;
     if (convex(a, b)) sets.unite(e.first, e.second);
   }
@@ -152,10 +151,8 @@ std::vector<int> ConvexPatchGrouper::groupWithPcl(const PatchGraph& graph, int& 
   std::multimap<std::uint32_t, std::uint32_t> adjacency;
   for (const auto& e : graph.edges) {
     if (!graph.patches[e.first].valid || !graph.patches[e.second].valid) continue;
-    adjacency.emplace(static_cast<std::uint32_t>(e.first + 1),
-                      static_cast<std::uint32_t>(e.second + 1));
-    adjacency.emplace(static_cast<std::uint32_t>(e.second + 1),
-                      static_cast<std::uint32_t>(e.first + 1));
+    adjacency.emplace(static_cast<std::uint32_t>(e.first + 1), static_cast<std::uint32_t>(e.second + 1));
+    adjacency.emplace(static_cast<std::uint32_t>(e.second + 1), static_cast<std::uint32_t>(e.first + 1));
   }
 
   if (!supervoxels.empty()) {
@@ -199,8 +196,7 @@ static void attachInvalid(const PatchGraph& graph, std::vector<int>& group, floa
         if (group[t.first] < 0 || t.second <= best_weight) continue;
         const SurfacePatch& a = graph.patches[i];
         const SurfacePatch& b = graph.patches[t.first];
-        if (color_threshold > 0 &&
-            chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold)
+        if (color_threshold > 0 && chromaDistance(a.chroma, a.brightness, b.chroma, b.brightness) > color_threshold)
           continue;
         best = group[t.first];
         best_weight = t.second;
@@ -213,9 +209,8 @@ static void attachInvalid(const PatchGraph& graph, std::vector<int>& group, floa
   }
 }
 
-std::vector<pcl::Indices> pointsOfGroups(
-    const PatchGraph& graph, const std::vector<int>& group, int count,
-    const std::vector<std::pair<pcl::index_t, int>>& moves) {
+std::vector<pcl::Indices> pointsOfGroups(const PatchGraph& graph, const std::vector<int>& group, int count,
+                                         const std::vector<std::pair<pcl::index_t, int>>& moves) {
   std::vector<pcl::Indices> out(count > 0 ? count : 0);
   // Moved points: a look-up table over the range of their indices.
   pcl::index_t lo = std::numeric_limits<pcl::index_t>::max(), hi = -1;
@@ -243,8 +238,7 @@ std::vector<pcl::Indices> pointsOfGroups(
   return out;
 }
 
-std::vector<pcl::Indices> EuclideanGrouper::group(const Cloud& cloud,
-                                                  const pcl::Indices& points) const {
+std::vector<pcl::Indices> EuclideanGrouper::group(const Cloud& cloud, const pcl::Indices& points) const {
   std::vector<pcl::Indices> out;
   if (points.empty()) return out;
   // Clusters of voxel centroids (half the tolerance wide), then every point with its voxel.

@@ -36,8 +36,7 @@ bool loadTabletopParamsFile(const std::string& path, TabletopParams& params, std
     const std::string name = kv.first.as<std::string>();
     if (!kv.second.IsScalar()) return fail(line, name + ": expected a single value");
     std::string message;
-    if (!setTabletopParam(updated, name, kv.second.as<std::string>(), &message))
-      return fail(line, message);
+    if (!setTabletopParam(updated, name, kv.second.as<std::string>(), &message)) return fail(line, message);
   }
   std::string message;
   if (!validateTabletopParams(updated, &message)) return fail(0, message);

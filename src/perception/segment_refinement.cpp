@@ -109,9 +109,8 @@ int relabelConnected(const PatchGraph& graph, std::vector<int>& group) {
   return next;
 }
 
-int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
-                         std::vector<int>& group, int count,
-                         std::vector<std::pair<pcl::index_t, int>>* moves) const {
+int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table, std::vector<int>& group,
+                         int count, std::vector<std::pair<pcl::index_t, int>>* moves) const {
   const int n = static_cast<int>(graph.patches.size());
   const float cos_tilt = std::cos(max_tilt_);
   std::vector<std::vector<int>> members(count);
@@ -123,7 +122,7 @@ int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const Tabl
   const auto nb = neighbourLists(graph);
   std::vector<int> result = group;
   std::vector<std::pair<pcl::index_t, int>> pending;  // (point, target patch)
-  int next = count;  // new labels beyond the old ones; renumbered at the end
+  int next = count;                                   // new labels beyond the old ones; renumbered at the end
   bool changed = false;
   for (int g = 0; g < count; ++g) {
     // Horizontal patches of the group, by height, chained into levels 1 cm apart at most.
@@ -135,7 +134,11 @@ int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const Tabl
     }
     if (flat.size() < 2) continue;
     std::sort(flat.begin(), flat.end(), [&](int a, int b) { return height[a] < height[b]; });
-    struct Level { float height; std::size_t points; ConvexPolygon hull; };
+    struct Level {
+      float height;
+      std::size_t points;
+      ConvexPolygon hull;
+    };
     std::vector<Level> levels;
     for (std::size_t k = 0; k < flat.size();) {
       std::size_t end = k + 1;
@@ -237,9 +240,8 @@ int StackSplitter::split(const Cloud& cloud, const PatchGraph& graph, const Tabl
   return split_count;
 }
 
-int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph,
-                           const Eigen::Vector3f& viewpoint, std::vector<int>& group,
-                           int count) const {
+int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph, const Eigen::Vector3f& viewpoint,
+                           std::vector<int>& group, int count) const {
   if (!cloud.isOrganized() || count < 2) return count;
   const int n = static_cast<int>(graph.patches.size());
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
@@ -362,8 +364,7 @@ int OcclusionMerger::merge(const Cloud& cloud, const PatchGraph& graph,
             best_b = j;
           }
         }
-      if (best_a >= 0 && hiddenGap(fa, best_a, best_b, fa.group, fb.group))
-        sets.unite(fa.group, fb.group);
+      if (best_a >= 0 && hiddenGap(fa, best_a, best_b, fa.group, fb.group)) sets.unite(fa.group, fb.group);
     }
   }
   const int merged = applyUnion(sets, group, count);
@@ -410,8 +411,7 @@ int ContainerMerger::merge(const Cloud& cloud, const PatchGraph& graph, const Ta
     if (convexity[g] / weight[g] > -min_concavity_) continue;
     int best = -1, best_weight = 0;
     for (const auto& kv : touch) {
-      const int other = kv.first.first == g ? kv.first.second
-                                            : (kv.first.second == g ? kv.first.first : -1);
+      const int other = kv.first.first == g ? kv.first.second : (kv.first.second == g ? kv.first.first : -1);
       if (other < 0 || std::fabs(top[other] - top[g]) > top_tolerance_) continue;
       if (kv.second > best_weight) {
         best = other;
@@ -423,8 +423,7 @@ int ContainerMerger::merge(const Cloud& cloud, const PatchGraph& graph, const Ta
   return applyUnion(sets, group, count);
 }
 
-std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& cloud,
-                                                                const PatchGraph& graph,
+std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& cloud, const PatchGraph& graph,
                                                                 const std::vector<int>& group) const {
   std::vector<std::pair<pcl::index_t, int>> moves;
   const int n = static_cast<int>(graph.patches.size());
@@ -436,7 +435,10 @@ std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& clo
       if (group[e.first] >= 0 && group[e.first] != group[i]) seam = true;
     if (!seam) continue;
     // Planes of the flat patches around (and of this one, if flat), with their groups.
-    struct Plane { Eigen::Vector3f normal, centroid; int group, patch; };
+    struct Plane {
+      Eigen::Vector3f normal, centroid;
+      int group, patch;
+    };
     std::vector<Plane> planes;
     auto consider = [&](int j) {
       const SurfacePatch& q = graph.patches[j];
@@ -488,8 +490,8 @@ std::vector<std::pair<pcl::index_t, int>> CreaseRefiner::refine(const Cloud& clo
   return moves;
 }
 
-int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
-                    std::size_t min_points, float color_threshold) {
+int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count, std::size_t min_points,
+                    float color_threshold) {
   if (count < 2) return count;
   std::vector<std::size_t> size(count, 0);
   std::vector<Eigen::Vector3f> chroma(count, Eigen::Vector3f::Zero());
@@ -533,8 +535,8 @@ int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
     int best = -1, best_weight = 0;
     for (const auto& kv : weight) {
       if (kv.second <= best_weight) continue;
-      if (color_threshold > 0 && chromaDistance(chroma[g], brightness[g], chroma[kv.first],
-                                                brightness[kv.first]) > color_threshold)
+      if (color_threshold > 0 &&
+          chromaDistance(chroma[g], brightness[g], chroma[kv.first], brightness[kv.first]) > color_threshold)
         continue;
       best = kv.first;
       best_weight = kv.second;

@@ -10,10 +10,9 @@ namespace perception {
 namespace {
 
 cv::Vec3b paletteColor(std::size_t k) {
-  static const cv::Vec3b colors[] = {
-      {60, 60, 230},  {60, 200, 60},  {230, 120, 40}, {40, 200, 230}, {200, 60, 200},
-      {230, 230, 60}, {120, 60, 160}, {60, 140, 240}, {160, 220, 120}, {240, 160, 160},
-      {90, 160, 90},  {200, 200, 200}};
+  static const cv::Vec3b colors[] = {{60, 60, 230},   {60, 200, 60},   {230, 120, 40}, {40, 200, 230},
+                                     {200, 60, 200},  {230, 230, 60},  {120, 60, 160}, {60, 140, 240},
+                                     {160, 220, 120}, {240, 160, 160}, {90, 160, 90},  {200, 200, 200}};
   return colors[k % (sizeof(colors) / sizeof(colors[0]))];
 }
 
@@ -60,8 +59,8 @@ cv::Mat drawSegmentation(const Cloud& cloud, const SegmentationOutput& out, bool
     }
   }
   const std::string status = statusName(out.status);
-  cv::putText(image, status + ": " + std::to_string(out.objects.size()) + " objects",
-              cv::Point(8, 22), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1);
+  cv::putText(image, status + ": " + std::to_string(out.objects.size()) + " objects", cv::Point(8, 22),
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(255, 255, 255), 1);
   return image;
 }
 

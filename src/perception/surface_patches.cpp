@@ -45,8 +45,7 @@ void collectEdges(std::vector<std::uint64_t>& keys, PatchGraph& graph) {
   for (std::size_t k = 0; k < keys.size();) {
     std::size_t end = k;
     while (end < keys.size() && keys[end] == keys[k]) ++end;
-    graph.edges.emplace_back(static_cast<int>(keys[k] >> 32),
-                             static_cast<int>(keys[k] & 0xffffffffu));
+    graph.edges.emplace_back(static_cast<int>(keys[k] >> 32), static_cast<int>(keys[k] & 0xffffffffu));
     graph.edge_weights.push_back(static_cast<int>(end - k));
     k = end;
   }
@@ -67,14 +66,12 @@ Eigen::Vector3f chromaOf(const PointT& p, float& brightness) {
 
 }  // namespace
 
-float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b,
-                     float brightness_b) {
+float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b, float brightness_b) {
   if (brightness_a < kMinBrightness || brightness_b < kMinBrightness) return 0.0f;
   return (a - b).norm();
 }
 
-void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint,
-                          SurfacePatch& patch) {
+void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint, SurfacePatch& patch) {
   patch.valid = false;
   if (patch.indices.empty()) return;
   Eigen::Vector3f chroma_sum = Eigen::Vector3f::Zero();
@@ -174,8 +171,7 @@ PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& 
     const int u = i % width, v = i / width;
     if (u + 1 < width && (u + 1) / block_ != u / block_) {
       const int s = slot[i + 1];
-      if (s >= 0 && patch_of[s] != patch_of[k] && close(i, i + 1))
-        keys.push_back(edgeKey(patch_of[k], patch_of[s]));
+      if (s >= 0 && patch_of[s] != patch_of[k] && close(i, i + 1)) keys.push_back(edgeKey(patch_of[k], patch_of[s]));
     }
     if (v + 1 < height && (v + 1) / block_ != v / block_) {
       const int s = slot[i + width];
@@ -192,7 +188,10 @@ PatchGraph OrganizedPatchBuilder::build(const Cloud& cloud, const pcl::Indices& 
 VoxelBins binPoints(const Cloud& cloud, const pcl::Indices& points, float voxel) {
   VoxelBins bins;
   if (points.empty() || !(voxel > 0)) return bins;
-  struct Keyed { std::int64_t key; pcl::index_t index; };
+  struct Keyed {
+    std::int64_t key;
+    pcl::index_t index;
+  };
   std::vector<Keyed> keyed;
   keyed.reserve(points.size());
   const float inv = 1.0f / voxel;
@@ -242,8 +241,7 @@ PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& poin
   const int n = static_cast<int>(nodes.size());
 
   auto cellOf = [&](const PointT& p) {
-    return Eigen::Vector3i(static_cast<int>(std::floor(p.x / cell_)),
-                           static_cast<int>(std::floor(p.y / cell_)),
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x / cell_)), static_cast<int>(std::floor(p.y / cell_)),
                            static_cast<int>(std::floor(p.z / cell_)));
   };
   std::vector<Eigen::Vector3i> cells(n);
@@ -289,8 +287,7 @@ PatchGraph VoxelPatchBuilder::build(const Cloud& cloud, const pcl::Indices& poin
   }
   std::vector<std::uint64_t> keys;
   for (const auto& c : crossing)
-    if (patch_of[c.first] != patch_of[c.second])
-      keys.push_back(edgeKey(patch_of[c.first], patch_of[c.second]));
+    if (patch_of[c.first] != patch_of[c.second]) keys.push_back(edgeKey(patch_of[c.first], patch_of[c.second]));
   collectEdges(keys, graph);
   for (auto& patch : graph.patches) computePatchGeometry(cloud, viewpoint_, patch);
   return graph;

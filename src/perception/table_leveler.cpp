@@ -7,8 +7,7 @@
 namespace iropro {
 namespace perception {
 
-bool TableLeveler::estimate(const Cloud& cloud, Eigen::Isometry3f& cloud_to_level,
-                            std::string* why) const {
+bool TableLeveler::estimate(const Cloud& cloud, Eigen::Isometry3f& cloud_to_level, std::string* why) const {
   pcl::Indices finite;
   finite.reserve(cloud.size());
   const Eigen::Vector3f sensor = cloud.sensor_origin_.head<3>();

@@ -49,7 +49,9 @@ pcl::Indices AboveTableSelector::select(const Cloud& cloud, const pcl::Indices& 
   if (table.hull.size() < 3) return out;
   // The hull as inward edge normals: a point is inside a convex polygon when it is on the inner
   // side of every edge.
-  struct Edge { float nx, ny, c; };
+  struct Edge {
+    float nx, ny, c;
+  };
   std::vector<Edge> edges;
   const std::size_t m = table.hull.size();
   edges.reserve(m);
@@ -58,8 +60,10 @@ pcl::Indices AboveTableSelector::select(const Cloud& cloud, const pcl::Indices& 
   for (std::size_t k = 0; k < m; ++k) {
     const Eigen::Vector2f& a = table.hull[k];
     const Eigen::Vector2f& b = table.hull[(k + 1) % m];
-    xmin = std::min(xmin, a.x()); xmax = std::max(xmax, a.x());
-    ymin = std::min(ymin, a.y()); ymax = std::max(ymax, a.y());
+    xmin = std::min(xmin, a.x());
+    xmax = std::max(xmax, a.x());
+    ymin = std::min(ymin, a.y());
+    ymax = std::max(ymax, a.y());
     Eigen::Vector2f d = b - a;
     const float len = d.norm();
     if (len <= 0) continue;
@@ -75,12 +79,14 @@ pcl::Indices AboveTableSelector::select(const Cloud& cloud, const pcl::Indices& 
   // A grid of 1 cm cells over the hull answers most points with one look-up: cells wholly
   // inside or outside the (margin-grown) outline; only cells on the outline get the exact test.
   const float cell = 0.01f;
-  xmin -= hull_margin_ + cell; ymin -= hull_margin_ + cell;
-  xmax += hull_margin_ + cell; ymax += hull_margin_ + cell;
+  xmin -= hull_margin_ + cell;
+  ymin -= hull_margin_ + cell;
+  xmax += hull_margin_ + cell;
+  ymax += hull_margin_ + cell;
   const int gw = std::max(1, static_cast<int>(std::ceil((xmax - xmin) / cell)));
   const int gh = std::max(1, static_cast<int>(std::ceil((ymax - ymin) / cell)));
   const bool use_grid = static_cast<long>(gw) * gh <= 4000000L;  // tables, not continents
-  std::vector<std::uint8_t> grid;  // 0 outside, 1 inside, 2 check
+  std::vector<std::uint8_t> grid;                                // 0 outside, 1 inside, 2 check
   if (use_grid) {
     grid.assign(static_cast<std::size_t>(gw) * gh, 0);
     const float half_diag = cell * 0.70711f;

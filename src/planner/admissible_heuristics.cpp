@@ -23,8 +23,7 @@ int HMaxHeuristic::evaluate(const StateWord* state) {
   return h == MaxCostExploration::kUnreached ? kDeadEnd : h;
 }
 
-LmCutHeuristic::LmCutHeuristic(const GroundTask& task)
-    : exploration_(task), base_cost_(unitCosts(exploration_)) {
+LmCutHeuristic::LmCutHeuristic(const GroundTask& task) : exploration_(task), base_cost_(unitCosts(exploration_)) {
   in_goal_zone_.assign(size_t(exploration_.numFacts()), 0);
   seen_.assign(size_t(exploration_.numFacts()), 0);
   in_cut_.assign(size_t(exploration_.numOperators()), 0);

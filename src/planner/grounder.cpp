@@ -41,17 +41,17 @@ struct JoinOrder {
   JoinStep trigger;                  // the literal matched against the new atom (if any)
   std::vector<int> checks_at_start;  // decidable right after the trigger
   std::vector<JoinStep> steps;
-  std::vector<int> free_params;      // in no positive literal: enumerated over their type
+  std::vector<int> free_params;  // in no positive literal: enumerated over their type
   std::vector<std::vector<int>> checks_after_free;
 };
 
 struct PreparedSchema {
   int index = 0;
   const ActionSchema* schema = nullptr;
-  std::vector<int> positive;        // positive non-equality precondition literals
-  std::vector<int> negative_fluent; // negated fluent literals (handled after the fixpoint)
+  std::vector<int> positive;         // positive non-equality precondition literals
+  std::vector<int> negative_fluent;  // negated fluent literals (handled after the fixpoint)
   std::vector<Constraint> constraints;
-  std::vector<std::vector<char>> allowed;  // per parameter: allowed[object]
+  std::vector<std::vector<char>> allowed;    // per parameter: allowed[object]
   std::vector<std::vector<int>> candidates;  // per parameter: the objects that fit
   bool has_fluent_positive = false;
   JoinOrder initial;
@@ -89,7 +89,8 @@ IdLists invertLists(int num_facts, const IdLists& lists, Keep keep, const IdList
 /// The working state of one grounding run.
 class GrounderImpl {
  public:
-  GrounderImpl(const LiftedTask& t, SearchLimits* limits, bool prune) : t_(t), d_(*t.domain), limits_(limits), prune_(prune) {}
+  GrounderImpl(const LiftedTask& t, SearchLimits* limits, bool prune)
+      : t_(t), d_(*t.domain), limits_(limits), prune_(prune) {}
 
   GroundingResult run(std::shared_ptr<const LiftedTask> owner);
 
@@ -116,14 +117,14 @@ class GrounderImpl {
   std::vector<PreparedSchema> schemas_;
   std::vector<std::vector<std::pair<int, int>>> triggers_;  // per predicate: (schema, positive idx)
 
-  TupleInterner atoms_;        // [predicate, args...]
-  std::vector<char> in_index_; // per atom
-  std::vector<char> in_init_;  // per atom
+  TupleInterner atoms_;         // [predicate, args...]
+  std::vector<char> in_index_;  // per atom
+  std::vector<char> in_init_;   // per atom
   std::vector<int> queue_;
   std::vector<std::vector<int>> all_of_pred_;
   std::vector<size_t> arg_index_offset_;  // per predicate
   std::vector<std::vector<int>> arg_index_;
-  TupleInterner actions_;      // [schema, args...]
+  TupleInterner actions_;  // [schema, args...]
   std::vector<int> binding_;
   std::vector<int> key_;
   GroundingStatistics stats_;
@@ -479,8 +480,7 @@ std::string GrounderImpl::whyImpossible(const PreparedSchema& ps, const std::vec
   for (const Constraint& c : ps.constraints)
     if (c.vars.empty() && c.kind != Constraint::kNotStatic) {
       bool eq = c.a.index == c.b.index;
-      if (eq != (c.kind == Constraint::kEqual))
-        return "its precondition compares two different constants with '='";
+      if (eq != (c.kind == Constraint::kEqual)) return "its precondition compares two different constants with '='";
     }
   if (ps.phase1_instances > 0 && !ps.negative_fluent.empty()) {
     std::string lits;
@@ -681,7 +681,8 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
   std::vector<char> relevant_op(num_actions, 0);
   {
     // Operators that add f without already requiring it.
-    IdLists achievers = invertLists(num_facts, add, [&](int o) { return op_reached[o] != 0; }, &pre);
+    IdLists achievers = invertLists(
+        num_facts, add, [&](int o) { return op_reached[o] != 0; }, &pre);
     std::vector<int> agenda;
     auto need = [&](int f) {
       if (!relevant_fact[f]) {

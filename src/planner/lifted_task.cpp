@@ -97,8 +97,7 @@ std::string LiftedTask::atomText(const GroundAtom& atom) const {
 std::string LiftedTask::literalText(const LiftedLiteral& lit, const ActionSchema& schema) const {
   std::string s = "(";
   s += lit.isEquality() ? std::string("=") : domain->predicates[lit.predicate].name;
-  for (const Term& t : lit.args)
-    s += " " + (t.is_variable ? schema.param_names[t.index] : objects[t.index].name);
+  for (const Term& t : lit.args) s += " " + (t.is_variable ? schema.param_names[t.index] : objects[t.index].name);
   s += ")";
   return lit.negated ? "(not " + s + ")" : s;
 }

@@ -33,9 +33,7 @@ class Reader {
  public:
   explicit Reader(const std::string& source) : source_(source) {}
 
-  [[noreturn]] void fail(SourcePos pos, const std::string& message) const {
-    throw ParseError(source_, pos, message);
-  }
+  [[noreturn]] void fail(SourcePos pos, const std::string& message) const { throw ParseError(source_, pos, message); }
   void warn(std::vector<std::string>& out, SourcePos pos, const std::string& message) const {
     out.push_back(formatWarning(source_, pos, message));
   }
@@ -44,8 +42,7 @@ class Reader {
   std::string_view name(const SExpr& e, const std::string& what) const {
     if (!e.isAtom()) fail(e.pos, "expected " + what + ", got " + describe(e));
     const char c = e.atom[0];
-    if (c == '?' || c == ':' || e.atom == "-")
-      fail(e.pos, "expected " + what + ", got " + quoted(e.atom));
+    if (c == '?' || c == ':' || e.atom == "-") fail(e.pos, "expected " + what + ", got " + quoted(e.atom));
     return e.atom;
   }
   std::string_view variable(const SExpr& e, const std::string& what) const {
@@ -66,8 +63,7 @@ class Reader {
     if (f.items.empty() || !isKeyword(f.items[0], "define"))
       fail(f.pos, std::string("expected (define (") + kind + " NAME) ...), got " + describe(f));
     if (f.items.size() < 2 || !f.items[1].is_list || f.items[1].items.empty())
-      fail(f.items.size() < 2 ? f.end : f.items[1].pos,
-           std::string("expected (") + kind + " NAME) after 'define'");
+      fail(f.items.size() < 2 ? f.end : f.items[1].pos, std::string("expected (") + kind + " NAME) after 'define'");
     const SExpr& header = f.items[1];
     if (!isKeyword(header.items[0], kind)) {
       std::string got = header.items[0].isAtom() ? std::string(header.items[0].atom) : "a list";
@@ -76,8 +72,7 @@ class Reader {
       if (equalsIgnoreCase(got, "domain")) hint = ": this looks like a domain, not a problem";
       fail(header.items[0].pos, std::string("expected (") + kind + " NAME), got (" + got + " ...)" + hint);
     }
-    if (header.items.size() != 2)
-      fail(header.pos, std::string("expected (") + kind + " NAME) with exactly one name");
+    if (header.items.size() != 2) fail(header.pos, std::string("expected (") + kind + " NAME) with exactly one name");
     name = std::string(this->name(header.items[1], std::string("the ") + kind + " name"));
     return f;
   }
@@ -92,8 +87,7 @@ class Reader {
       bool ok = false;
       for (const char* k : kOk) ok = ok || r.isWord(k);
       if (!ok)
-        fail(r.pos, "requirement " + quoted(r.atom) + " is not supported; iropro_ff reads " +
-                        supportedRequirements());
+        fail(r.pos, "requirement " + quoted(r.atom) + " is not supported; iropro_ff reads " + supportedRequirements());
       out.push_back(lowerCase(r.atom));
     }
   }
@@ -184,12 +178,12 @@ class DomainReader : public Reader {
     for (size_t i = 2; i < def.items.size(); ++i) {
       const SExpr& sec = def.items[i];
       if (!sec.is_list || sec.items.empty() || !sec.items[0].isAtom())
-        fail(sec.pos, "expected a domain section such as (:predicates ...) or (:action ...), got " +
-                          describe(sec));
+        fail(sec.pos, "expected a domain section such as (:predicates ...) or (:action ...), got " + describe(sec));
       const SExpr& key = sec.items[0];
       auto once = [&](const SExpr*& slot) {
-        if (slot) fail(key.pos, "section " + quoted(key.atom) + " appears twice (first at line " +
-                                    std::to_string(slot->pos.line) + ")");
+        if (slot)
+          fail(key.pos,
+               "section " + quoted(key.atom) + " appears twice (first at line " + std::to_string(slot->pos.line) + ")");
         slot = &sec;
       };
       if (isKeyword(key, ":requirements")) once(reqs);
@@ -198,8 +192,8 @@ class DomainReader : public Reader {
       else if (isKeyword(key, ":predicates")) once(predicates);
       else if (isKeyword(key, ":action")) actions.push_back(&sec);
       else if (isKeyword(key, ":functions"))
-        fail(key.pos, "numeric fluents (:functions) are not supported; iropro_ff reads " +
-                          std::string(supportedRequirements()));
+        fail(key.pos,
+             "numeric fluents (:functions) are not supported; iropro_ff reads " + std::string(supportedRequirements()));
       else if (isKeyword(key, ":derived") || isKeyword(key, ":durative-action"))
         fail(key.pos, "section " + quoted(key.atom) + " is not supported; iropro_ff reads " +
                           std::string(supportedRequirements()));
@@ -210,8 +204,7 @@ class DomainReader : public Reader {
     if (reqs) requirements(*reqs, d_.requirements);
     if (types) readTypes(*types);
     int cyc = d_.types.finalize();
-    if (cyc >= 0)
-      fail(d_.types.pos(cyc), "the type hierarchy has a cycle through type " + quoted(d_.types.name(cyc)));
+    if (cyc >= 0) fail(d_.types.pos(cyc), "the type hierarchy has a cycle through type " + quoted(d_.types.name(cyc)));
     if (constants) readConstants(*constants);
     if (predicates) readPredicates(*predicates);
     for (const SExpr* a : actions) readAction(*a);
@@ -243,8 +236,7 @@ class DomainReader : public Reader {
         // `element position - element` lists the root as its own parent: it stays a root.
         if (parent < 0 || parent == t) continue;
         if (t == d_.types.objectType() && parent == t) continue;
-        if (!d_.types.setParent(t, parent))
-          fail(pos, "type " + quoted(d_.types.name(t)) + " has two parents");
+        if (!d_.types.setParent(t, parent)) fail(pos, "type " + quoted(d_.types.name(t)) + " has two parents");
       }
       pending.clear();
     };
@@ -287,8 +279,7 @@ class DomainReader : public Reader {
     for (size_t i = 1; i < sec.items.size(); ++i) {
       const SExpr& p = sec.items[i];
       if (!p.is_list || p.items.empty())
-        fail(p.pos, "expected a predicate declaration such as (on ?x - object ?y - element), got " +
-                        describe(p));
+        fail(p.pos, "expected a predicate declaration such as (on ?x - object ?y - element), got " + describe(p));
       std::string_view n = name(p.items[0], "a predicate name");
       if (n == "=") fail(p.items[0].pos, "'=' is built in and cannot be declared as a predicate");
       std::string key = lowerCase(n);
@@ -304,8 +295,7 @@ class DomainReader : public Reader {
         // logistics00 declares (in ?obj ?obj): the names only document the predicate, so a
         // repeated one is harmless and gets a warning, not an error.
         if (!seen.insert(lowerCase(item.name)).second)
-          warn(d_.warnings, item.pos,
-               "parameter " + quoted(item.name) + " appears twice in predicate " + quoted(n));
+          warn(d_.warnings, item.pos, "parameter " + quoted(item.name) + " appears twice in predicate " + quoted(n));
         decl.param_names.emplace_back(item.name);
         decl.param_types.push_back(item.types);
       }
@@ -337,8 +327,7 @@ class DomainReader : public Reader {
     std::string_view n = name(e, "a variable or a constant");
     int c = d_.findConstant(std::string(n));
     if (c < 0)
-      fail(e.pos, "unknown constant " + quoted(n) +
-                      " (a domain can only name objects declared in its :constants)");
+      fail(e.pos, "unknown constant " + quoted(n) + " (a domain can only name objects declared in its :constants)");
     t.index = c;
     return t;
   }
@@ -349,8 +338,7 @@ class DomainReader : public Reader {
     lit.pos = e.pos;
     if (head.isAtom() && head.atom == "=") {
       if (in_effect) fail(head.pos, "an effect cannot be an equality (= ...)");
-      if (e.items.size() != 3)
-        fail(e.pos, "(= ...) takes 2 arguments, got " + std::to_string(e.items.size() - 1));
+      if (e.items.size() != 3) fail(e.pos, "(= ...) takes 2 arguments, got " + std::to_string(e.items.size() - 1));
       used_equality_ = true;
       if (equality_pos_.line == 0) equality_pos_ = e.pos;
     } else {
@@ -359,9 +347,8 @@ class DomainReader : public Reader {
       if (lit.predicate < 0) fail(head.pos, "unknown predicate " + quoted(n));
       const PredicateDecl& p = d_.predicates[lit.predicate];
       if (int(e.items.size()) - 1 != p.arity())
-        fail(e.pos, "predicate " + quoted(p.name) + " takes " + std::to_string(p.arity()) +
-                        " argument" + (p.arity() == 1 ? "" : "s") + ", got " +
-                        std::to_string(e.items.size() - 1));
+        fail(e.pos, "predicate " + quoted(p.name) + " takes " + std::to_string(p.arity()) + " argument" +
+                        (p.arity() == 1 ? "" : "s") + ", got " + std::to_string(e.items.size() - 1));
     }
     for (size_t i = 1; i < e.items.size(); ++i) lit.args.push_back(term(e.items[i], ctx));
     // Only preconditions are checked: an effect outside the predicate's types is harmless.
@@ -369,14 +356,12 @@ class DomainReader : public Reader {
       const PredicateDecl& p = d_.predicates[lit.predicate];
       for (int k = 0; k < p.arity(); ++k) {
         const Term& t = lit.args[k];
-        const std::vector<int>& have =
-            t.is_variable ? ctx.schema->param_types[t.index] : d_.constants[t.index].types;
+        const std::vector<int>& have = t.is_variable ? ctx.schema->param_types[t.index] : d_.constants[t.index].types;
         if (!d_.types.overlaps(have, p.param_types[k]))
           warn(d_.warnings, e.items[k + 1].pos,
                "in action " + quoted(ctx.schema->name) + ": " + quoted(e.items[k + 1].atom) + " is a " +
-                   d_.types.describe(have) + " but argument " + std::to_string(k + 1) + " of " +
-                   quoted(p.name) + " is a " + d_.types.describe(p.param_types[k]) +
-                   ", so this literal never holds for it");
+                   d_.types.describe(have) + " but argument " + std::to_string(k + 1) + " of " + quoted(p.name) +
+                   " is a " + d_.types.describe(p.param_types[k]) + ", so this literal never holds for it");
       }
     }
     return lit;
@@ -386,8 +371,7 @@ class DomainReader : public Reader {
   void conjunction(const SExpr& e, const ActionContext& ctx, bool in_effect, std::vector<LiftedLiteral>& out) {
     const char* what = in_effect ? "effect" : "precondition";
     if (!e.is_list)
-      fail(e.pos, std::string("expected a ") + what + " such as (and (on ?x ?y) (not (clear ?y))), got " +
-                      describe(e));
+      fail(e.pos, std::string("expected a ") + what + " such as (and (on ?x ?y) (not (clear ?y))), got " + describe(e));
     if (e.items.empty()) return;
     const SExpr& head = e.items[0];
     if (head.is_list)
@@ -398,12 +382,10 @@ class DomainReader : public Reader {
       return;
     }
     if (head.isWord("not")) {
-      if (e.items.size() != 2 || !e.items[1].is_list || e.items[1].items.empty() ||
-          e.items[1].items[0].is_list)
+      if (e.items.size() != 2 || !e.items[1].is_list || e.items[1].items.empty() || e.items[1].items[0].is_list)
         fail(e.pos, "expected (not (PREDICATE ARGS...))");
       const SExpr& inner = e.items[1];
-      if (inner.items[0].isWord("and") || inner.items[0].isWord("not") ||
-          isUnsupportedConnective(inner.items[0]))
+      if (inner.items[0].isWord("and") || inner.items[0].isWord("not") || isUnsupportedConnective(inner.items[0]))
         fail(inner.items[0].pos, "only a single atom can be negated: (not (PREDICATE ARGS...))");
       LiftedLiteral lit = atom(inner, ctx, in_effect);
       lit.negated = true;
@@ -441,8 +423,8 @@ class DomainReader : public Reader {
       else if (k.isWord(":precondition")) slot = &pre;
       else if (k.isWord(":effect")) slot = &eff;
       if (!slot)
-        fail(k.pos, "in action " + quoted(a.name) + ": expected :parameters, :precondition or :effect, got " +
-                        describe(k));
+        fail(k.pos,
+             "in action " + quoted(a.name) + ": expected :parameters, :precondition or :effect, got " + describe(k));
       if (*slot) fail(k.pos, "in action " + quoted(a.name) + ": " + quoted(k.atom) + " appears twice");
       if (i + 1 >= sec.items.size())
         fail(k.pos, "in action " + quoted(a.name) + ": " + quoted(k.atom) + " has no value");
@@ -495,8 +477,8 @@ class ProblemReader : public Reader {
     for (size_t i = 2; i < def.items.size(); ++i) {
       const SExpr& sec = def.items[i];
       if (!sec.is_list || sec.items.empty() || !sec.items[0].isAtom())
-        fail(sec.pos, "expected a problem section such as (:objects ...), (:init ...) or (:goal ...), got " +
-                          describe(sec));
+        fail(sec.pos,
+             "expected a problem section such as (:objects ...), (:init ...) or (:goal ...), got " + describe(sec));
       const SExpr& key = sec.items[0];
       const SExpr** slot = nullptr;
       if (isKeyword(key, ":domain")) slot = &dom;
@@ -508,8 +490,7 @@ class ProblemReader : public Reader {
         fail(key.pos, "section " + quoted(key.atom) + " is not supported; iropro_ff reads " +
                           std::string(supportedRequirements()));
       else
-        fail(key.pos, "unknown problem section " + quoted(key.atom) +
-                          "; expected :domain, :objects, :init or :goal");
+        fail(key.pos, "unknown problem section " + quoted(key.atom) + "; expected :domain, :objects, :init or :goal");
       if (*slot)
         fail(key.pos, "section " + quoted(key.atom) + " appears twice (first at line " +
                           std::to_string((*slot)->pos.line) + ")");
@@ -548,8 +529,8 @@ class ProblemReader : public Reader {
           continue;
         }
         fail(item.pos, std::string(first.is_constant ? "constant " : "object ") + quoted(item.name) +
-                           " is declared twice (first at " + (first.is_constant ? d_.source + " " : "") +
-                           "line " + std::to_string(first.pos.line) + ")");
+                           " is declared twice (first at " + (first.is_constant ? d_.source + " " : "") + "line " +
+                           std::to_string(first.pos.line) + ")");
       }
       t_.object_index.emplace(key, int(t_.objects.size()));
       ObjectDecl o;
@@ -567,8 +548,7 @@ class ProblemReader : public Reader {
     const SExpr& head = e.items[0];
     GroundAtom a;
     if (head.isAtom() && head.atom == "=") {
-      if (e.items.size() != 3)
-        fail(e.pos, "(= ...) takes 2 arguments, got " + std::to_string(e.items.size() - 1));
+      if (e.items.size() != 3) fail(e.pos, "(= ...) takes 2 arguments, got " + std::to_string(e.items.size() - 1));
     } else {
       std::string_view n = name(head, "a predicate name");
       a.predicate = d_.findPredicate(std::string(n));
@@ -621,8 +601,7 @@ class ProblemReader : public Reader {
   }
 
   void goalLiteral(const SExpr& e) {
-    if (!e.is_list)
-      fail(e.pos, "expected a goal such as (and (on obj1 posB) (not (clear posA))), got " + describe(e));
+    if (!e.is_list) fail(e.pos, "expected a goal such as (and (on obj1 posB) (not (clear posA))), got " + describe(e));
     if (e.items.empty()) return;
     const SExpr& head = e.items[0];
     if (head.is_list) {
@@ -689,8 +668,8 @@ LiftedTask PddlParser::parseProblem(std::shared_ptr<const Domain> domain, std::s
   return t;
 }
 
-LiftedTask parseTask(std::string_view domain_text, const std::string& domain_source,
-                     std::string_view problem_text, const std::string& problem_source) {
+LiftedTask parseTask(std::string_view domain_text, const std::string& domain_source, std::string_view problem_text,
+                     const std::string& problem_source) {
   PddlParser p;
   std::shared_ptr<const Domain> d = p.parseDomain(domain_text, domain_source);
   return p.parseProblem(d, problem_text, problem_source);

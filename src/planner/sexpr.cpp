@@ -13,8 +13,7 @@ ParseError::ParseError(const std::string& source, SourcePos pos, const std::stri
       message_(message) {}
 
 std::string formatWarning(const std::string& source, SourcePos pos, const std::string& message) {
-  return source + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) + ": warning: " +
-         message;
+  return source + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column) + ": warning: " + message;
 }
 
 static inline char lowerAscii(char c) { return (c >= 'A' && c <= 'Z') ? char(c - 'A' + 'a') : c; }
@@ -38,9 +37,8 @@ namespace {
 // Section keywords that only ever head a list directly inside (define ...). Met deeper, they mean
 // that a ')' is missing before them, which is a better place to report than the end of the file.
 bool isSectionKeyword(std::string_view w) {
-  static const char* const kSections[] = {":requirements", ":types",  ":constants", ":predicates",
-                                          ":action",       ":objects", ":init",      ":goal",
-                                          ":domain"};
+  static const char* const kSections[] = {":requirements", ":types", ":constants", ":predicates", ":action",
+                                          ":objects",      ":init",  ":goal",      ":domain"};
   for (const char* k : kSections)
     if (equalsIgnoreCase(w, k)) return true;
   return false;
@@ -77,8 +75,8 @@ std::vector<SExpr> readSExprs(std::string_view text, const std::string& source, 
     SourcePos pos{line, int(i - line_start) + 1};
     if (c == '(') {
       if (int(open.size()) >= max_depth)
-        throw ParseError(source, pos, "lists nested deeper than " + std::to_string(max_depth) +
-                                          " levels: is a ')' missing?");
+        throw ParseError(source, pos,
+                         "lists nested deeper than " + std::to_string(max_depth) + " levels: is a ')' missing?");
       open.emplace_back();
       open.back().is_list = true;
       open.back().pos = pos;
@@ -102,8 +100,7 @@ std::vector<SExpr> readSExprs(std::string_view text, const std::string& source, 
       a.pos = pos;
       if (open.empty())
         throw ParseError(source, pos, "expected '(' before '" + std::string(a.atom.substr(0, 40)) + "'");
-      if (open.size() >= 3 && open.back().items.empty() && misplaced_name.empty() &&
-          isSectionKeyword(a.atom)) {
+      if (open.size() >= 3 && open.back().items.empty() && misplaced_name.empty() && isSectionKeyword(a.atom)) {
         misplaced_section = pos;
         misplaced_name = std::string(a.atom);
       }
@@ -112,9 +109,9 @@ std::vector<SExpr> readSExprs(std::string_view text, const std::string& source, 
     }
   }
   if (!open.empty() && !misplaced_name.empty())
-    throw ParseError(source, misplaced_section,
-                     "unbalanced '(': section '" + misplaced_name +
-                         "' starts inside another list, so a ')' is missing before it");
+    throw ParseError(
+        source, misplaced_section,
+        "unbalanced '(': section '" + misplaced_name + "' starts inside another list, so a ')' is missing before it");
   if (!open.empty())
     throw ParseError(source, open.back().pos,
                      "unbalanced '(': this list is never closed (" + std::to_string(open.size()) +

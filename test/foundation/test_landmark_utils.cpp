@@ -8,11 +8,15 @@ using iropro::UprightBox;
 
 TEST(Landmark, CarriesTheBoxAndAUnitQuaternion) {
   UprightBox box;
-  box.cx = 0.656; box.cy = -0.33; box.cz = -0.155;
-  box.sx = 0.04; box.sy = 0.11; box.sz = 0.04;
+  box.cx = 0.656;
+  box.cy = -0.33;
+  box.cz = -0.155;
+  box.sx = 0.04;
+  box.sy = 0.11;
+  box.sz = 0.04;
   box.yaw = 0.3;
-  iropro::Landmark lm = iropro::makeLandmark("obj1", iropro::Landmark::KIND_OBJECT, "base", box,
-                                             "base", 0.2f, 0.4f, 0.85f, 1234);
+  iropro::Landmark lm =
+      iropro::makeLandmark("obj1", iropro::Landmark::KIND_OBJECT, "base", box, "base", 0.2f, 0.4f, 0.85f, 1234);
   EXPECT_EQ(lm.kind, "object");
   EXPECT_EQ(lm.pose.header.frame_id, "base");
   EXPECT_DOUBLE_EQ(lm.pose.pose.position.x, 0.656);
@@ -26,7 +30,9 @@ TEST(Landmark, CarriesTheBoxAndAUnitQuaternion) {
 
 TEST(Landmark, CanonicalYawSwapsExtentsPastFortyFiveDegrees) {
   UprightBox box;
-  box.sx = 0.04; box.sy = 0.11; box.sz = 0.04;
+  box.sx = 0.04;
+  box.sy = 0.11;
+  box.sz = 0.04;
   box.yaw = M_PI / 2 + 0.1;  // the same box as yaw 0.1 with x and y swapped
   UprightBox c = iropro::canonicalize(box);
   EXPECT_NEAR(c.yaw, 0.1, 1e-12);

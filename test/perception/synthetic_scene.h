@@ -41,10 +41,10 @@ struct PinholeCamera {
   }
   // base <- camera optical frame (z forward, x right, y down).
   Eigen::Isometry3f opticalToBase() const {
-    Eigen::Matrix3f link = (Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) *
-                            Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()) *
-                            Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitX()))
-                               .toRotationMatrix();
+    Eigen::Matrix3f link =
+        (Eigen::AngleAxisf(yaw, Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(pitch, Eigen::Vector3f::UnitY()) *
+         Eigen::AngleAxisf(roll, Eigen::Vector3f::UnitX()))
+            .toRotationMatrix();
     Eigen::Matrix3f optical_to_link;
     optical_to_link << 0, 0, 1, -1, 0, 0, 0, -1, 0;
     Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
@@ -55,7 +55,7 @@ struct PinholeCamera {
 };
 
 struct SceneTable {
-  float z = -0.18f;                 // work cell table top in base
+  float z = -0.18f;  // work cell table top in base
   float x_min = 0.42f, x_max = 1.02f, y_min = -0.6f, y_max = 0.6f;
   bool present = true;
 };
@@ -82,8 +82,8 @@ inline float hitBox(const SceneBox& box, const Eigen::Vector3f& o, const Eigen::
 
 // The organized cloud the camera sees, in its optical frame (NaN where the ray hits nothing).
 // depth_noise: relative Gaussian noise on range (0 = exact).
-inline Cloud renderScene(const std::vector<SceneBox>& boxes, const SceneTable& table,
-                         const PinholeCamera& cam, float depth_noise = 0.0f, unsigned seed = 1) {
+inline Cloud renderScene(const std::vector<SceneBox>& boxes, const SceneTable& table, const PinholeCamera& cam,
+                         float depth_noise = 0.0f, unsigned seed = 1) {
   Cloud cloud(cam.width, cam.height);
   cloud.is_dense = false;
   const Eigen::Isometry3f to_base = cam.opticalToBase();
@@ -102,14 +102,18 @@ inline Cloud renderScene(const std::vector<SceneBox>& boxes, const SceneTable& t
         const Eigen::Vector3f p = o + t * d;
         if (p.x() >= table.x_min && p.x() <= table.x_max && p.y() >= table.y_min && p.y() <= table.y_max) {
           best = t;
-          r = 150; g = 120; b = 90;
+          r = 150;
+          g = 120;
+          b = 90;
         }
       }
       for (const auto& box : boxes) {
         const float t = hitBox(box, o, d);
         if (t < best) {
           best = t;
-          r = box.r; g = box.g; b = box.b;
+          r = box.r;
+          g = box.g;
+          b = box.b;
         }
       }
       PointT& pt = cloud(u, v);
@@ -119,7 +123,10 @@ inline Cloud renderScene(const std::vector<SceneBox>& boxes, const SceneTable& t
       }
       if (depth_noise > 0) best *= 1.0f + noise(rng);
       pt.getVector3fMap() = best * ray_opt;  // the optical-frame point: range along the ray
-      pt.r = r; pt.g = g; pt.b = b; pt.a = 255;
+      pt.r = r;
+      pt.g = g;
+      pt.b = b;
+      pt.a = 255;
     }
   }
   return cloud;

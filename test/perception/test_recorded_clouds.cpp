@@ -31,8 +31,7 @@ struct Recorded {
 TabletopParams mosdParams() {
   TabletopParams p;
   std::string error;
-  EXPECT_TRUE(loadTabletopParamsFile(std::string(IROPRO_CONFIG_DIR) + "/perception_mosd.yaml", p, &error))
-      << error;
+  EXPECT_TRUE(loadTabletopParamsFile(std::string(IROPRO_CONFIG_DIR) + "/perception_mosd.yaml", p, &error)) << error;
   return p;
 }
 
@@ -82,8 +81,7 @@ void expectCountAndSizes(const Recorded& r, double tolerance) {
     ASSERT_GT(2 * best_overlap, n) << "labelled object " << t.id << " is not found\n" << found.str();
     ASSERT_GT(2 * best_overlap, o.indices.size()) << "labelled object " << t.id << " is merged\n" << found.str();
     const auto a = dims(o), b = dims(t.object);
-    for (int k = 0; k < 3; ++k)
-      EXPECT_NEAR(a[k], b[k], tolerance) << "labelled object " << t.id << ", dimension " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(a[k], b[k], tolerance) << "labelled object " << t.id << ", dimension " << k;
   }
 }
 
@@ -103,9 +101,8 @@ TEST(RecordedClouds, StackedObjectsRestOnTheirSupport) {
   ASSERT_EQ(r.out.objects.size(), 3u);
   std::vector<const DetectedObject*> by_top;
   for (const auto& o : r.out.objects) by_top.push_back(&o);
-  std::sort(by_top.begin(), by_top.end(), [](const DetectedObject* a, const DetectedObject* b) {
-    return a->top_height < b->top_height;
-  });
+  std::sort(by_top.begin(), by_top.end(),
+            [](const DetectedObject* a, const DetectedObject* b) { return a->top_height < b->top_height; });
   auto index = [&](const DetectedObject* o) { return static_cast<int>(o - r.out.objects.data()); };
   EXPECT_EQ(by_top[0]->supported_by, -1);
   EXPECT_EQ(by_top[1]->supported_by, index(by_top[0]));

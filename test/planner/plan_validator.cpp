@@ -64,8 +64,8 @@ Validation PlanValidator::validate(const std::vector<PlanStep>& plan) const {
     }
     if (holds == g.negated) {
       v.valid = false;
-      v.error = "the goal " + std::string(g.negated ? "(not " : "") + task_.atomText(g.atom) +
-                (g.negated ? ")" : "") + " does not hold after the plan";
+      v.error = "the goal " + std::string(g.negated ? "(not " : "") + task_.atomText(g.atom) + (g.negated ? ")" : "") +
+                " does not hold after the plan";
       return v;
     }
   }

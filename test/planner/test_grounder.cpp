@@ -90,7 +90,8 @@ TEST(Grounder, CountsOfASmallTaskCheckedByHand) {
 TEST(Grounder, BlocksWorldWithFourBlocks) {
   // 4 pick-up + 4 put-down + 16 stack + 16 unstack (relaxed reachability cannot rule out
   // (stack a a)); facts: 16 on + 4 ontable + 4 clear + 4 holding + handempty.
-  GroundingResult r = ground(readFile(dataPath("ipc/blocks/domain.pddl")), readFile(dataPath("ipc/blocks/probBLOCKS-4-0.pddl")));
+  GroundingResult r =
+      ground(readFile(dataPath("ipc/blocks/domain.pddl")), readFile(dataPath("ipc/blocks/probBLOCKS-4-0.pddl")));
   ASSERT_TRUE(r.task);
   EXPECT_EQ(r.stats.static_predicates, 0);
   EXPECT_EQ(r.stats.instantiated_actions, 40);
@@ -102,7 +103,8 @@ TEST(Grounder, EqualityRulesOutInstances) {
   const char* dom = R"((define (domain eq) (:requirements :strips :equality)
     (:predicates (at ?x) (loc ?x))
     (:action go :parameters (?a ?b) :precondition (and (at ?a) (loc ?b) (not (= ?a ?b))) :effect (and (at ?b) (not (at ?a))))))";
-  const char* prob = "(define (problem p) (:domain eq) (:objects x y z) (:init (at x) (loc x) (loc y) (loc z)) (:goal (at z)))";
+  const char* prob =
+      "(define (problem p) (:domain eq) (:objects x y z) (:init (at x) (loc x) (loc y) (loc z)) (:goal (at z)))";
   GroundingResult r = ground(dom, prob);
   ASSERT_TRUE(r.task);
   EXPECT_EQ(r.stats.instantiated_actions, 6);  // 3 x 3 pairs minus the 3 with ?a = ?b
@@ -146,7 +148,8 @@ TEST(Grounder, NegativePreconditionsBecomeComplementaryFacts) {
 
 TEST(Grounder, DeleteThenAddKeepsTheFact) {
   // The thesis's side-pp deletes and adds (clear ?fromLoc); the add wins.
-  GroundingResult r = ground(readFile(dataPath("thesis/domain.pddl")), readFile(dataPath("thesis/blocks-world-task34.pddl")));
+  GroundingResult r =
+      ground(readFile(dataPath("thesis/domain.pddl")), readFile(dataPath("thesis/blocks-world-task34.pddl")));
   ASSERT_TRUE(r.task);
   const GroundTask& t = *r.task;
   const int op = findOperator(t, "(side-pp obj2 posM posB)");
@@ -189,7 +192,8 @@ TEST(Grounder, HintMaterialWhenTheGoalIsUnreachable) {
 TEST(Grounder, ThesisTaskTwoAsPrintedIsUnsolvable) {
   // Appendix F's task 2 has no (stackable obj4 obj3) nor (stackable obj2 obj4): the tower of its
   // goal cannot be built, and relaxed reachability already shows it.
-  GroundingResult r = ground(readFile(dataPath("thesis/domain.pddl")), readFile(dataPath("thesis/blocks-world-task2.pddl")));
+  GroundingResult r =
+      ground(readFile(dataPath("thesis/domain.pddl")), readFile(dataPath("thesis/blocks-world-task2.pddl")));
   EXPECT_FALSE(r.task);
   EXPECT_EQ(r.unreachable_goals, (std::vector<std::string>{"(on obj4 obj3)", "(on obj2 obj4)"}));
   ASSERT_EQ(r.impossible_actions.size(), 1u);

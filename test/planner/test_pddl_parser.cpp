@@ -15,9 +15,22 @@ using iropro::planner::testing::readFile;
 
 namespace {
 
-const char* kIpcDomains[] = {"barman-sat14-strips", "blocks", "childsnack-sat14-strips", "depot", "driverlog",
-                             "freecell", "gripper", "hanoi", "logistics00", "logistics98", "miconic", "mprime",
-                             "rovers", "satellite", "tidybot-sat11-strips", "zenotravel"};
+const char* kIpcDomains[] = {"barman-sat14-strips",
+                             "blocks",
+                             "childsnack-sat14-strips",
+                             "depot",
+                             "driverlog",
+                             "freecell",
+                             "gripper",
+                             "hanoi",
+                             "logistics00",
+                             "logistics98",
+                             "miconic",
+                             "mprime",
+                             "rovers",
+                             "satellite",
+                             "tidybot-sat11-strips",
+                             "zenotravel"};
 
 std::vector<std::string> problemsOf(const std::string& domain) {
   // The fixture folders hold domain.pddl, README.md and one to two problems (see its README).
@@ -98,8 +111,8 @@ TEST(PddlParser, ReadsTheBenchmarksOddities) {
   ASSERT_EQ(log->warnings.size(), 1u);
   EXPECT_NE(log->warnings[0].find("parameter '?obj' appears twice in predicate 'in'"), std::string::npos);
   // depot's problems say (:domain Depot) for (domain depot): names are case-insensitive.
-  LiftedTask depot = parseTask(readFile(dataPath("ipc/depot/domain.pddl")), "depot",
-                               readFile(dataPath("ipc/depot/p01.pddl")), "p01");
+  LiftedTask depot =
+      parseTask(readFile(dataPath("ipc/depot/domain.pddl")), "depot", readFile(dataPath("ipc/depot/p01.pddl")), "p01");
   EXPECT_TRUE(std::none_of(depot.warnings.begin(), depot.warnings.end(),
                            [](const std::string& w) { return w.find("domain") != std::string::npos; }));
   // childsnack has a constant (kitchen) that the problems use.
@@ -192,8 +205,8 @@ TEST(PddlParser, AppendixFHabitsAreAcceptedWithWarnings) {
 }
 
 TEST(PddlParser, FilesWithoutRequirementsAndUntypedObjects) {
-  LiftedTask t = parseTask(readFile(dataPath("ipc/gripper/domain.pddl")), "g", readFile(dataPath("ipc/gripper/prob01.pddl")),
-                           "p");
+  LiftedTask t =
+      parseTask(readFile(dataPath("ipc/gripper/domain.pddl")), "g", readFile(dataPath("ipc/gripper/prob01.pddl")), "p");
   EXPECT_TRUE(t.domain->requirements.empty());
   for (const ObjectDecl& o : t.objects) EXPECT_EQ(o.types, std::vector<int>{t.domain->types.objectType()});
   EXPECT_TRUE(t.warnings.empty());
@@ -214,13 +227,16 @@ const BadInput kBadInputs[] = {
     {"unclosed list", true, "(define (domain d)\n  (:predicates (p ?x)\n",
      "dom.pddl:2:3: error: unbalanced '(': this list is never closed (2 ')' missing at the end of the file)"},
     {"section inside another section", true,
-     "(define (domain d)\n (:predicates (p ?x))\n (:action a :parameters (?x) :effect (p ?x)\n (:action b :parameters (?x) "
+     "(define (domain d)\n (:predicates (p ?x))\n (:action a :parameters (?x) :effect (p ?x)\n (:action b :parameters "
+     "(?x) "
      ":effect (p ?x)))\n",
-     "dom.pddl:4:3: error: unbalanced '(': section ':action' starts inside another list, so a ')' is missing before it"},
+     "dom.pddl:4:3: error: unbalanced '(': section ':action' starts inside another list, so a ')' is missing before "
+     "it"},
     {"extra closing parenthesis", true, "(define (domain d) (:predicates (p)))\n)",
      "dom.pddl:2:1: error: unbalanced ')': no list is open here"},
     {"text outside any list", true, "domain", "dom.pddl:1:1: error: expected '(' before 'domain'"},
-    {"empty file", true, "  ; only a comment\n", "dom.pddl:1:1: error: the text is empty: expected (define (domain NAME) ...)"},
+    {"empty file", true, "  ; only a comment\n",
+     "dom.pddl:1:1: error: the text is empty: expected (define (domain NAME) ...)"},
     {"two forms", true, "(define (domain d))\n(define (domain e))",
      "dom.pddl:2:1: error: unexpected text after the end of (define (domain ...)): is a '(' missing earlier, or a ')' "
      "too many?"},
@@ -228,10 +244,12 @@ const BadInput kBadInputs[] = {
      "dom.pddl:1:10: error: expected (domain NAME), got (problem ...): this looks like a problem, not a domain"},
     // Domain structure.
     {"unsupported requirement", true, "(define (domain d) (:requirements :strips :adl))",
-     "dom.pddl:1:43: error: requirement ':adl' is not supported; iropro_ff reads :strips :typing :negative-preconditions "
+     "dom.pddl:1:43: error: requirement ':adl' is not supported; iropro_ff reads :strips :typing "
+     ":negative-preconditions "
      ":equality"},
     {"unknown section", true, "(define (domain d) (:predicate (p)))",
-     "dom.pddl:1:21: error: unknown domain section ':predicate'; expected :requirements, :types, :constants, :predicates "
+     "dom.pddl:1:21: error: unknown domain section ':predicate'; expected :requirements, :types, :constants, "
+     ":predicates "
      "or :action"},
     {"numeric fluents", true, "(define (domain d) (:functions (f)))",
      "dom.pddl:1:21: error: numeric fluents (:functions) are not supported; iropro_ff reads :strips :typing "
@@ -255,31 +273,39 @@ const BadInput kBadInputs[] = {
     {"duplicate action", true,
      "(define (domain d) (:predicates (p))\n (:action a :effect (p))\n (:action A :effect (not (p))))",
      "dom.pddl:3:11: error: action 'A' is declared twice (first at line 2)"},
-    {"duplicate parameter", true, "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x ?x) :effect (p ?x)))",
+    {"duplicate parameter", true,
+     "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x ?x) :effect (p ?x)))",
      "dom.pddl:2:29: error: in action 'a': parameter '?x' appears twice"},
     {"unknown action field", true, "(define (domain d) (:predicates (p))\n (:action a :pre (p) :effect (p)))",
      "dom.pddl:2:13: error: in action 'a': expected :parameters, :precondition or :effect, got ':pre'"},
-    {"unknown predicate", true, "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (q ?x) "
+    {"unknown predicate", true,
+     "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (q ?x) "
      ":effect (p ?x)))",
      "dom.pddl:2:45: error: unknown predicate 'q'"},
-    {"unknown variable", true, "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (p ?y) "
+    {"unknown variable", true,
+     "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (p ?y) "
      ":effect (p ?x)))",
      "dom.pddl:2:47: error: unknown variable '?y' in action 'a' (its parameters: ?x)"},
-    {"unknown constant", true, "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (p "
+    {"unknown constant", true,
+     "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x) :precondition (p "
      "table) :effect (p ?x)))",
      "dom.pddl:2:47: error: unknown constant 'table' (a domain can only name objects declared in its :constants)"},
-    {"arity mismatch in precondition", true, "(define (domain d) (:predicates (on ?x ?y))\n (:action a :parameters (?x) "
+    {"arity mismatch in precondition", true,
+     "(define (domain d) (:predicates (on ?x ?y))\n (:action a :parameters (?x) "
      ":precondition (on ?x) :effect (on ?x ?x)))",
      "dom.pddl:2:44: error: predicate 'on' takes 2 arguments, got 1"},
-    {"disjunction", true, "(define (domain d) (:predicates (p) (q))\n (:action a :precondition (or (p) (q)) :effect (p)))",
+    {"disjunction", true,
+     "(define (domain d) (:predicates (p) (q))\n (:action a :precondition (or (p) (q)) :effect (p)))",
      "dom.pddl:2:28: error: 'or' is not supported: iropro_ff reads STRIPS preconditions, conjunctions of literals "
      "(:strips :typing :negative-preconditions :equality)"},
     {"conditional effect", true, "(define (domain d) (:predicates (p) (q))\n (:action a :effect (when (p) (q))))",
      "dom.pddl:2:22: error: 'when' is not supported: iropro_ff reads STRIPS effects, conjunctions of literals "
      "(:strips :typing :negative-preconditions :equality)"},
-    {"equality as effect", true, "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x ?y) :effect (= ?x ?y)))",
+    {"equality as effect", true,
+     "(define (domain d) (:predicates (p ?x))\n (:action a :parameters (?x ?y) :effect (= ?x ?y)))",
      "dom.pddl:2:42: error: an effect cannot be an equality (= ...)"},
-    {"negation of a conjunction", true, "(define (domain d) (:predicates (p))\n (:action a :precondition (not (and (p))) "
+    {"negation of a conjunction", true,
+     "(define (domain d) (:predicates (p))\n (:action a :precondition (not (and (p))) "
      ":effect (p)))",
      "dom.pddl:2:33: error: only a single atom can be negated: (not (PREDICATE ARGS...))"},
     {"missing and", true, "(define (domain d) (:predicates (p) (q))\n (:action a :precondition ((p) (q)) :effect (p)))",
@@ -288,29 +314,37 @@ const BadInput kBadInputs[] = {
     {"field without value", true, "(define (domain d) (:predicates (p))\n (:action a :effect))",
      "dom.pddl:2:13: error: in action 'a': ':effect' has no value"},
     // Problems.
-    {"unknown object", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on b posz)) (:goal (clear b)))",
+    {"unknown object", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on b posz)) (:goal (clear b)))",
      "prob.pddl:2:15: error: unknown object 'posz' (declare it in :objects)"},
     {"unknown object type", false, "(define (problem p) (:domain d) (:objects b - sphere) (:goal (clear b)))",
      "prob.pddl:1:47: error: unknown type 'sphere'"},
     {"duplicate object", false, "(define (problem p) (:domain d) (:objects b - cube\n b - roof) (:goal (clear b)))",
      "prob.pddl:2:2: error: object 'b' is declared twice (first at line 1)"},
-    {"object that clashes with a constant", false, "(define (problem p) (:domain d) (:objects table - cube) (:goal (clear table)))",
+    {"object that clashes with a constant", false,
+     "(define (problem p) (:domain d) (:objects table - cube) (:goal (clear table)))",
      "prob.pddl:1:43: error: constant 'table' is declared twice (first at dom.pddl line 4)"},
-    {"non-ground init fact", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on b ?x)) (:goal (clear b)))",
+    {"non-ground init fact", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on b ?x)) (:goal (clear b)))",
      "prob.pddl:2:15: error: facts in :init must be ground: '?x' is a variable, expected an object name"},
-    {"arity mismatch in init", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (clear b table)) (:goal (clear b)))",
+    {"arity mismatch in init", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (clear b table)) (:goal (clear b)))",
      "prob.pddl:2:9: error: predicate 'clear' takes 1 argument, got 2"},
-    {"unknown predicate in goal", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:goal (and (above b table))))",
+    {"unknown predicate in goal", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:goal (and (above b table))))",
      "prob.pddl:2:15: error: unknown predicate 'above'"},
-    {"wrong type in init", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on table b)) (:goal (clear b)))",
+    {"wrong type in init", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (on table b)) (:goal (clear b)))",
      "prob.pddl:2:13: error: object 'table' is a position, but argument 1 of 'on' must be a object"},
-    {"equality in init", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (= b b)) (:goal (clear b)))",
+    {"equality in init", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (= b b)) (:goal (clear b)))",
      "prob.pddl:2:9: error: equality (= ...) cannot be stated in :init"},
     {"no goal", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (clear b)))",
      "prob.pddl:2:19: error: the problem has no (:goal ...) section"},
     {"empty goal section", false, "(define (problem p) (:domain d) (:goal))",
      "prob.pddl:1:39: error: expected a goal after :goal, such as (and (on obj1 posB))"},
-    {"disjunctive goal", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:goal (or (clear b) (clear table))))",
+    {"disjunctive goal", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:goal (or (clear b) (clear table))))",
      "prob.pddl:2:10: error: 'or' is not supported: a goal is a conjunction of literals (:strips :typing "
      ":negative-preconditions :equality)"},
     {"metric", false, "(define (problem p) (:domain d) (:goal (clear table)) (:metric minimize (total-cost)))",
@@ -318,7 +352,8 @@ const BadInput kBadInputs[] = {
      ":negative-preconditions :equality"},
     {"domain given as problem", false, "(define (domain d))",
      "prob.pddl:1:10: error: expected (problem NAME), got (domain ...): this looks like a domain, not a problem"},
-    {"nested list as argument", false, "(define (problem p) (:domain d) (:objects b - cube)\n (:init (clear (b))) (:goal (clear b)))",
+    {"nested list as argument", false,
+     "(define (problem p) (:domain d) (:objects b - cube)\n (:init (clear (b))) (:goal (clear b)))",
      "prob.pddl:2:16: error: expected an object name, got a list starting with 'b'"},
 };
 
@@ -364,8 +399,8 @@ TEST(PddlParser, WarnsAboutLiteralsThatCanNeverHoldAndObjectsRepeatingConstants)
   EXPECT_EQ(d->warnings[0],
             "w.pddl:3:78: warning: in action 'a': '?x' is a position but argument 1 of 'on' is a cube, so this "
             "literal never holds for it");
-  LiftedTask t = parseTask(kDomain, "d", "(define (problem p) (:domain d) (:objects table - position) (:goal (clear table)))",
-                           "p");
+  LiftedTask t = parseTask(kDomain, "d",
+                           "(define (problem p) (:domain d) (:objects table - position) (:goal (clear table)))", "p");
   ASSERT_EQ(t.warnings.size(), 1u);
   EXPECT_NE(t.warnings[0].find("object 'table' is already a constant of the domain"), std::string::npos);
 }

@@ -233,10 +233,10 @@ TEST(Search, EnforcedHillClimbingGivesUpWhereOnlyTheCompleteSearchKnows) {
 TEST(Planner, PlanFoundOnEveryFixtureDomain) {
   // The fixture's first problem of each shared domain that FF-style search solves in well under a
   // second (tidybot and barman need longer and are left to the benchmark).
-  for (const char* dp : {"blocks/probBLOCKS-4-0", "childsnack-sat14-strips/child-snack_pfile05", "depot/p01",
-                         "driverlog/p01", "freecell/p01", "gripper/prob01", "hanoi/pfile4", "logistics00/probLOGISTICS-4-0",
-                         "logistics98/prob01", "miconic/s1-0", "mprime/prob01", "rovers/p01", "satellite/p01-pfile1",
-                         "zenotravel/p01"}) {
+  for (const char* dp :
+       {"blocks/probBLOCKS-4-0", "childsnack-sat14-strips/child-snack_pfile05", "depot/p01", "driverlog/p01",
+        "freecell/p01", "gripper/prob01", "hanoi/pfile4", "logistics00/probLOGISTICS-4-0", "logistics98/prob01",
+        "miconic/s1-0", "mprime/prob01", "rovers/p01", "satellite/p01-pfile1", "zenotravel/p01"}) {
     SCOPED_TRACE(dp);
     const std::string dir = std::string(dp).substr(0, std::string(dp).find('/'));
     PlannerOptions opt;
@@ -318,7 +318,8 @@ TEST(Planner, MemoryLimit) {
 TEST(Planner, ParseErrorsAreAnOutcomeNotAnException) {
   PlannerResult r = Planner().solve("(define (domain d)", "dom.pddl", "", "prob.pddl");
   EXPECT_EQ(r.outcome, PlanOutcome::kParseError);
-  EXPECT_EQ(r.message, "dom.pddl:1:1: error: unbalanced '(': this list is never closed (1 ')' missing at the end of the file)");
+  EXPECT_EQ(r.message,
+            "dom.pddl:1:1: error: unbalanced '(': this list is never closed (1 ')' missing at the end of the file)");
 }
 
 int main(int argc, char** argv) {

@@ -36,7 +36,8 @@ inline PlannerResult solveChecked(const std::string& domain, const std::string& 
   return r;
 }
 
-inline PlannerResult solveFiles(const std::string& domain_rel, const std::string& problem_rel, PlannerOptions opt = {}) {
+inline PlannerResult solveFiles(const std::string& domain_rel, const std::string& problem_rel,
+                                PlannerOptions opt = {}) {
   return solveChecked(readFile(dataPath(domain_rel)), readFile(dataPath(problem_rel)), opt);
 }
 

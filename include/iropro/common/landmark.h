@@ -20,9 +20,8 @@ UprightBox canonicalize(const UprightBox& box);
 
 // A landmark message for an upright box in `frame`. kind is Landmark::KIND_OBJECT or
 // Landmark::KIND_POSITION; colour components are 0..1.
-Landmark makeLandmark(const std::string& name, const std::string& kind, const std::string& type,
-                      const UprightBox& box, const std::string& frame, float r = 0.5f,
-                      float g = 0.5f, float b = 0.5f, uint32_t points = 0);
+Landmark makeLandmark(const std::string& name, const std::string& kind, const std::string& type, const UprightBox& box,
+                      const std::string& frame, float r = 0.5f, float g = 0.5f, float b = 0.5f, uint32_t points = 0);
 
 // Yaw of a landmark's orientation (rotation about z), from its quaternion.
 double landmarkYaw(const Landmark& lm);

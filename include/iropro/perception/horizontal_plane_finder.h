@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include <Eigen/Core>
 #include <pcl/types.h>
+#include <Eigen/Core>
 
 #include "iropro/perception/types.h"
 
@@ -38,8 +38,7 @@ class HorizontalPlaneFinder {
 
   // Fits the plane to `candidates` (indices of finite points of `cloud`). Returns false, with the
   // reason in *why, when no plane within the angle gathers enough inliers.
-  bool find(const Cloud& cloud, const pcl::Indices& candidates, PlaneFit& plane,
-            std::string* why = nullptr) const;
+  bool find(const Cloud& cloud, const pcl::Indices& candidates, PlaneFit& plane, std::string* why = nullptr) const;
 
  private:
   Eigen::Vector3f up_ = Eigen::Vector3f::UnitZ();

@@ -18,15 +18,14 @@ namespace iropro {
 namespace perception {
 
 struct LabelledObject {
-  std::uint32_t id = 0;                 // label / 10
-  std::set<std::uint32_t> label_values; // its labels (several when it is seen in pieces)
-  std::size_t labelled_points = 0;      // every point with one of them, finite or not
-  DetectedObject object;                // boxed from its candidate points (may have none)
+  std::uint32_t id = 0;                  // label / 10
+  std::set<std::uint32_t> label_values;  // its labels (several when it is seen in pieces)
+  std::size_t labelled_points = 0;       // every point with one of them, finite or not
+  DetectedObject object;                 // boxed from its candidate points (may have none)
 };
 
 // `cloud` is in base (after TabletopSegmenter::segment), `labels` has one label per point.
-std::vector<LabelledObject> labelledObjects(const Cloud& cloud,
-                                            const pcl::PointCloud<pcl::Label>& labels,
+std::vector<LabelledObject> labelledObjects(const Cloud& cloud, const pcl::PointCloud<pcl::Label>& labels,
                                             const TableModel& table, const TabletopParams& params,
                                             bool has_color = true);
 

@@ -63,9 +63,8 @@ class ConvexPatchGrouper {
 
 // Point sets of the groups (ids from ConvexPatchGrouper::group), after moving single points
 // (cloud index, patch): the point joins that patch's group.
-std::vector<pcl::Indices> pointsOfGroups(
-    const PatchGraph& graph, const std::vector<int>& group, int count,
-    const std::vector<std::pair<pcl::index_t, int>>& moves = {});
+std::vector<pcl::Indices> pointsOfGroups(const PatchGraph& graph, const std::vector<int>& group, int count,
+                                         const std::vector<std::pair<pcl::index_t, int>>& moves = {});
 
 // Distance clustering runs on voxel centroids half the tolerance wide (see VoxelBins), so a
 // dense cloud costs what a thinned one does.

@@ -16,8 +16,7 @@ namespace perception {
 
 // Objects are named obj1, obj2, ... (kind object, type "unknown": the teaching core decides
 // types); the table is "table" (kind position: the surface things are put on).
-SegmentationResult toMessage(const SegmentationOutput& out, const std::string& frame,
-                             const ros::Time& stamp);
+SegmentationResult toMessage(const SegmentationOutput& out, const std::string& frame, const ros::Time& stamp);
 
 // Markers for rviz in the result's frame; the first one deletes the previous frame's markers.
 visualization_msgs::MarkerArray toMarkers(const SegmentationResult& result);

@@ -27,7 +27,9 @@ class ConvexPolygon {
   float signedDistance(const Eigen::Vector2f& p) const;
 
  private:
-  struct Edge { float nx, ny, c; };
+  struct Edge {
+    float nx, ny, c;
+  };
   std::vector<Edge> edges_;
 };
 
@@ -37,7 +39,7 @@ int relabelConnected(const PatchGraph& graph, std::vector<int>& group);
 
 class StackSplitter {
  public:
-  void setMaxTilt(float radians) { max_tilt_ = radians; }          // horizontal: default 15 deg
+  void setMaxTilt(float radians) { max_tilt_ = radians; }           // horizontal: default 15 deg
   void setMinLevelPoints(std::size_t n) { min_level_points_ = n; }  // default 150
   void setStepHeight(float metres) { step_ = metres; }              // default 0.02
   void setMargin(float metres) { margin_ = metres; }                // default 0.015
@@ -45,8 +47,7 @@ class StackSplitter {
   // rise above the level it went to, into the outline of a higher level, are listed in `moves`
   // (cloud index, patch whose group it joins): the patch straddled the foot of the object
   // standing there.
-  int split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
-            std::vector<int>& group, int count,
+  int split(const Cloud& cloud, const PatchGraph& graph, const TableModel& table, std::vector<int>& group, int count,
             std::vector<std::pair<pcl::index_t, int>>* moves = nullptr) const;
 
  private:
@@ -59,14 +60,14 @@ class StackSplitter {
 
 class OcclusionMerger {
  public:
-  void setMaxAngle(float radians) { max_angle_ = radians; }           // default 10 deg
-  void setMaxPlaneDistance(float metres) { max_distance_ = metres; }  // default 0.015
-  void setMinFacePoints(std::size_t n) { min_face_points_ = n; }     // default 150
-  void setOccluderMargin(float metres) { occluder_margin_ = metres; } // default 0.01
+  void setMaxAngle(float radians) { max_angle_ = radians; }            // default 10 deg
+  void setMaxPlaneDistance(float metres) { max_distance_ = metres; }   // default 0.015
+  void setMinFacePoints(std::size_t n) { min_face_points_ = n; }       // default 150
+  void setOccluderMargin(float metres) { occluder_margin_ = metres; }  // default 0.01
   // Merges groups of an organized cloud in place; returns the new count (unchanged for an
   // unorganized cloud). `viewpoint` is the sensor position in the cloud frame.
-  int merge(const Cloud& cloud, const PatchGraph& graph, const Eigen::Vector3f& viewpoint,
-            std::vector<int>& group, int count) const;
+  int merge(const Cloud& cloud, const PatchGraph& graph, const Eigen::Vector3f& viewpoint, std::vector<int>& group,
+            int count) const;
 
  private:
   float max_angle_ = 10.0f * static_cast<float>(M_PI) / 180.0f;
@@ -84,10 +85,10 @@ class ContainerMerger {
   // Mean concavity of a group's inner connections (unit-free: normal difference along the
   // joining line) beyond which it is an inside (default 0.04).
   void setMinConcavity(float value) { min_concavity_ = value; }
-  void setTopTolerance(float metres) { top_tolerance_ = metres; }   // default 0.03
-  void setMinPatches(int n) { min_patches_ = n; }                    // default 4
-  int merge(const Cloud& cloud, const PatchGraph& graph, const TableModel& table,
-            std::vector<int>& group, int count) const;
+  void setTopTolerance(float metres) { top_tolerance_ = metres; }  // default 0.03
+  void setMinPatches(int n) { min_patches_ = n; }                  // default 4
+  int merge(const Cloud& cloud, const PatchGraph& graph, const TableModel& table, std::vector<int>& group,
+            int count) const;
 
  private:
   float min_concavity_ = 0.04f;
@@ -118,8 +119,8 @@ class CreaseRefiner {
 // Groups of fewer than `min_points` points join the group they touch most (they are strips cut
 // off along a crease, not objects), unless their colours differ by more than color_threshold
 // (chromaticity of the two groups' points; 0 = colour unused). Returns the new count.
-int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count,
-                    std::size_t min_points, float color_threshold = 0.0f);
+int absorbFragments(const PatchGraph& graph, std::vector<int>& group, int count, std::size_t min_points,
+                    float color_threshold = 0.0f);
 
 }  // namespace perception
 }  // namespace iropro

@@ -20,8 +20,7 @@ std::string objectToJson(const DetectedObject& object, const std::string& extra 
 
 // The whole result. `object_extras[k]` (if given) is added to object k; `extra_members` is added
 // at the end of the top-level object.
-std::string segmentationToJson(const SegmentationOutput& out,
-                               const std::vector<std::string>& object_extras = {},
+std::string segmentationToJson(const SegmentationOutput& out, const std::vector<std::string>& object_extras = {},
                                const std::string& extra_members = "");
 
 }  // namespace perception

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <pcl/types.h>
+#include <Eigen/Core>
 
 #include "iropro/perception/types.h"
 
@@ -16,11 +16,11 @@ namespace iropro {
 namespace perception {
 
 struct SurfacePatch {
-  pcl::Indices indices;      // cloud points in the patch
+  pcl::Indices indices;  // cloud points in the patch
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // faces the sensor
-  float curvature = 0.0f;    // smallest eigenvalue / sum: 0 flat, 1/3 isotropic
-  bool valid = false;        // enough points for a normal
+  float curvature = 0.0f;                             // smallest eigenvalue / sum: 0 flat, 1/3 isotropic
+  bool valid = false;                                 // enough points for a normal
   // Mean chromaticity (r, g, b over their sum): what colour, not how lit; brightness (mean
   // r + g + b) says whether it means anything (dark pixels have no reliable hue).
   Eigen::Vector3f chroma = Eigen::Vector3f::Constant(1.0f / 3.0f);
@@ -28,8 +28,7 @@ struct SurfacePatch {
 };
 
 // Chromaticity distance of two colours, or 0 when either is too dark to tell.
-float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b,
-                     float brightness_b);
+float chromaDistance(const Eigen::Vector3f& a, float brightness_a, const Eigen::Vector3f& b, float brightness_b);
 
 struct PatchGraph {
   std::vector<SurfacePatch> patches;
@@ -43,8 +42,8 @@ struct PatchGraph {
 // Patches touch where two pixels of different patches are image neighbours within that distance.
 class OrganizedPatchBuilder {
  public:
-  void setBlockSize(int pixels) { block_ = pixels < 2 ? 2 : pixels; }          // default 8
-  void setNeighbourDistance(float metres) { max_distance_ = metres; }          // default 0.01
+  void setBlockSize(int pixels) { block_ = pixels < 2 ? 2 : pixels; }  // default 8
+  void setNeighbourDistance(float metres) { max_distance_ = metres; }  // default 0.01
   // The distance allowed grows with range (Kinect noise and pixel spacing do): metres per metre
   // of range added to the neighbour distance (default 0).
   void setDistancePerMetre(float metres) { per_metre_ = metres; }
@@ -69,8 +68,8 @@ class OrganizedPatchBuilder {
 // is decided between voxels of half the neighbour distance (see VoxelBins).
 class VoxelPatchBuilder {
  public:
-  void setCellSize(float metres) { cell_ = metres; }                    // default 0.02
-  void setNeighbourDistance(float metres) { max_distance_ = metres; }   // default 0.01
+  void setCellSize(float metres) { cell_ = metres; }                   // default 0.02
+  void setNeighbourDistance(float metres) { max_distance_ = metres; }  // default 0.01
   void setViewpoint(const Eigen::Vector3f& viewpoint) { viewpoint_ = viewpoint; }
   void setColorThreshold(float threshold) { color_threshold_ = threshold; }  // as above
   PatchGraph build(const Cloud& cloud, const pcl::Indices& points) const;
@@ -86,14 +85,13 @@ class VoxelPatchBuilder {
 // searches: a dense unorganized cloud has ~25 points per 1 cm voxel of surface, and searching
 // among the points themselves costs a hundred times more for the same answer at that scale.
 struct VoxelBins {
-  Cloud centroids;                   // one point per occupied voxel (mean position and colour)
+  Cloud centroids;                    // one point per occupied voxel (mean position and colour)
   std::vector<pcl::Indices> members;  // the cloud indices in each voxel
 };
 VoxelBins binPoints(const Cloud& cloud, const pcl::Indices& points, float voxel);
 
 // Fills centroid, normal and curvature of a patch from its points.
-void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint,
-                          SurfacePatch& patch);
+void computePatchGeometry(const Cloud& cloud, const Eigen::Vector3f& viewpoint, SurfacePatch& patch);
 
 }  // namespace perception
 }  // namespace iropro

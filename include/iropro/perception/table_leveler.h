@@ -26,8 +26,7 @@ class TableLeveler {
   // The transform from the cloud's frame to a levelled frame: z along the plane normal (towards
   // the sensor), origin on the plane below the sensor, x the view direction (cloud +z) projected
   // on the plane. False, with the reason, when no plane is found.
-  bool estimate(const Cloud& cloud, Eigen::Isometry3f& cloud_to_level,
-                std::string* why = nullptr) const;
+  bool estimate(const Cloud& cloud, Eigen::Isometry3f& cloud_to_level, std::string* why = nullptr) const;
 
  private:
   Eigen::Vector3f up_ = -Eigen::Vector3f::UnitY();

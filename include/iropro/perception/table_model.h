@@ -25,13 +25,12 @@ class TableModelBuilder {
 // Selects the points between two heights above the table whose x-y lies inside its hull.
 class AboveTableSelector {
  public:
-  void setMinHeight(float metres) { min_height_ = metres; }   // default 0.025
-  void setMaxHeight(float metres) { max_height_ = metres; }   // default 0.5
+  void setMinHeight(float metres) { min_height_ = metres; }  // default 0.025
+  void setMaxHeight(float metres) { max_height_ = metres; }  // default 0.5
   // Points up to this far outside the hull still count (overhangs at the table edge; default 0).
   void setHullMargin(float metres) { hull_margin_ = metres; }
   // `candidates` are finite points (e.g. the crop box output); the result keeps their order.
-  pcl::Indices select(const Cloud& cloud, const pcl::Indices& candidates,
-                      const TableModel& table) const;
+  pcl::Indices select(const Cloud& cloud, const pcl::Indices& candidates, const TableModel& table) const;
 
  private:
   float min_height_ = 0.025f;

@@ -19,11 +19,11 @@ namespace planner {
 
 struct GroundingStatistics {
   int static_predicates = 0;
-  int reachable_atoms = 0;         ///< fluent atoms reachable ignoring negative preconditions
-  int instantiated_actions = 0;    ///< ground actions of that over-approximation
-  int reachable_operators = 0;     ///< ... still reachable with negative preconditions
-  int facts = 0;                   ///< facts of the final task
-  int operators = 0;               ///< operators of the final task (relevant to the goal)
+  int reachable_atoms = 0;       ///< fluent atoms reachable ignoring negative preconditions
+  int instantiated_actions = 0;  ///< ground actions of that over-approximation
+  int reachable_operators = 0;   ///< ... still reachable with negative preconditions
+  int facts = 0;                 ///< facts of the final task
+  int operators = 0;             ///< operators of the final task (relevant to the goal)
   double seconds = 0;
 };
 

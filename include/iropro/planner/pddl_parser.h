@@ -16,13 +16,12 @@ class PddlParser {
  public:
   /// `source` names the text in messages (a file name, or "domain" for a service request).
   std::shared_ptr<Domain> parseDomain(std::string_view text, const std::string& source) const;
-  LiftedTask parseProblem(std::shared_ptr<const Domain> domain, std::string_view text,
-                          const std::string& source) const;
+  LiftedTask parseProblem(std::shared_ptr<const Domain> domain, std::string_view text, const std::string& source) const;
 };
 
 /// Parses both texts; throws ParseError.
-LiftedTask parseTask(std::string_view domain_text, const std::string& domain_source,
-                     std::string_view problem_text, const std::string& problem_source);
+LiftedTask parseTask(std::string_view domain_text, const std::string& domain_source, std::string_view problem_text,
+                     const std::string& problem_source);
 
 /// The requirement flags this reader supports.
 const char* supportedRequirements();

@@ -14,9 +14,7 @@ class LimitExceeded : public std::exception {
   enum Kind { kTime, kMemory };
   explicit LimitExceeded(Kind kind) : kind_(kind) {}
   Kind kind() const { return kind_; }
-  const char* what() const noexcept override {
-    return kind_ == kTime ? "time limit reached" : "memory limit reached";
-  }
+  const char* what() const noexcept override { return kind_ == kTime ? "time limit reached" : "memory limit reached"; }
 
  private:
   Kind kind_;

@@ -13,10 +13,10 @@ namespace planner {
 
 struct SExpr {
   bool is_list = false;
-  std::string_view atom;      ///< the token, when !is_list
-  std::vector<SExpr> items;   ///< the children, when is_list
-  SourcePos pos;              ///< the token, or the list's '('
-  SourcePos end;              ///< a list's ')'
+  std::string_view atom;     ///< the token, when !is_list
+  std::vector<SExpr> items;  ///< the children, when is_list
+  SourcePos pos;             ///< the token, or the list's '('
+  SourcePos end;             ///< a list's ')'
 
   bool isAtom() const { return !is_list; }
   /// True for an atom equal to `word` ignoring ASCII case.

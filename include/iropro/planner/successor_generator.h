@@ -20,8 +20,8 @@ class SuccessorGenerator {
  private:
   const GroundTask& task_;
   int words_;
-  IdLists watch_;              // fact -> operators watching it
-  std::vector<int> no_pre_;    // operators without preconditions
+  IdLists watch_;            // fact -> operators watching it
+  std::vector<int> no_pre_;  // operators without preconditions
 };
 
 }  // namespace planner
