@@ -9,14 +9,23 @@ not thread-safe; use one per thread).
 IK is damped least squares on the full pose, started from the seed and then from a fixed list
 of other starts, every step clamped to the joint limits; an answer is only returned after a
 forward-kinematics check, so callers can trust it without re-checking.
+
+FK and the IK iterations run on the arm's joint chain read from the URDF into numpy (ArmChain),
+vectorised over many joint vectors at once: the reach analysis of the teaching core
+(iropro.core.reach) solves hundreds of targets per problem in one batch, with the very
+iterations that execution's ik() runs for one, so the two agree on what is reachable. pybullet
+stays the reference: the tests compare ArmChain's FK with it, and link_pose() uses it.
 """
 from __future__ import annotations
 
 import math
-from typing import Optional, Tuple
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 import pybullet
+from tf import transformations as tft
 
 from . import package_path
 from .bullet import PhysicsClient, quiet_stdout
@@ -39,6 +48,114 @@ _STARTS_LEFT = (
 _MIRROR = np.array([-1, 1, -1, 1, -1, 1, -1], dtype=float)
 
 
+def _rpy_matrix(rpy) -> np.ndarray:
+    """URDF fixed-axis roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = (float(v) for v in rpy)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), \
+        math.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def _origin(joint) -> np.ndarray:
+    m = np.eye(4)
+    o = joint.find("origin")
+    if o is not None:
+        m[:3, :3] = _rpy_matrix(o.get("rpy", "0 0 0").split())
+        m[:3, 3] = [float(v) for v in o.get("xyz", "0 0 0").split()]
+    return m
+
+
+class ArmChain:
+    """The base -> tool chain of one arm as numpy arrays: per revolute joint the fixed transform
+    from the previous joint's frame, then a turn about the joint frame's z axis; one fixed
+    transform to the tool at the end. Every method takes a batch of joint vectors (B x 7)."""
+
+    def __init__(self, urdf_path: str, joint_names: Sequence[str], tool_link: str):
+        try:
+            root = ET.parse(urdf_path).getroot()
+        except (OSError, ET.ParseError) as exc:
+            raise ValueError(f"{urdf_path}: cannot read the robot model ({exc})") from None
+        by_child = {j.find("child").get("link"): j for j in root.iter("joint")
+                    if j.find("child") is not None}
+        path, link = [], tool_link
+        while link in by_child:                 # walk up from the tool to the root link
+            joint = by_child[link]
+            path.append(joint)
+            link = joint.find("parent").get("link")
+        path.reverse()
+        fixed = np.eye(4)
+        self._before: List[np.ndarray] = []     # fixed transform ahead of each revolute joint
+        names = []
+        for joint in path:
+            kind = joint.get("type")
+            if kind == "fixed":
+                fixed = fixed @ _origin(joint)
+                continue
+            axis = [float(v) for v in (joint.find("axis").get("xyz", "1 0 0")
+                                       if joint.find("axis") is not None else "1 0 0").split()]
+            if kind != "revolute" or not np.allclose(axis, (0, 0, 1)):
+                raise ValueError(f"{urdf_path}: joint {joint.get('name')} is {kind} about {axis};"
+                                 f" ArmChain models revolute joints about z only")
+            self._before.append(fixed @ _origin(joint))
+            fixed = np.eye(4)
+            names.append(joint.get("name"))
+        if names != list(joint_names):
+            raise ValueError(f"{urdf_path}: the chain to {tool_link} has joints {names}, "
+                             f"expected {list(joint_names)}")
+        self._tool = fixed
+
+    def frames(self, q: np.ndarray):
+        """(tool rotations B x 3 x 3, tool positions B x 3, joint origins B x 7 x 3, joint z axes
+        B x 7 x 3)."""
+        q = np.asarray(q, dtype=float).reshape(-1, len(self._before))
+        b = q.shape[0]
+        R = np.broadcast_to(np.eye(3), (b, 3, 3))
+        t = np.zeros((b, 3))
+        origins = np.empty((b, len(self._before), 3))
+        axes = np.empty_like(origins)
+        c, s = np.cos(q), np.sin(q)
+        for k, before in enumerate(self._before):
+            t = t + R @ before[:3, 3]
+            R = R @ before[:3, :3]
+            origins[:, k] = t
+            axes[:, k] = R[:, :, 2]
+            x, y = R[:, :, 0], R[:, :, 1]
+            ck, sk = c[:, k:k + 1], s[:, k:k + 1]
+            R = np.stack([x * ck + y * sk, y * ck - x * sk, R[:, :, 2]], axis=2)
+        t = t + R @ self._tool[:3, 3]
+        R = R @ self._tool[:3, :3]
+        return R, t, origins, axes
+
+    def tool(self, q: np.ndarray):
+        """(rotations B x 3 x 3, positions B x 3) of the tool frame."""
+        R, t, _, _ = self.frames(q)
+        return R, t
+
+
+def _rotation_errors(R_target: np.ndarray, R: np.ndarray):
+    """Per batch item: the rotation still to do (axis * sin(angle), in base) and its angle."""
+    E = R_target @ np.swapaxes(R, 1, 2)
+    vee = 0.5 * np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0],
+                          E[:, 1, 0] - E[:, 0, 1]], axis=1)
+    s = np.linalg.norm(vee, axis=1)
+    c = 0.5 * (E[:, 0, 0] + E[:, 1, 1] + E[:, 2, 2] - 1.0)
+    return vee, s, np.arctan2(s, c)
+
+
+@dataclass
+class SolveResult:
+    """One batch item of ArmKinematics.solve_batch."""
+
+    joints: np.ndarray
+    position_error: float
+    rotation_error: float
+
+    def within(self, pos_tol: float, rot_tol: float) -> bool:
+        return self.position_error <= pos_tol and self.rotation_error <= rot_tol
+
+
 class IKError(RuntimeError):
     """No joint vector within the limits puts the tool frame at the target; the message says why."""
 
@@ -52,6 +169,14 @@ def quat_angle(q1, q2) -> float:
 def rotation_matrix(q) -> np.ndarray:
     """3x3 rotation of an xyzw quaternion."""
     return np.array(pybullet.getMatrixFromQuaternion(q), dtype=float).reshape(3, 3)
+
+
+def _quaternion(R: np.ndarray) -> np.ndarray:
+    """xyzw quaternion of a 3x3 rotation (w >= 0)."""
+    m = np.eye(4)
+    m[:3, :3] = R
+    q = tft.quaternion_from_matrix(m)
+    return np.asarray(q if q[3] >= 0 else -q, dtype=float)
 
 
 class ArmKinematics:
@@ -88,6 +213,11 @@ class ArmKinematics:
         self.max_velocity = np.array([i[11] for i in infos], dtype=float)
         self._tool = by_link[self.tool_frame]
         self._links = by_link
+        try:
+            self.chain = ArmChain(self.urdf_path, self.joint_names, self.tool_frame)
+        except ValueError:
+            self.close()
+            raise
         starts = np.array(_STARTS_LEFT, dtype=float)
         if arm == "right":
             starts = starts * _MIRROR
@@ -110,11 +240,11 @@ class ArmKinematics:
     def fk(self, joints) -> Tuple[np.ndarray, np.ndarray]:
         """Tool frame (position, quaternion xyzw) in `base` for the 7 joints (s0 .. w2)."""
         q = self._vector(joints, "joints")
-        self._set(q)
-        return self._tool_pose()
+        R, t = self.chain.tool(q)
+        return t[0].copy(), _quaternion(R[0])
 
     def link_pose(self, joints, link: str) -> Tuple[np.ndarray, np.ndarray]:
-        """Any link's frame in `base` for the 7 joints of this arm (others at zero)."""
+        """Any link's frame in `base` for the 7 joints of this arm (others at zero), by pybullet."""
         q = self._vector(joints, "joints")
         index = self._links.get(link)
         if index is None:
@@ -123,48 +253,41 @@ class ArmKinematics:
         s = self._p.getLinkState(self._body, index, computeForwardKinematics=True)
         return np.array(s[4]), np.array(s[5])
 
-    def _tool_pose(self):
-        s = self._p.getLinkState(self._body, self._tool, computeForwardKinematics=True)
-        return np.array(s[4], dtype=float), np.array(s[5], dtype=float)
-
-    def _jacobian(self, tool_pos):
-        """Geometric Jacobian (6 x 7) of the tool frame: each joint turns about its child
-        link's z axis, which passes through the child frame's origin."""
-        states = self._p.getLinkStates(self._body, self._joints, computeForwardKinematics=True)
-        J = np.empty((6, 7))
-        for k, s in enumerate(states):
-            axis = rotation_matrix(s[5])[:, 2]
-            J[:3, k] = np.cross(axis, tool_pos - np.asarray(s[4]))
-            J[3:, k] = axis
-        return J
-
     # -- inverse kinematics ---------------------------------------------------------------------
+    def starts(self, seed=None) -> List[np.ndarray]:
+        """The joint vectors ik() starts from, in order: the seed (clamped), then the fixed ones."""
+        out = list(self._starts)
+        if seed is not None:
+            out.insert(0, np.clip(self._vector(seed, "seed"), self.lower, self.upper))
+        return out
+
     def ik(self, position, orientation_xyzw, seed=None, pos_tol=0.002, rot_tol=0.02) -> np.ndarray:
         """Joints (7) within the limits that put the tool frame at the pose, checked by FK.
 
-        Deterministic for a given seed (default: the neutral pose). Raises IKError saying
-        whether the pose is out of reach or reachable only past a named joint limit.
+        The first start (seed, then the fixed list) whose iterations converge wins, so the
+        answer is deterministic for a given seed (default: the neutral pose). Raises IKError
+        saying whether the pose is out of reach or reachable only past a named joint limit.
         """
         target_p = self._vector(position, "position", 3)
-        target_q = self._vector(orientation_xyzw, "orientation_xyzw", 4)
-        norm = float(np.linalg.norm(target_q))
-        if norm < 1e-9:
-            raise ValueError("orientation_xyzw: the zero quaternion is not a rotation")
-        target_q = target_q / norm
-        starts = list(self._starts)
-        if seed is not None:
-            starts.insert(0, np.clip(self._vector(seed, "seed"), self.lower, self.upper))
+        target_q = self._unit_quaternion(orientation_xyzw)
+        starts = self.starts(seed)
         best = None
-        for start in starts:
-            q, dp, dr = self._solve(start, target_p, target_q, pos_tol, rot_tol, clamp=True)
-            if dp <= pos_tol and dr <= rot_tol:
-                return q
-            if best is None or dp + 0.1 * dr < best[1] + 0.1 * best[2]:
-                best = (q, dp, dr)
+        # the seed alone first (it usually converges at once), then the other starts together
+        for group in (starts[:1], starts[1:]):
+            results = self.solve_batch([target_p] * len(group), [target_q] * len(group), group,
+                                       pos_tol, rot_tol)
+            for r in results:
+                if r.within(pos_tol, rot_tol):
+                    return r.joints
+                if best is None or r.position_error + 0.1 * r.rotation_error < \
+                        best.position_error + 0.1 * best.rotation_error:
+                    best = r
         # Why not? Try again without the limits: if that succeeds, name the joint it breaks.
-        for start in starts[:3]:
-            q, dp, dr = self._solve(start, target_p, target_q, pos_tol, rot_tol, clamp=False)
-            if dp <= pos_tol and dr <= rot_tol:
+        free = starts[:3]
+        for r in self.solve_batch([target_p] * len(free), [target_q] * len(free), free, pos_tol,
+                                  rot_tol, clamp=False):
+            if r.within(pos_tol, rot_tol):
+                q = r.joints
                 over = np.maximum(self.lower - q, q - self.upper)
                 k = int(np.argmax(over))
                 side = "lower" if q[k] < self.lower[k] else "upper"
@@ -173,41 +296,77 @@ class ArmKinematics:
                               f"{self.joint_names[k]} ({q[k]:.3f} rad past its {side} limit "
                               f"{limit:.3f})")
         raise IKError(f"{self.arm} arm: the pose is unreachable (the closest solution within "
-                      f"the joint limits is {best[1] * 1000:.0f} mm and "
-                      f"{math.degrees(best[2]):.1f} deg away)")
+                      f"the joint limits is {best.position_error * 1000:.0f} mm and "
+                      f"{math.degrees(best.rotation_error):.1f} deg away)")
 
-    def _solve(self, start, target_p, target_q, pos_tol, rot_tol, clamp, iterations=150):
-        q = np.array(start, dtype=float)
-        R_t = rotation_matrix(target_q)
-        dp = dr = float("inf")
-        damping = 0.05
+    def solve_batch(self, positions, orientations, starts, pos_tol=0.002, rot_tol=0.02,
+                    clamp=True, iterations=150, patience=0) -> List[SolveResult]:
+        """Damped least squares for many (target, start) pairs at once; item i solves target i
+        from start i. Each item runs exactly the iterations ik() runs for it alone: it stops
+        once within a fifth of the tolerances, each step is at most 0.3 rad on any joint and,
+        with clamp, kept within the joint limits. patience > 0 also stops an item whose error
+        has not shrunk by 1 % in that many iterations (a local minimum at a joint limit; the
+        reach analysis uses it, ik() does not). Returns the final joints and errors per item."""
+        P = np.asarray(positions, dtype=float).reshape(-1, 3)
+        Q = np.asarray(orientations, dtype=float).reshape(-1, 4)
+        q = np.array(starts, dtype=float).reshape(-1, 7)
+        n = len(q)
+        if not (len(P) == len(Q) == n):
+            raise ValueError("solve_batch: one target position, orientation and start per item")
+        R_t = np.array([rotation_matrix(x) for x in Q]).reshape(n, 3, 3)
+        active = np.ones(n, dtype=bool)
+        best = np.full(n, np.inf)
+        since = np.zeros(n, dtype=int)
+        damping2 = 0.05 ** 2
+        eye = np.eye(6)
         for _ in range(iterations):
-            self._set(q)
-            p, quat = self._tool_pose()
-            e_p = target_p - p
-            R = rotation_matrix(quat)
-            E = R_t @ R.T                       # rotation still to do, in base
-            angle_axis = 0.5 * np.array([E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]])
-            dp = float(np.linalg.norm(e_p))
-            dr = quat_angle(quat, target_q)
-            if dp <= 0.2 * pos_tol and dr <= 0.2 * rot_tol:
+            idx = np.flatnonzero(active)
+            if idx.size == 0:
                 break
+            R, p, origins, axes = self.chain.frames(q[idx])
+            e_p = P[idx] - p
+            vee, s, dr = _rotation_errors(R_t[idx], R)
+            dp = np.linalg.norm(e_p, axis=1)
+            done = (dp <= 0.2 * pos_tol) & (dr <= 0.2 * rot_tol)
+            if patience:
+                err = dp + 0.1 * dr
+                better = err < 0.99 * best[idx]
+                best[idx] = np.where(better, err, best[idx])
+                since[idx] = np.where(better, 0, since[idx] + 1)
+                done |= since[idx] >= patience
+            active[idx[done]] = False
+            keep = ~done
+            if not keep.any():
+                break
+            idx, p, e_p, vee, s, dr = idx[keep], p[keep], e_p[keep], vee[keep], s[keep], dr[keep]
+            origins, axes = origins[keep], axes[keep]
             # sin(angle) axis is a poor direction near 180 deg; fall back to a big fixed step
-            s = float(np.linalg.norm(angle_axis))
-            e_r = angle_axis / s * dr if s > 1e-9 else np.array([0.0, 0.0, dr])
-            e = np.concatenate([np.clip(e_p, -0.1, 0.1), np.clip(e_r, -0.5, 0.5)])
-            J = self._jacobian(p)
-            JJt = J @ J.T + (damping ** 2) * np.eye(6)
-            dq = J.T @ np.linalg.solve(JJt, e)
-            step = float(np.max(np.abs(dq)))
-            if step > 0.3:
-                dq *= 0.3 / step
-            q = q + dq
+            safe = np.where(s > 1e-9, s, 1.0)
+            e_r = np.where((s > 1e-9)[:, None], vee / safe[:, None] * dr[:, None],
+                           np.stack([np.zeros_like(dr), np.zeros_like(dr), dr], axis=1))
+            e = np.concatenate([np.clip(e_p, -0.1, 0.1), np.clip(e_r, -0.5, 0.5)], axis=1)
+            J = np.empty((len(idx), 6, 7))
+            J[:, :3] = np.swapaxes(np.cross(axes, p[:, None, :] - origins), 1, 2)
+            J[:, 3:] = np.swapaxes(axes, 1, 2)
+            JJt = J @ np.swapaxes(J, 1, 2) + damping2 * eye
+            dq = (np.swapaxes(J, 1, 2) @ np.linalg.solve(JJt, e[:, :, None]))[:, :, 0]
+            step = np.max(np.abs(dq), axis=1)
+            dq *= np.where(step > 0.3, 0.3 / np.maximum(step, 1e-12), 1.0)[:, None]
+            qn = q[idx] + dq
             if clamp:
-                q = np.clip(q, self.lower, self.upper)
-        self._set(q)
-        p, quat = self._tool_pose()
-        return q, float(np.linalg.norm(target_p - p)), quat_angle(quat, target_q)
+                qn = np.clip(qn, self.lower, self.upper)
+            q[idx] = qn
+        R, t = self.chain.tool(q)
+        dp = np.linalg.norm(P - t, axis=1)
+        _, _, dr = _rotation_errors(R_t, R)
+        return [SolveResult(q[i].copy(), float(dp[i]), float(dr[i])) for i in range(n)]
+
+    def _unit_quaternion(self, orientation_xyzw) -> np.ndarray:
+        target_q = self._vector(orientation_xyzw, "orientation_xyzw", 4)
+        norm = float(np.linalg.norm(target_q))
+        if norm < 1e-9:
+            raise ValueError("orientation_xyzw: the zero quaternion is not a rotation")
+        return target_q / norm
 
     # -- helpers --------------------------------------------------------------------------------
     def within_limits(self, joints, margin=0.0) -> bool:

@@ -259,6 +259,10 @@ class PlanExecutor:
         self._label = ""
         self.feedback: Callable[[Progress], None] = lambda p: None
         self.should_stop: Callable[[], bool] = lambda: False
+        # from the reach analysis (iropro.core.reach): the joints it solved a target with, tried
+        # first; and where a target it thought reachable turned out not to be
+        self.seed_for: Callable[[str, geometry.Pose], Optional[List[float]]] = lambda a, t: None
+        self.unreachable: Callable[[str, geometry.Pose], None] = lambda a, t: None
 
     # ---- public -------------------------------------------------------------------------------
     def execute(self, steps: Sequence[PlanStep], model: MentalModel,
@@ -406,13 +410,20 @@ class PlanExecutor:
             if kin is None:
                 raise CoreError(f"keyframe {k + 1}: no kinematics for the {kf.arm} arm")
             seeds = []
+            known = self.seed_for(kf.arm, target)
+            if known is not None and len(known) == len(kin.joint_names):
+                seeds.append(known)
             if len(kf.joint_seed) == len(kin.joint_names):
                 seeds.append(list(kf.joint_seed))
             if kf.arm in last:
                 seeds.append(last[kf.arm])
             else:
                 seeds.append(list(self.arms.joints(kf.arm)))
-            joints = self.solve_ik(kin, target, seeds, k)
+            try:
+                joints = self.solve_ik(kin, target, seeds, k)
+            except CoreError:
+                self.unreachable(kf.arm, target)
+                raise
             last[kf.arm] = joints
             motions.append(Motion(kf, target, joints))
             model.carry(kf.arm, target)

@@ -11,6 +11,11 @@ found by a check over the domain and the problem, not picked from a list of sent
                        already so); with the parameter type that blocks it, or the effect to add
     impossible_precondition
                        a precondition never true initially that no action makes true
+    reach              what the arms cannot do: an action with no motion to run, a goal place
+                       no action that could put the object there reaches ("the claw does not
+                       reach posA"), an object no action can take from where it stands, or one
+                       whose start and goal no chain of moves connects (no position both arms
+                       reach for a hand-over); from iropro.core.reach's relations
     planner            the planner's own hint material (relaxed-unreachable goals, actions whose
                        preconditions can never hold), put into English
 """
@@ -19,7 +24,7 @@ from __future__ import annotations
 import itertools
 import re
 from dataclasses import dataclass
-from typing import List, Sequence
+from typing import Dict, List, Optional, Sequence, Set, Tuple
 
 from ..domain import (UNKNOWN_TYPE, Domain, DomainError, Predicate, Problem, TypeHierarchy,
                       Vocabulary, WorldState)
@@ -34,6 +39,7 @@ UNREACHABLE_GOAL = "unreachable_goal"
 IMPOSSIBLE_PRECONDITION = "impossible_precondition"
 PLANNER = "planner"
 NO_ACTIONS = "no_actions"
+REACH = "reach"
 
 
 @dataclass(frozen=True)
@@ -60,15 +66,24 @@ def _overlap(types: TypeHierarchy, a: str, b: str) -> bool:
 
 
 class HintFinder:
-    def __init__(self, vocabulary: Vocabulary):
+    def __init__(self, vocabulary: Vocabulary, grippers: Optional[Dict[str, str]] = None):
+        """grippers: arm -> what it holds with ("claw", "suction"), to name them in hints."""
         self.vocabulary = vocabulary
         self.types = vocabulary.types
+        self.grippers = dict(grippers or {})
+
+    def gripper(self, action) -> str:
+        """'the claw (claw-top)': the hand and the action, as a person names them."""
+        kind = self.grippers.get(action.arm, "")
+        hand = {"suction": "the suction cup", "claw": "the claw"}.get(
+            kind, f"the {kind}" if kind else f"the {action.arm} arm")
+        return f"{hand} ({action.name})"
 
     def say(self, lit: Predicate) -> str:
         return self.vocabulary.english(lit)
 
     def find(self, domain: Domain, problem: Problem, unreachable_goals: Sequence[str] = (),
-             impossible_actions: Sequence[str] = ()) -> List[Hint]:
+             impossible_actions: Sequence[str] = (), reach=None, analysis=None) -> List[Hint]:
         hints: List[Hint] = []
         init = WorldState(facts=problem.init)
         if not domain.actions:
@@ -90,6 +105,8 @@ class HintFinder:
             hints += self._unusable_objects(domain, problem)
             hints += self._unreachable_goals(domain, problem, init)
             hints += self._impossible_preconditions(domain, problem)
+        if domain.actions and reach is not None and analysis is not None:
+            hints += ReachHints(self, domain, problem, reach, analysis).find(init)
         hints += self._planner_material(unreachable_goals, impossible_actions, hints)
         return hints
 
@@ -291,3 +308,143 @@ def _role_match(var: str, position: int) -> bool:
 
 def _a(word: str) -> str:
     return ("an " if word[:1] in "aeiou" else "a ") + word
+
+
+# --------------------------------------------------------------------------------------------
+# Reach
+# --------------------------------------------------------------------------------------------
+class ReachHints:
+    """Where the arms cannot take an object, from the reach relations of a problem.
+
+    An action can MOVE object o from column c1 to column c2 when o fits its moved parameter,
+    the static preconditions about o hold (thin, flat: what the hand can hold), and its pick
+    relations hold for o standing in c1 and its place relations for c2, at some level (a
+    relaxation: the levels a plan would need are not followed). Goals whose place is out of
+    every fitting action's reach, objects no action can take from where they stand, and
+    goals no chain of moves (a hand-over included) can connect become hints."""
+
+    def __init__(self, finder: HintFinder, domain: Domain, problem: Problem, reach, analysis):
+        self.f = finder
+        self.domain = domain
+        self.problem = problem
+        self.reach = reach
+        self.analysis = analysis
+        self.init = WorldState(facts=problem.init)
+        changed = {e.name for a in domain.actions for e in a.effects}
+        self.static = {p.name for p in finder.vocabulary.predicates.values()} - changed
+
+    def find(self, init: WorldState) -> List[Hint]:
+        out = []
+        usable = []
+        for a in self.domain.actions:
+            r = self.reach.actions.get(a.name)
+            if r is not None and r.error:
+                out.append(Hint(REACH, f"{a.name} {r.error}, so the robot cannot do it: "
+                                       f"demonstrate it (start and stop a demonstration)"))
+            elif r is not None:
+                usable.append((a, r, self.analysis.program(a)))
+        if not usable:
+            return out
+        for g in self.problem.goal:
+            if g.negated or g.name != "on" or len(g.args) != 2 or init.holds(g):
+                continue
+            o, t = g.args
+            place = self.reach.places.get(o)
+            if place is None or place.column is None:
+                continue
+            text = self._goal(o, t, place.column, usable)
+            if text:
+                out.append(Hint(REACH, text))
+        return out
+
+    # ---- what one action can do with one object ----------------------------------------------
+    def _statics_ok(self, a, bind: Dict[str, str]) -> List[Predicate]:
+        """The static preconditions of a, over bound parameters only, that do not hold."""
+        bad = []
+        for p in a.preconditions:
+            if p.name not in self.static or not all(x in bind for x in p.args):
+                continue
+            if not self.init.holds(p.substitute(bind)):
+                bad.append(p)
+        return bad
+
+    def _fits(self, a, v: str, name: str) -> bool:
+        t = a.type_of().get(v, "")
+        ot = self.problem.objects.get(name, "")
+        return t in self.f.types and ot in self.f.types and self.f.types.is_a(ot, t)
+
+    def _moves(self, a, r, prog, o: str) -> Tuple[Set[str], Set[str]]:
+        """(columns a can take o from, columns a can put o in), at some level."""
+        x = next(iter(prog.moved), None)
+        if x is None or not self._fits(a, x, o) or self._statics_ok(a, {x: o}):
+            return set(), set()
+        y = prog.moved.get(x, "")
+        takes = {c for c in self.reach.columns
+                 if any(self.analysis.can_pick(r, prog, c, lv, o)
+                        for lv in range(1, self.reach.levels + 1))}
+        puts = set()
+        if y:
+            for c in self.reach.columns:
+                if any(self.analysis.can_place(r, prog, c, lv, y, o)
+                       for lv in range(0, self.reach.levels)):
+                    puts.add(c)
+        return takes, puts
+
+    def _goal(self, o: str, t: str, start: str, usable) -> str:
+        say = self.f.gripper
+        t_lm = self.problem.landmarks.get(t)
+        target_cols = [t] if t in self.reach.columns else \
+            ([self.reach.places[t].column] if t in self.reach.places and
+             self.reach.places[t].column else [])
+        achievers, blocked = [], []
+        edges: Dict[str, Set[str]] = {}
+        spans = []
+        for a, r, prog in usable:
+            x = next(iter(prog.moved), None)
+            y = prog.moved.get(x, "") if x else ""
+            if x is None or not y or not self._fits(a, x, o):
+                continue
+            if not self._fits(a, y, t) and t_lm is not None:
+                continue
+            bad = self._statics_ok(a, {x: o})
+            if bad:
+                blocked.append(f"{say(a)} cannot hold {_a(self.problem.objects.get(o, 'object'))}"
+                               f" ('{self.f.say(bad[0].substitute({x: o}))}' is not so)")
+                continue
+            bad = self._statics_ok(a, {x: o, y: t})
+            if bad:
+                blocked.append(f"{say(a)} may not put {o} there ('"
+                               f"{self.f.say(bad[0].substitute({x: o, y: t}))}' is not so)")
+                continue
+            takes, puts = self._moves(a, r, prog, o)
+            spans.append((a, takes, puts))
+            for c1 in takes:
+                edges.setdefault(c1, set()).update(puts - {c1} if len(puts) > 1 else puts)
+            if target_cols and not (set(target_cols) & puts):
+                blocked.append(f"{say(a)} does not reach {language.and_list(target_cols)}")
+                continue
+            achievers.append(a)
+        if not achievers:
+            if not blocked:
+                return ""
+            return f"no action can put {o} on {t}: " + language.and_list(blocked)
+        # can any chain of moves get o from where it is to the goal's column?
+        if not target_cols:
+            return ""
+        seen, todo = {start}, [start]
+        while todo:
+            c = todo.pop()
+            for d in edges.get(c, ()):
+                if d not in seen:
+                    seen.add(d)
+                    todo.append(d)
+        if set(target_cols) & seen:
+            return ""
+        if not any(start in takes for _, takes, _ in spans):
+            who = [f"{say(a)} does not reach {start}" for a, takes, _ in spans]
+            return f"no action can take {o} from {start}, where it stands: " + \
+                language.and_list(who)
+        parts = [f"{say(a)} moves it only between {language.and_list(sorted(takes | puts))}"
+                 for a, takes, puts in spans if takes or puts]
+        return (f"no chain of moves takes {o} from {start} to {language.and_list(target_cols)}: "
+                + language.and_list(parts) + "; a hand-over needs a position both reach")

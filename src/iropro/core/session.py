@@ -12,7 +12,9 @@ The node (iropro.core.node) maps each method to a service; nothing here imports 
 
 The robot is reached through a Robot object (detect landmarks, tool pose, joints, gripper) and a
 planner callable; execution drivers come from an executor factory, so the same core runs on the
-simulator, on hardware, or in unit tests.
+simulator, on hardware, or in unit tests. With arm models (kinematics) the core knows what each
+action can reach (iropro.core.reach): it plans only steps the arms can do, says where each
+action reaches, and seeds execution's IK with the solutions it found.
 """
 from __future__ import annotations
 
@@ -33,6 +35,7 @@ from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
 from .hints import PLANNER, Hint, HintFinder
 from .inference import changed_facts, infer_action
 from .problems import ProblemEditor
+from .reach import ProblemReach, ReachAnalysis
 from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, Solver,
                       planning_problem)
 from .store import Store
@@ -88,7 +91,9 @@ class TeachingCore:
                  planner: Optional[Callable[[str, str, float], PlannerReply]] = None,
                  executor_factory: Optional[Callable[[Domain], PlanExecutor]] = None,
                  domain_name: str = "iropro", time_limit: float = 10.0,
-                 grasp_distance: float = 0.03):
+                 grasp_distance: float = 0.03,
+                 kinematics: Optional[Callable[[], Dict[str, object]]] = None,
+                 optimal_time_limit: float = 5.0):
         self.cell = cell
         self.store = store
         self.robot = robot or Robot()
@@ -98,8 +103,14 @@ class TeachingCore:
         self.builder = WorldStateBuilder(cell, self.tracker)
         self.editor = ActionEditor(self.vocabulary)
         self.problem_editor = ProblemEditor(self.vocabulary, cell.static_facts)
-        self.hint_finder = HintFinder(self.vocabulary)
-        self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit)
+        self.hint_finder = HintFinder(self.vocabulary,
+                                      {a: arm.gripper for a, arm in cell.arms.items()})
+        self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit,
+                             optimal_time_limit=optimal_time_limit)
+        self._kinematics = kinematics
+        self._reach: Optional[ReachAnalysis] = None
+        self._reach_lock = threading.Lock()
+        self.grasp_distance = grasp_distance
         self.executor_factory = executor_factory
         self.recorder = DemonstrationRecorder(grasp_distance)
         self.world: Optional[WorldState] = None
@@ -221,6 +232,7 @@ class TeachingCore:
         if bindings:
             lines.append("demonstrated with: " + ", ".join(
                 f"{language.strip(k)} = {v}" for k, v in bindings.items()))
+        lines += self.reach_lines(a, demo, bindings)
         return Reply(message, list(warnings), action=a, lines=lines,
                      names=self.store.action_names(self.domain_name),
                      keyframes=len(a.keyframes))
@@ -229,6 +241,44 @@ class TeachingCore:
         return Reply(message, list(warnings), problem=p,
                      lines=language.describe_problem(self.vocabulary, p),
                      names=self.store.problem_names(self.domain_name))
+
+    # ---- reach -------------------------------------------------------------------------------
+    def reach_analysis(self) -> Optional[ReachAnalysis]:
+        """The session's reach analysis, once arm models are there (None without them)."""
+        if self._reach is None and self._kinematics is not None:
+            try:
+                kin = self._kinematics()
+            except CoreError:
+                return None
+            if kin:
+                self._reach = ReachAnalysis(self.cell, kin, grasp_distance=self.grasp_distance)
+        return self._reach
+
+    def problem_reach(self, domain: Domain, problem: Problem) -> Optional[ProblemReach]:
+        """Reach of every action over a problem's landmarks (None: no geometry or no arms)."""
+        analysis = self.reach_analysis()
+        if analysis is None or not any(lm.kind == "object" for lm in problem.landmarks.values()):
+            return None
+        prob, _ = planning_problem(domain, problem)
+        prob.landmarks = problem.landmarks
+        with self._reach_lock:
+            return analysis.analyse(domain.actions, prob, self.cell.types)
+
+    def reach_lines(self, a: ActionModel, demo=None, bindings=None) -> List[str]:
+        """Where the action reaches, in English, for an object like its demonstrated one."""
+        analysis = self.reach_analysis()
+        if analysis is None or not a.keyframes:
+            return []
+        sample = None
+        if demo is not None and demo.before is not None and bindings:
+            obj = bindings.get("?obj") or next(iter(bindings.values()), "")
+            sample = demo.before.landmarks.get(obj)
+        phrase = self.hint_finder.gripper(a).split(" (")[0]
+        try:
+            with self._reach_lock:
+                return analysis.describe(a, sample, self.cell.types, phrase)
+        except Exception as exc:      # noqa: BLE001 - a panel line must not fail the operation
+            return [f"reach of {a.name} not known: {exc}"]
 
     def _refuse_if_busy(self, what: str) -> None:
         if self.busy:
@@ -637,7 +687,21 @@ class TeachingCore:
         r = self._problem_reply(e.problem, e.message, warnings + e.warnings)
         r.state, r.notes = state, notes
         r.lines += language.describe_state(self.vocabulary, state, with_reasons=True)
+        r.lines += self._reach_summary(e.problem)
         return r
+
+    def _reach_summary(self, p: Problem) -> List[str]:
+        """Work out the new scene's reach now (the solve that follows finds it cached)."""
+        try:
+            reach = self.problem_reach(self.domain(), p)
+        except Exception as exc:      # noqa: BLE001 - detection itself worked
+            return [f"reach not worked out: {exc}"]
+        if reach is None:
+            return []
+        n = sum(len(r.holds.get(g.number, ())) for r in reach.actions.values() for g in r.groups)
+        return [f"reach: {len(reach.actions)} actions checked over {len(reach.columns)} "
+                f"positions and {reach.levels} levels ({n} reachable bindings, "
+                f"{reach.seconds * 1000:.0f} ms)"] + reach.warnings
 
     def edit_initial_state(self, name: str, given, op: str = "add") -> Reply:
         with self._operation():
@@ -650,7 +714,9 @@ class TeachingCore:
                 raise CoreError(f"unknown initial-state operation '{op}' (add, delete)")
             self._put_problem(e.problem)
         self.on_problem(e.problem)
-        return self._problem_reply(e.problem, e.message, e.warnings)
+        r = self._problem_reply(e.problem, e.message, e.warnings)
+        r.lines += self._reach_summary(e.problem)
+        return r
 
     def edit_goal(self, name: str, given, op: str = "add") -> Reply:
         with self._operation():
@@ -686,14 +752,17 @@ class TeachingCore:
                 self.world.landmarks[real].type = new_type
             self._put_problem(e.problem)
         self.on_problem(e.problem)
-        return self._problem_reply(e.problem, e.message, e.warnings)
+        r = self._problem_reply(e.problem, e.message, e.warnings)
+        r.lines += self._reach_summary(e.problem)
+        return r
 
     # ---- planning -----------------------------------------------------------------------------
     def solve(self, name: str = "", time_limit: float = 0.0) -> Reply:
         with self._lock:
             p = self._problem(name or self.current_problem)
             domain = self.domain()
-        sol = self.solver.solve(domain, p, time_limit)     # no lock held while planning
+        reach = self.problem_reach(domain, p)             # no lock held while planning
+        sol = self.solver.solve(domain, p, time_limit, reach, self._reach)
         with self._operation():
             self._problem(p.name)          # still there?
             self.store.add_plan(self.domain_name, p.name, serialize.solution_to(sol))
@@ -711,7 +780,8 @@ class TeachingCore:
             domain = self.domain()
             plan = self.store.latest_plan(self.domain_name, p.name)
         prob, warnings = planning_problem(domain, p)
-        hints = self.hint_finder.find(domain, prob)
+        reach = self.problem_reach(domain, p)
+        hints = self.hint_finder.find(domain, prob, reach=reach, analysis=self._reach)
         if plan:
             for h in plan.get("hints", []):
                 if h.get("kind") == PLANNER and h.get("text") not in [x.text for x in hints]:
@@ -733,6 +803,10 @@ class TeachingCore:
         ex = self.executor_factory(self.domain())
         ex.perceive = self._perceive_following
         ex.should_stop = self._stop.is_set
+        analysis = self.reach_analysis()
+        if analysis is not None:
+            ex.seed_for = analysis.cache.seed_for
+            ex.unreachable = analysis.cache.veto
         self._stop.clear()
         return ex
 

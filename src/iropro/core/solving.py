@@ -7,19 +7,28 @@
                        returned a plan that does not apply (a bug worth a message, not a crash)
     timeout            the planner (or the call to it) ran out of time
 
-The planner is any callable (domain_pddl, problem_pddl, time_limit) -> PlannerReply; the node
-passes one that calls /planner/plan. PDDL text goes in the request, never through files.
+The planner is any callable (domain_pddl, problem_pddl, time_limit) -> PlannerReply, which may
+also take optimal= and optimal_time_limit= (the planner's shortest-plan mode); the node passes
+one that calls /planner/plan. PDDL text goes in the request, never through files.
+
+What the planner is given is a planning_task: the problem with the arms' reach in it and the
+objects renamed canonically; its plan comes back checked and in the user's names. On problems
+of the thesis's size (up to optimal_objects objects on optimal_positions positions) the solver
+asks for a plan of the fewest steps within optimal_time_limit; when the planner cannot prove one
+in time it falls back to its fast search, and the solution says so.
 """
 from __future__ import annotations
 
 import copy
+import inspect
 import time
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
 from .. import pddl
-from ..domain import Domain, DomainError, PlanStep, Problem, WorldState, simulate_plan
-from . import language
+from ..domain import (KIND_OBJECT, KIND_POSITION, Domain, DomainError, PlanStep, Problem,
+                      WorldState, simulate_plan)
+from . import language, planning_task
 from .hints import Hint, HintFinder
 
 PLAN_FOUND = "plan found"
@@ -52,6 +61,7 @@ class PlannerReply:
     impossible_actions: List[str] = field(default_factory=list)
     seconds: float = 0.0
     expanded_states: int = 0
+    optimal: bool = False          # the planner proved the plan shortest
 
 
 @dataclass
@@ -66,6 +76,10 @@ class Solution:
     expanded_states: int = 0
     domain_pddl: str = ""
     problem_pddl: str = ""
+    optimal_requested: bool = False
+    optimal: bool = False             # proved shortest by the planner
+    reach_checked: bool = False       # the planner was given the arms' reach
+    reach_seconds: float = 0.0
 
     @property
     def found(self) -> bool:
@@ -91,20 +105,44 @@ def planning_problem(domain: Domain, problem: Problem) -> Tuple[Problem, List[st
 
 
 class Solver:
-    def __init__(self, planner: Callable[[str, str, float], PlannerReply], hints: HintFinder,
-                 time_limit: float = 10.0):
+    def __init__(self, planner: Callable[..., PlannerReply], hints: HintFinder,
+                 time_limit: float = 10.0, optimal_objects: int = 6, optimal_positions: int = 4,
+                 optimal_time_limit: float = 5.0):
         self.planner = planner
         self.hints = hints
         self.vocabulary = hints.vocabulary
         self.time_limit = time_limit
+        self.optimal_objects = optimal_objects
+        self.optimal_positions = optimal_positions
+        self.optimal_time_limit = optimal_time_limit
+        try:
+            ps = inspect.signature(planner).parameters
+            self._takes_optimal = "optimal" in ps or any(
+                p.kind == p.VAR_KEYWORD for p in ps.values())
+        except (TypeError, ValueError):
+            self._takes_optimal = False
 
-    def solve(self, domain: Domain, problem: Problem,
-              time_limit: Optional[float] = None) -> Solution:
+    def wants_optimal(self, problem: Problem) -> bool:
+        objs = sum(1 for n in problem.objects if problem.landmarks.get(n) is None or
+                   problem.landmarks[n].kind == KIND_OBJECT)
+        positions = sum(1 for n in problem.objects if problem.landmarks.get(n) is not None and
+                        problem.landmarks[n].kind == KIND_POSITION)
+        return self.optimal_time_limit > 0 and objs <= self.optimal_objects and \
+            positions <= self.optimal_positions
+
+    def solve(self, domain: Domain, problem: Problem, time_limit: Optional[float] = None,
+              reach=None, analysis=None) -> Solution:
+        """reach: the problem's iropro.core.reach.ProblemReach (with its analysis), or None to
+        plan on the symbols alone (no geometry, no arm models)."""
         limit = self.time_limit if not time_limit or time_limit <= 0 else float(time_limit)
         prob, warnings = planning_problem(domain, problem)
         sol = Solution(problem.name, NO_PLAN, "", warnings=warnings)
-        sol.domain_pddl = pddl.write_domain(domain)
-        sol.problem_pddl = pddl.write_problem(prob)
+        task = planning_task.build(domain, prob, reach, analysis)
+        sol.reach_checked = task.reach_used
+        sol.reach_seconds = reach.seconds if reach is not None else 0.0
+        sol.warnings += task.warnings
+        sol.domain_pddl = task.domain_pddl
+        sol.problem_pddl = task.problem_pddl
         if not prob.goal:
             sol.outcome, sol.message = NO_PLAN, f"{problem.name} has no goal yet: add a goal fact"
             return sol
@@ -117,9 +155,19 @@ class Solver:
             sol.outcome, sol.message = NO_PLAN, "there are no actions to plan with"
             sol.hints = self.hints.find(domain, prob)
             return sol
+        if not task.domain.actions:
+            sol.outcome = NO_PLAN
+            sol.message = "no action can be planned with: " + "; ".join(
+                f"{a} {why}" for a, why in task.left_out.items())
+            sol.hints = self.hints.find(domain, prob, reach=reach, analysis=analysis)
+            return sol
+        options = {}
+        sol.optimal_requested = self.wants_optimal(prob)
+        if sol.optimal_requested and self._takes_optimal:
+            options = {"optimal": True, "optimal_time_limit": min(self.optimal_time_limit, limit)}
         start = time.monotonic()
         try:
-            reply = self.planner(sol.domain_pddl, sol.problem_pddl, limit)
+            reply = self.planner(sol.domain_pddl, sol.problem_pddl, limit, **options)
         except PlannerTimeout as exc:
             sol.outcome = TIMEOUT
             sol.message = f"the planner did not answer within {limit:.0f} s ({exc})"
@@ -132,13 +180,16 @@ class Solver:
             sol.outcome, sol.message = PLANNER_ERROR, f"the planner call failed: {exc}"
             return sol
         sol.seconds, sol.expanded_states = reply.seconds, reply.expanded_states
-        sol.warnings += list(reply.warnings)
-        return self._interpret(domain, prob, reply, sol, limit)
+        sol.warnings += [task.user_text(w) for w in reply.warnings]
+        sol.optimal = bool(getattr(reply, "optimal", False)) and bool(options)
+        return self._interpret(domain, prob, reply, sol, limit, task, reach, analysis)
 
-    def _interpret(self, domain, prob, reply: PlannerReply, sol: Solution, limit) -> Solution:
+    def _interpret(self, domain, prob, reply: PlannerReply, sol: Solution, limit, task,
+                   reach=None, analysis=None) -> Solution:
         if reply.outcome == REPLY_PLAN_FOUND:
             try:
-                steps = [self._step(domain, prob, a, args) for a, args in reply.steps]
+                steps = [self._step(domain, prob, a, args)
+                         for a, args in task.user_steps(reply.steps)]
                 end = simulate_plan(domain, prob, steps)
                 if not prob.goal_holds(end):
                     missing = [self.vocabulary.english(g) for g in prob.goal if not end.holds(g)]
@@ -153,6 +204,16 @@ class Solver:
                 return sol
             sol.outcome, sol.steps = PLAN_FOUND, steps
             sol.message = f"plan found: {len(steps)} step{'s' if len(steps) != 1 else ''}"
+            if sol.optimal:
+                sol.message += " (the fewest possible)"
+            elif sol.optimal_requested:
+                sol.warnings.append(
+                    f"the planner could not prove within {min(self.optimal_time_limit, limit):g} "
+                    f"s that no shorter plan exists (it used its fast search): the plan may have "
+                    f"more steps than needed")
+            if not task.reach_used:
+                sol.warnings.append("the arms' reach was not checked (no arm models or no "
+                                    "geometry for this problem): a step may be out of reach")
             return sol
         if reply.outcome == REPLY_EMPTY_PLAN:
             sol.outcome, sol.message = GOAL_TRUE, "the goal already holds: nothing to do"
@@ -161,9 +222,11 @@ class Solver:
             sol.outcome = NO_PLAN
             sol.message = "no plan reaches the goal with the actions taught so far"
             if reply.message:
-                sol.message += f" ({reply.message})"
-            sol.hints = self.hints.find(domain, prob, reply.unreachable_goals,
-                                        reply.impossible_actions)
+                sol.message += f" ({task.user_text(reply.message)})"
+            sol.hints = self.hints.find(domain, prob,
+                                        [task.user_text(t) for t in reply.unreachable_goals],
+                                        [task.user_text(t) for t in reply.impossible_actions],
+                                        reach=reach, analysis=analysis)
             return sol
         if reply.outcome == REPLY_TIME_LIMIT:
             sol.outcome = TIMEOUT
