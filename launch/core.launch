@@ -18,6 +18,9 @@
     <param name="planner_service" value="/planner/plan"/>
     <param name="planner_time_limit" value="10.0"/>
     <param name="planner_call_margin" value="5.0"/>
+    <!-- seconds for a shortest plan (thesis-size problems: up to 6 objects on 4 positions);
+         when it runs out the planner's fast search answers, and the plan says so -->
+    <param name="optimal_time_limit" value="5.0"/>
     <param name="trajectory_margin" value="10.0"/>
     <param name="goal_tolerance" value="0.005"/>   <!-- rad per joint: a keyframe is reached -->
     <param name="speed_fraction" value="0.7"/>  <!-- of the joint velocity limits (workcell: 0.7) -->

@@ -7,6 +7,7 @@ from conftest import THESIS
 from core_helpers import CELL, at, breadth_first_planner, perceived
 
 from iropro import pddl
+from iropro.core import planning_task
 from iropro.core import solving as S
 from iropro.core.editing import ActionEditor
 from iropro.core.errors import CoreError
@@ -248,7 +249,10 @@ def test_the_swap_problem_is_solved_in_three_steps_in_english():
     texts = [s.text for s in sol.steps]
     # one of the two plans of table 3.2 (with posM free there are more; all are 3 moves)
     assert all(t.startswith("move obj") and " from pos" in t and " to pos" in t for t in texts)
-    assert "(:action move" in sol.domain_pddl and "(on obj1 posA)" in sol.problem_pddl
+    # the planner sees the objects named after what and where they are (obj1 is the base on
+    # posA, the first column), so the plan cannot depend on the names they were given
+    assert "(:action move" in sol.domain_pddl and "(on base1 posA)" in sol.problem_pddl
+    assert "obj1" not in sol.problem_pddl
 
 
 def test_step_text_is_derived_from_the_effects_whatever_the_name():
@@ -286,8 +290,12 @@ def test_outcomes_goal_true_no_plan_timeout_and_planner_errors():
         return S.PlannerReply(S.REPLY_PARSE_ERROR, message="domain:3:4: expected ')'")
     assert "could not read the PDDL" in solver(broken).solve(dom, prob).message
 
+    # the planner sees canonical names (planning_task): the liar answers in them, and the
+    # message comes back in the user's
+    planned = planning_task.canonical_names(prob, None)["obj1"]
+
     def liar(*_):
-        return S.PlannerReply(S.REPLY_PLAN_FOUND, [("move", ("obj1", "posA", "posB"))])
+        return S.PlannerReply(S.REPLY_PLAN_FOUND, [("move", (planned, "posA", "posB"))])
     sol = solver(liar).solve(dom, prob)
     assert sol.outcome == S.PLANNER_ERROR
     assert "does not work: step 1 (move obj1 posA posB) does not apply: (clear posB)" in \
@@ -301,10 +309,13 @@ def test_outcomes_goal_true_no_plan_timeout_and_planner_errors():
         return S.PlannerReply(S.REPLY_MEMORY_LIMIT, message="4 GB")
     assert solver(memory).solve(dom, prob).outcome == S.PLANNER_ERROR
 
+    names = planning_task.canonical_names(prob, None)
+    one, two = names["obj1"].upper(), names["obj2"].upper()
+
     def upper(*_):      # planners may write names in upper case
-        return S.PlannerReply(S.REPLY_PLAN_FOUND, [("MOVE", ("OBJ2", "POSB", "POSC")),
-                                                   ("MOVE", ("OBJ1", "POSA", "POSB")),
-                                                   ("MOVE", ("OBJ2", "POSC", "POSA"))])
+        return S.PlannerReply(S.REPLY_PLAN_FOUND, [("MOVE", (two, "POSB", "POSC")),
+                                                   ("MOVE", (one, "POSA", "POSB")),
+                                                   ("MOVE", (two, "POSC", "POSA"))])
     sol = solver(upper).solve(dom, prob)
     assert sol.outcome == S.PLAN_FOUND and sol.steps[0] == PlanStep(
         "move", ("obj2", "posB", "posC"), "move obj2 from posB to posC")

@@ -212,19 +212,24 @@ class RosArms(ArmDriver):
 
 def ros_planner(service: str, margin: float):
     """The planner callable over /planner/plan: unreachable -> PlannerUnavailable, no answer in
-    time_limit + margin -> PlannerTimeout."""
-    def plan(domain_pddl, problem_pddl, time_limit):
+    time_limit + margin -> PlannerTimeout. optimal asks for a shortest plan (Plan.srv's optimal
+    fields; a planner without them answers with its usual search, optimal false)."""
+    def plan(domain_pddl, problem_pddl, time_limit, optimal=False, optimal_time_limit=0.0):
         try:
             rospy.wait_for_service(service, timeout=2.0)
         except rospy.ROSException:
             raise solving.PlannerUnavailable(f"no service {service}") from None
         proxy = rospy.ServiceProxy(service, S.Plan)
+        req = S.PlanRequest(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
+                            time_limit=time_limit)
+        if optimal and hasattr(req, "optimal"):
+            req.optimal = True
+            req.optimal_time_limit = float(optimal_time_limit)
         box = {}
 
         def call():
             try:
-                box["res"] = proxy(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
-                                   time_limit=time_limit)
+                box["res"] = proxy(req)
             except Exception as exc:      # noqa: BLE001 (reported below)
                 box["err"] = exc
         worker = threading.Thread(target=call, daemon=True)
@@ -237,7 +242,8 @@ def ros_planner(service: str, margin: float):
         r = box["res"]
         return solving.PlannerReply(r.outcome, [(s.action, tuple(s.args)) for s in r.steps],
                                     r.message, list(r.warnings), list(r.unreachable_goals),
-                                    list(r.impossible_actions), r.seconds, r.expanded_states)
+                                    list(r.impossible_actions), r.seconds, r.expanded_states,
+                                    bool(getattr(r, "optimal", False)))
     return plan
 
 
@@ -308,12 +314,15 @@ class CoreNode:
                             float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
+        self._kinematics_lock = threading.Lock()
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
                                  ros_planner(p("planner_service", "/planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
                                  self._executor, p("domain_name", "iropro"),
                                  float(p("planner_time_limit", 10.0)),
-                                 float(p("grasp_distance", 0.03)))
+                                 float(p("grasp_distance", 0.03)),
+                                 kinematics=self._arm_models,
+                                 optimal_time_limit=float(p("optimal_time_limit", 5.0)))
         self._publishers()
         self._services()
         self._server = actionlib.SimpleActionServer("~execute", M.ExecutePlanAction,
@@ -324,23 +333,31 @@ class CoreNode:
                       len(self.core.store.action_names(self.core.domain_name)),
                       len(self.core.store.problem_names(self.core.domain_name)))
 
+    def _arm_models(self):
+        """Both arms' kinematics, loaded on first use (each holds a pybullet model); shared by
+        execution and the core's reach analysis (their IK is pure numpy, thread-safe)."""
+        with self._kinematics_lock:
+            if self._kinematics is None:
+                try:
+                    from ..kinematics import ArmKinematics
+                except ImportError:
+                    raise CoreError("execution needs iropro.kinematics (the simulator's arm "
+                                    "models), which is not installed") from None
+                try:
+                    models = {a: ArmKinematics(a) for a in ARMS}
+                except ValueError as exc:
+                    raise CoreError(f"cannot load the arm models: {exc}") from None
+                self._kinematics = models
+            return self._kinematics
+
     def _executor(self, domain):
-        if self._kinematics is None:
-            try:
-                from ..kinematics import ArmKinematics
-            except ImportError:
-                raise CoreError("execution needs iropro.kinematics (the simulator's arm models), "
-                                "which is not installed") from None
-            try:
-                self._kinematics = {a: ArmKinematics(a) for a in ARMS}
-            except ValueError as exc:
-                raise CoreError(f"cannot load the arm models: {exc}") from None
-            for a, k in self._kinematics.items():
-                if list(k.joint_names) != self.robot.joint_names(a):
-                    raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
-                                    f"{self.robot.joint_names(a)}")
+        kinematics = self._arm_models()
+        for a, k in kinematics.items():
+            if list(k.joint_names) != self.robot.joint_names(a):
+                raise CoreError(f"the {a} arm model's joints {k.joint_names} are not "
+                                f"{self.robot.joint_names(a)}")
         self._hold_arms()
-        return PlanExecutor(domain, self.core.vocabulary, self._kinematics, self.arms,
+        return PlanExecutor(domain, self.core.vocabulary, kinematics, self.arms,
                             self.robot, self.speed_fraction)
 
     def _hold_arms(self):

@@ -89,7 +89,10 @@ class PlanningTask:
         for name, args in steps:
             a = self._compiled(name)
             plan.append(PlanStep(a.name, tuple(self._resolve(x) for x in args)))
-        simulate_plan(self.domain, self.problem, plan)
+        try:
+            simulate_plan(self.domain, self.problem, plan)
+        except DomainError as exc:
+            raise DomainError(self.user_text(str(exc))) from None
         out = []
         for s in plan:
             c = self.actions[s.action]
@@ -100,13 +103,13 @@ class PlanningTask:
         for a in self.domain.actions:
             if a.name.lower() == name.lower():
                 return a
-        raise DomainError(f"the planner named an action the task does not have: {name}")
+        raise DomainError(f"no action named '{name}' in the task the planner was given")
 
     def _resolve(self, name: str) -> str:
         for n in self.problem.objects:
             if n.lower() == name.lower():
                 return n
-        raise DomainError(f"the planner named an object the task does not have: {name}")
+        raise DomainError(f"no object named '{name}' in the task the planner was given")
 
 
 def canonical_names(problem: Problem, reach: Optional[ProblemReach]) -> Dict[str, str]:
