@@ -38,6 +38,5 @@ tasks:
             - {name: c3, type: cube, at: posC}
     problem:
       name: benchmark                        # one problem, reused for every task (thesis 7.4.1)
-      delete_facts: [posA is clear]          # the claw's arm cannot reach posA: keep it out
       goal: [c2 is on c1, c3 is on c2]
     final: [c1 is on posB]

@@ -11,5 +11,4 @@ tasks:
       name: benchmark
       initial: model                        # where tower-4 left the cubes (thesis 7.4.1)
       after: tower-4
-      delete_facts: [posA is clear]
       goal: [c1 is on posC, c2 is on c1, c3 is on c2, c4 is on c3]

@@ -34,7 +34,6 @@ tasks:
             - {name: c3, type: cube, at: posC}
     problem:
       name: benchmark
-      delete_facts: [posA is clear]
       goal: [c2 is on c1, c3 is on c2]
     final: [c1 is on posB]
   - name: move-tower
@@ -43,7 +42,6 @@ tasks:
       name: benchmark
       initial: model
       after: build-tower
-      delete_facts: [posA is clear]
       goal: [c1 is on posM, c2 is on c1, c3 is on c2]
 # Note: the core names a detected object after the nearest place it last saw an object of that
 # type; the cubes of task 3 were last seen on posC, so a cube shown moving from posC would be

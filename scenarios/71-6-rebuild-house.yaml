@@ -24,7 +24,6 @@ tasks:
     problem:
       name: benchmark
       types: {r1: roof}        # as in task 5: the name the robot gives this roof was a cube once
-      delete_facts: [posA is clear]
       goal: [b1 is on posM, k1 is on b1, r1 is on k1]
     # No perception check between steps: a base with a cube on it, turned a degree or two, is
     # sometimes seen as two unknown pieces, and the check would stop a plan that works. Each

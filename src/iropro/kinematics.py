@@ -300,20 +300,25 @@ class ArmKinematics:
                       f"{math.degrees(best.rotation_error):.1f} deg away)")
 
     def solve_batch(self, positions, orientations, starts, pos_tol=0.002, rot_tol=0.02,
-                    clamp=True, iterations=150, patience=0) -> List[SolveResult]:
+                    clamp=True, iterations=150, patience=0,
+                    rotations=None) -> List[SolveResult]:
         """Damped least squares for many (target, start) pairs at once; item i solves target i
         from start i. Each item runs exactly the iterations ik() runs for it alone: it stops
         once within a fifth of the tolerances, each step is at most 0.3 rad on any joint and,
         with clamp, kept within the joint limits. patience > 0 also stops an item whose error
         has not shrunk by 1 % in that many iterations (a local minimum at a joint limit; the
-        reach analysis uses it, ik() does not). Returns the final joints and errors per item."""
+        reach analysis uses it, ik() does not). rotations (N x 3 x 3) may stand in for the
+        orientations. Returns the final joints and errors per item."""
         P = np.asarray(positions, dtype=float).reshape(-1, 3)
-        Q = np.asarray(orientations, dtype=float).reshape(-1, 4)
         q = np.array(starts, dtype=float).reshape(-1, 7)
         n = len(q)
-        if not (len(P) == len(Q) == n):
+        if rotations is not None:
+            R_t = np.asarray(rotations, dtype=float).reshape(-1, 3, 3)
+        else:
+            Q = np.asarray(orientations, dtype=float).reshape(-1, 4)
+            R_t = np.array([rotation_matrix(x) for x in Q]).reshape(-1, 3, 3)
+        if not (len(P) == len(R_t) == n):
             raise ValueError("solve_batch: one target position, orientation and start per item")
-        R_t = np.array([rotation_matrix(x) for x in Q]).reshape(n, 3, 3)
         active = np.ones(n, dtype=bool)
         best = np.full(n, np.inf)
         since = np.zeros(n, dtype=int)

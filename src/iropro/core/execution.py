@@ -14,6 +14,9 @@ For each plan step:
      with a held object carried by the hand and set down on what the effects say it is on;
   5. with check_perception, detect the scene and compare the facts the actions change (on,
      clear) with the model; a difference stops execution naming the fact.
+A gripper that closes on nothing (the driver can tell: holds() is False) fails the step too.
+What happens after a failure (plan again, ask the person, stop) is the teaching core's
+business (session.TeachingCore.execute); the executor says where and why it stopped.
 
 Drivers are injected (ArmDriver, GripperDriver, kinematics per arm, perceive), so this runs the
 same against the simulator through ROS, or against plain-Python stand-ins in unit tests.
@@ -27,8 +30,8 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..domain import (GRIPPER_CLOSE, KEYFRAME_POSE, KIND_OBJECT, ActionModel, Domain,
-                      DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
+from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, ActionModel,
+                      Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
                       WorldState)
 from . import geometry
 from .demonstration import BASE, point_to_box_distance
@@ -196,6 +199,10 @@ class GripperDriver:
     def command(self, arm: str, command: str, position: float) -> None:
         raise NotImplementedError
 
+    def holds(self, arm: str) -> Optional[bool]:
+        """Whether the gripper holds something after its last command (None: cannot tell)."""
+        return None
+
 
 # --------------------------------------------------------------------------------------------
 # Execution
@@ -214,6 +221,10 @@ class Progress:
     keyframe: int
     keyframes_total: int
     text: str
+    state: str = "running"              # running | recovering | waiting_for_choice
+    failure: str = ""                   # what failed, in English
+    choices: List[str] = field(default_factory=list)
+    plan: List[PlanStep] = field(default_factory=list)
 
 
 @dataclass
@@ -225,6 +236,10 @@ class ExecutionResult:
     model: Optional[WorldState] = None          # the mental model at the end
     perceived: Optional[WorldState] = None      # the last detection, when one was made
     cancelled: bool = False
+    recoveries: List[str] = field(default_factory=list)
+    replans: int = 0
+    failed_step: Optional[PlanStep] = None      # the step that failed (None: before any)
+    before_start: bool = False                  # failed before its first step moved the arm
 
 
 class PlanExecutor:
@@ -266,61 +281,90 @@ class PlanExecutor:
 
     # ---- public -------------------------------------------------------------------------------
     def execute(self, steps: Sequence[PlanStep], model: MentalModel,
-                check_perception: bool = False) -> ExecutionResult:
+                check_perception: bool = False, start: int = 0,
+                check_first: bool = True) -> ExecutionResult:
+        """Run steps[start:]; steps_done counts from the plan's start. check_first: compare
+        perception with the model before the first step."""
         total = len(steps)
         perceived = None
         self._home = {}
         self.notes = []
-        if check_perception and self.perceive is not None and steps:
+        if check_perception and check_first and self.perceive is not None and \
+                steps[start:]:
             # the scene may have changed since its initial state was detected
             perceived = self.perceive([lm for lm in model.state.landmarks.values()
                                        if lm.kind == KIND_OBJECT])
             mismatches, text = self.compare(model.state, perceived)
             if mismatches:
-                return ExecutionResult(False, 0, f"before step 1: {text}. The scene is not as "
-                                                 f"the problem says: detect the initial state "
-                                                 f"and plan again", mismatches, model.state,
-                                       perceived)
+                r = ExecutionResult(False, start, f"before step {start + 1}: {text}. The scene "
+                                                  f"is not as the problem says: detect the "
+                                                  f"initial state and plan again", mismatches,
+                                    model.state, perceived)
+                r.before_start = True
+                return r
             self._adopt_poses(model, perceived)
-        for i, step in enumerate(steps):
+        for i in range(start, total):
+            step = steps[i]
             label = f"step {i + 1}/{total} ({step.text or step.pddl()})"
+
+            def failed(message, **kw):
+                r = ExecutionResult(False, i, message, model=model.state, **kw)
+                r.failed_step = step
+                return r
             try:
                 action = self.domain.action(step.action)
                 bindings = action.bind(step.args)
             except DomainError as exc:
-                return ExecutionResult(False, i, f"{label}: {exc}", model=model.state)
+                return failed(f"{label}: {exc}")
             missing = [p for p in action.ground(step.args)[0] if not model.state.holds(p)]
             if missing:
                 facts = ", ".join(f"'{self.vocabulary.english(p)}'" for p in missing)
-                return ExecutionResult(False, i, f"{label}: the robot's model says {facts} "
-                                                 f"does not hold, so the step cannot start. "
-                                                 f"Detect the initial state and plan again",
-                                       model=model.state)
+                return failed(f"{label}: the robot's model says {facts} does not hold, so the "
+                              f"step cannot start. Detect the initial state and plan again")
             try:
                 self.run_step(action, bindings, model, i, total, label)
                 self.go_home(model)
             except Cancelled:
-                return ExecutionResult(False, i, f"cancelled during {label}; the arm stopped "
-                                                 f"where it was: detect the scene before "
-                                                 f"planning again", model=model.state,
-                                       cancelled=True)
+                return failed(f"cancelled during {label}; the arm stopped where it was: detect "
+                              f"the scene before planning again", cancelled=True)
             except (CoreError, MotionError) as exc:
-                return ExecutionResult(False, i, f"{label}: {exc}", model=model.state)
+                return failed(f"{label}: {exc}")
             model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
             if check_perception and self.perceive is not None:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
                 perceived = self.perceive(objects)
                 mismatches, text = self.compare(model.state, perceived)
                 if mismatches:
-                    return ExecutionResult(False, i + 1, f"after {label}: {text}. Detect the "
-                                                         f"initial state and plan again from "
-                                                         f"what is there",
-                                           mismatches, model.state, perceived)
+                    r = ExecutionResult(False, i + 1, f"after {label}: {text}. Detect the "
+                                                      f"initial state and plan again from "
+                                                      f"what is there",
+                                        mismatches, model.state, perceived)
+                    r.failed_step = step
+                    return r
                 self._adopt_poses(model, perceived)
         done = f"done: {total} step{'s' if total != 1 else ''}"
         if self.notes:
             done += "; " + "; ".join(dict.fromkeys(self.notes))
         return ExecutionResult(True, total, done, model=model.state, perceived=perceived)
+
+    def release_and_home(self, model: MentalModel) -> str:
+        """After a failed step: open every gripper that may hold something and take the arms
+        home (so the camera sees the table). Returns what could not be done ("" when all)."""
+        problems = []
+        for arm in sorted(set(self._home) | set(model.held)):
+            try:
+                self.gripper.command(arm, GRIPPER_OPEN, 100.0)
+            except (CoreError, MotionError) as exc:
+                problems.append(f"the {arm} gripper did not open ({exc})")
+            model.held.pop(arm, None)
+            model.riders.pop(arm, None)
+        try:
+            self.go_home(model)
+        except Cancelled:
+            raise
+        except (CoreError, MotionError) as exc:
+            problems.append(f"the arms did not go home ({exc})")
+        return "; ".join(problems)
 
     def replay(self, keyframes: Sequence[Keyframe], model: MentalModel,
                name: str = "demonstration") -> ExecutionResult:
@@ -365,6 +409,11 @@ class PlanExecutor:
                 model.carry(kf.arm, m.target)
             else:
                 self.gripper.command(kf.arm, kf.gripper_command, kf.gripper_position)
+                if kf.gripper_command == GRIPPER_CLOSE and moved and \
+                        self._holds(kf.arm) is False:
+                    raise MotionError(f"the {kf.arm} gripper closed on nothing at keyframe "
+                                      f"{k + 1}: {' and '.join(moved)} was not where the robot "
+                                      f"thought")
                 pose = self._tool_pose(kf.arm, motions, k)
                 if pose is None:
                     continue
@@ -373,6 +422,15 @@ class PlanExecutor:
                 else:
                     held = model.holding(kf.arm)
                     model.release(kf.arm, pose, supports.get(held, ""))
+
+    def _holds(self, arm: str) -> Optional[bool]:
+        holds = getattr(self.gripper, "holds", None)
+        if holds is None:
+            return None
+        try:
+            return holds(arm)
+        except Exception:        # noqa: BLE001 - a driver that cannot tell
+            return None
 
     def go_home(self, model: MentalModel) -> None:
         if not self.return_home:

@@ -441,7 +441,8 @@ class ReachHints:
         if set(target_cols) & seen:
             return ""
         if not any(start in takes for _, takes, _ in spans):
-            who = [f"{say(a)} does not reach {start}" for a, takes, _ in spans]
+            who = [f"{say(a)} does not reach {start}" for a, takes, _ in spans] + \
+                [b for b in blocked if "cannot hold" in b]
             return f"no action can take {o} from {start}, where it stands: " + \
                 language.and_list(who)
         parts = [f"{say(a)} moves it only between {language.and_list(sorted(takes | puts))}"

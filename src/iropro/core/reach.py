@@ -474,12 +474,25 @@ class ReachAnalysis:
     """Reach relations for problems; see the module docstring.
 
     kinematics: arm -> iropro.kinematics.ArmKinematics (or anything with ik(); then each target
-    is solved on its own, for stand-ins in tests)."""
+    is solved on its own, for stand-ins in tests). The tolerances are the IK's own: a keyframe is
+    reachable when the arm gets the gripper to it, not near it (execution still accepts a
+    centimetre at the edge of the workspace, for a scene that is not quite where planned)."""
 
-    def __init__(self, cell, kinematics: Dict[str, object], position_tolerance: float = 0.01,
-                 orientation_tolerance: float = 0.1, grasp_distance: float = 0.03):
+    def __init__(self, cell, kinematics: Dict[str, object], position_tolerance: float = 0.002,
+                 orientation_tolerance: float = 0.02, grasp_distance: float = 0.03,
+                 margin: float = 0.01):
         self.cell = cell
         self.kinematics = kinematics
+        # a target counts as reachable when it is also reachable `margin` farther from the
+        # arm's shoulder: objects are never set down exactly where planned, and a plan must not
+        # rest on a pose the arm only just reaches
+        self.margin = margin
+        self._shoulders = {}
+        for arm, kin in kinematics.items():
+            chain = getattr(kin, "chain", None)
+            if chain is not None:
+                _, _, origins, _ = chain.frames(np.zeros((1, len(kin.joint_names))))
+                self._shoulders[arm] = origins[0, 0, :2].copy()
         self.position_tolerance = position_tolerance
         self.orientation_tolerance = orientation_tolerance
         self.grasp_distance = grasp_distance
@@ -546,8 +559,15 @@ class ReachAnalysis:
             return []
         to = prog.moved.get(obj, "")
         positions = {lm.name: lm for lm in self.cell.position_landmarks()}
-        size = tuple(sample.size) if sample is not None else self.default_size
-        otype = sample.type if sample is not None and sample.type in types else "object"
+        want = prog.types.get(obj, "object")
+        if sample is not None and sample.type in types and want in types and \
+                types.is_a(sample.type, want):
+            otype, size = sample.type, tuple(sample.size)
+        else:            # an object type the parameter takes, of the cell's sizes
+            kinds = [t for t in self.cell.object_types
+                     if t in types and want in types and types.is_a(t, want)]
+            otype = kinds[0] if kinds else want
+            size = tuple(self.cell.object_types[otype].size) if kinds else self.default_size
         prob = Problem("reach-of-" + action.name)
         for n, lm in positions.items():
             prob.landmarks[n] = lm
@@ -567,11 +587,18 @@ class ReachAnalysis:
         who = gripper or f"the {action.arm} arm"
         if r.error:
             return [f"{who} ({action.name}) {r.error}"]
+        # the levels the action's types allow: from a position only = from the table
+        frm = prog.below.get(obj)
+        takes = {1} if frm and not self._admits_kind(prog, frm, KIND_OBJECT, types) else \
+            ({2, 3} if frm and not self._admits_kind(prog, frm, KIND_POSITION, types)
+             else {1, 2, 3})
+        puts = {0} if not self._admits_kind(prog, to, KIND_OBJECT, types) else \
+            ({1, 2} if not self._admits_kind(prog, to, KIND_POSITION, types) else {0, 1, 2})
         ok, partial, never = [], [], []
         for p in sorted(positions):
-            pick = {lv for lv in (1, 2, 3) if self.can_pick(r, prog, p, lv)}
-            place = {lv for lv in (0, 1, 2) if self.can_place(r, prog, p, lv, to)}
-            if pick == {1, 2, 3} and place == {0, 1, 2}:
+            pick = {lv for lv in takes if self.can_pick(r, prog, p, lv)}
+            place = {lv for lv in puts if self.can_place(r, prog, p, lv, to)}
+            if pick == takes and place == puts:
                 ok.append(p)
             elif not pick and not place:
                 never.append(p)
@@ -822,13 +849,17 @@ class ReachAnalysis:
 
     @staticmethod
     def _admits(prog: KeyframeProgram, v: str, kind: str, ctx: _Context) -> bool:
+        return ReachAnalysis._admits_kind(prog, v, kind, ctx.types)
+
+    @staticmethod
+    def _admits_kind(prog: KeyframeProgram, v: str, kind: str, types: TypeHierarchy) -> bool:
         """Can parameter v be bound to a landmark of this kind (position / object)?"""
         t = prog.types.get(v, "")
-        if t not in ctx.types:
+        if t not in types:
             return False
         want = "position" if kind == KIND_POSITION else "object"
-        if want in ctx.types:
-            return ctx.types.is_a(want, t) or ctx.types.is_a(t, want)
+        if want in types:
+            return types.is_a(want, t) or types.is_a(t, want)
         return True
 
     @staticmethod
@@ -877,13 +908,25 @@ class ReachAnalysis:
         per_kf = []
         for k in g.keyframes:
             pk = prog.poses[k]
-            ks = self.cache.keys(pk.arm, targets[k])
-            for i, ck in enumerate(ks):
-                if ck not in self.cache.solved and ck not in todo:
-                    todo[ck] = (pk.arm, targets[k, i].copy(), pk.seed)
-            per_kf.append(ks)
+            for ms in self._with_margin(pk.arm, targets[k]):
+                ks = self.cache.keys(pk.arm, ms)
+                for i, ck in enumerate(ks):
+                    if ck not in self.cache.solved and ck not in todo:
+                        todo[ck] = (pk.arm, ms[i].copy(), pk.seed)
+                per_kf.append(ks)
         for i, (c, _) in enumerate(rows):
             c.targets.append([ks[i] for ks in per_kf])
+
+    def _with_margin(self, arm: str, ms: np.ndarray) -> List[np.ndarray]:
+        """The targets, and the same moved `margin` away from the arm's shoulder (level)."""
+        shoulder = self._shoulders.get(arm)
+        if shoulder is None or self.margin <= 0:
+            return [ms]
+        d = ms[:, :2, 3] - shoulder
+        n = np.linalg.norm(d, axis=1, keepdims=True)
+        far = ms.copy()
+        far[:, :2, 3] += self.margin * d / np.maximum(n, 1e-9)
+        return [ms, far]
 
     def _ik(self, todo) -> int:
         by_arm: Dict[str, List[tuple]] = {}
@@ -898,37 +941,47 @@ class ReachAnalysis:
         return len(todo)
 
     def _ik_batch(self, kin, items) -> None:
+        """First each target from its keyframe's demonstrated joints; the rest from the joints
+        of the nearest target solved (the arm bent the right way already) and from the
+        neutral start. Execution starts from the solution found here (IKCache.seed_for), so
+        it reaches what is found reachable without searching again."""
         tol = (self.position_tolerance, self.orientation_tolerance)
-        m_of = {ck: m for ck, m, _ in items}
-        pos = [m[:3, 3] for _, m, _ in items]
-        quat = [geometry.pose_of(m)[1] for _, m, _ in items]
-        # first each target from its keyframe's demonstrated joints (ik()'s first start)
-        first = [kin.starts(list(seed) if len(seed) == len(kin.joint_names) else None)[0]
-                 for _, _, seed in items]
-        res = kin.solve_batch(pos, quat, first, *tol, patience=PATIENCE)
+        ms = np.array([m for _, m, _ in items])
+        lower, upper = np.asarray(kin.lower, float), np.asarray(kin.upper, float)
+        neutral = np.asarray(kin.starts()[0], float)
+        n = len(kin.joint_names)
+        first = np.array([np.clip(seed, lower, upper) if len(seed) == n else neutral
+                          for _, _, seed in items])
+        res = kin.solve_batch(ms[:, :3, 3], None, first, *tol, patience=PATIENCE,
+                              rotations=ms[:, :3, :3])
         left = []
-        for (ck, _, _), r, p, q in zip(items, res, pos, quat):
+        for i, ((ck, m, _), r) in enumerate(zip(items, res)):
             if r.within(*tol):
-                self.cache.put(ck, m_of[ck], r.joints)
+                self.cache.put(ck, m, r.joints)
             else:
-                left.append((ck, p, q))
+                left.append(i)
         if not left:
             return
-        # then the others from each of ik()'s fixed starts, given up when they stop improving
-        starts = kin.starts()
-        P, Q, S, owner = [], [], [], []
-        for ck, p, q in left:
-            for s in starts:
-                P.append(p)
-                Q.append(q)
-                S.append(s)
-                owner.append(ck)
+        arm = items[0][0][0]
+        known = [(k, q) for k, q in self.cache.solved.items()
+                 if q is not None and k[0] == arm and k not in self.cache.vetoed]
+        starts = [np.repeat(neutral[None], len(left), 0)]
+        if known:
+            kp = np.array([self.cache.poses[k][:3, 3] for k, _ in known])
+            lp = ms[left, :3, 3]
+            nearest = np.argmin(((lp[:, None, :] - kp[None, :, :]) ** 2).sum(axis=2), axis=1)
+            starts.insert(0, np.array([known[j][1] for j in nearest]))
+        S = np.concatenate(starts)
+        idx = np.tile(np.array(left), len(starts))
         found: Dict[tuple, np.ndarray] = {}
-        for ck, r in zip(owner, kin.solve_batch(P, Q, S, *tol, patience=PATIENCE)):
+        for i, r in zip(idx, kin.solve_batch(ms[idx, :3, 3], None, S, *tol, patience=PATIENCE,
+                                             rotations=ms[idx, :3, :3])):
+            ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints
-        for ck, _, _ in left:
-            self.cache.put(ck, m_of[ck], found.get(ck))
+        for i in left:
+            ck, m, _ = items[i]
+            self.cache.put(ck, m, found.get(ck))
 
     def _ik_each(self, kin, items) -> None:
         import inspect
@@ -964,19 +1017,21 @@ class ReachAnalysis:
 
 
 def _partial_text(p: str, pick: set, place: set) -> str:
-    bits = []
-    if pick:
-        on = ["on the table" if x == 1 else f"on {x - 1} other{'s' if x > 2 else ''}"
-              for x in sorted(pick)]
-        bits.append(f"picks there {language.and_list(on)}")
-    else:
-        bits.append("cannot pick there")
-    if place:
-        on = ["the table" if x == 0 else f"{x} object{'s' if x > 1 else ''}" for x in sorted(place)]
-        bits.append(f"places there on {language.and_list(on)}")
-    else:
-        bits.append("cannot place there")
-    return f"{p} only in part ({', '.join(bits)})"
+    """"posC only from higher up (takes from on top of 1 or 2 objects, puts on top of 1 or 2
+    objects)": pick levels (1 = on the table), place levels (0 = the table)."""
+    def on(levels, base):
+        out = []
+        if base in levels:
+            out.append("the table")
+        ups = sorted(x - base for x in levels if x > base)
+        if ups:
+            out.append(f"on top of {' or '.join(str(x) for x in ups)} "
+                       f"object{'s' if ups[-1] > 1 else ''}")
+        return " or ".join(out)
+    bits = [f"takes {'from ' + on(pick, 1) if pick else 'nothing there'}",
+            f"puts {('on ' if 0 in place else '') + on(place, 0) if place else 'nothing there'}"]
+    low = 1 not in pick and 0 not in place
+    return f"{p} {'only higher up' if low else 'in part'} ({', '.join(bits)})"
 
 
 def initial_places(problem: Problem, columns: Sequence[str]) -> Tuple[Dict[str, Place],

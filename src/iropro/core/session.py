@@ -42,6 +42,9 @@ from .store import Store
 from .world import ObjectTracker, Perception, WorldStateBuilder
 
 SECTION_BEFORE = ("precondition", "preconditions", "before", "pre")
+# what execution does when a step fails (ExecutePlan.on_failure) and the choices it offers
+REPLAN, ASK, STOP, RETRY, CONTINUE = "replan", "ask", "stop", "retry", "continue"
+CHOICES = (RETRY, CONTINUE, REPLAN, STOP)
 SECTION_AFTER = ("effect", "effects", "after", "eff")
 
 
@@ -93,7 +96,7 @@ class TeachingCore:
                  domain_name: str = "iropro", time_limit: float = 10.0,
                  grasp_distance: float = 0.03,
                  kinematics: Optional[Callable[[], Dict[str, object]]] = None,
-                 optimal_time_limit: float = 5.0):
+                 optimal_time_limit: float = 5.0, max_replans: int = 3):
         self.cell = cell
         self.store = store
         self.robot = robot or Robot()
@@ -111,6 +114,10 @@ class TeachingCore:
         self._reach: Optional[ReachAnalysis] = None
         self._reach_lock = threading.Lock()
         self.grasp_distance = grasp_distance
+        self.max_replans = max_replans
+        self._choice_lock = threading.Lock()
+        self._waiting: Optional[threading.Event] = None
+        self._choice = ""
         self.executor_factory = executor_factory
         self.recorder = DemonstrationRecorder(grasp_distance)
         self.world: Optional[WorldState] = None
@@ -819,7 +826,18 @@ class TeachingCore:
     def execute(self, name: str = "", steps: Sequence[PlanStep] = (),
                 check_perception: bool = True,
                 feedback: Callable[[Progress], None] = lambda p: None,
-                should_stop: Callable[[], bool] = lambda: False) -> ExecutionResult:
+                should_stop: Callable[[], bool] = lambda: False,
+                on_failure: str = REPLAN, max_replans: int = 0) -> ExecutionResult:
+        """Run a plan. When a step fails (no IK after re-targeting, the gripper closed on
+        nothing, perception disagrees with the model), on_failure says what happens:
+        replan: detect the scene, take it as the problem's new initial state, plan again to
+        the same goal and go on (at most max_replans times, 0 = self.max_replans); ask: wait
+        for choose() (retry, continue, replan, stop); stop: end there. result.recoveries says
+        what was done about each failure."""
+        policy = (on_failure or REPLAN).strip().lower()
+        if policy not in (REPLAN, ASK, STOP):
+            raise CoreError(f"on_failure must be replan, ask or stop, got '{on_failure}'")
+        limit = int(max_replans) if max_replans else self.max_replans
         with self._operation():
             self._refuse_if_busy("execute")
             if self.recorder.active:
@@ -840,14 +858,91 @@ class TeachingCore:
                                 f": solve it again")
             executor = self._executor()
             user_stop = executor.should_stop
-            executor.should_stop = lambda: user_stop() or should_stop()
-            executor.feedback = feedback
+            stop_now = lambda: user_stop() or should_stop()      # noqa: E731
+            executor.should_stop = stop_now
+            plan = list(steps)
+
+            def progress(pr: Progress) -> None:
+                pr.plan = plan
+                feedback(pr)
+            executor.feedback = progress
             self.busy = f"executing {p.name}"
+        model = MentalModel(p.initial_state())
+        start, done, replans, check_first = 0, 0, 0, True
+        recoveries: List[str] = []
         try:
-            result = executor.execute(list(steps), MentalModel(p.initial_state()),
-                                      check_perception)
+            while True:
+                result = executor.execute(plan, model, check_perception, start, check_first)
+                check_first = True
+                done += max(0, result.steps_done - start)
+                if result.success or result.cancelled:
+                    break
+                failure = result.message
+                at = result.steps_done            # the step to go on from
+                choice = policy
+                if policy == ASK:
+                    choice = self._wait_for_choice(failure, at, plan, progress, stop_now)
+                if choice == STOP:
+                    if policy == ASK:
+                        recoveries.append(f"{failure}: stopped, as chosen")
+                    break
+                trouble = executor.release_and_home(model)
+                if trouble:
+                    recoveries.append(f"{failure}: cannot recover, {trouble}")
+                    result.message = f"{failure}; {trouble}"
+                    break
+                if choice == RETRY:
+                    recoveries.append(f"{failure}: step {at + 1} tried again, as chosen")
+                    start = at
+                    continue
+                if choice == CONTINUE:
+                    start = self._skip_failed(result, model, plan, at, executor)
+                    recoveries.append(f"{failure}: step {at + 1} taken as done, as chosen; "
+                                      f"going on with step {start + 1}")
+                    continue
+                # replan
+                if replans >= limit:
+                    recoveries.append(f"{failure}: not planned again (already {replans} "
+                                      f"time{'s' if replans != 1 else ''}, the limit)")
+                    result.message = f"{failure}; gave up after {replans} re-plan" \
+                                     f"{'s' if replans != 1 else ''}"
+                    break
+                replans += 1
+                progress(Progress(at, len(plan), 0, 0, f"re-planning after: {failure}",
+                                  state="recovering", failure=failure))
+                sol, prob, seen = self._replan(p.name, model)
+                if seen is not None:
+                    model = MentalModel(prob.initial_state())
+                if sol is None or not sol.found:
+                    why = sol.message if sol is not None else "perception failed"
+                    hints = "; ".join(h.text for h in sol.hints) if sol is not None else ""
+                    recoveries.append(f"{failure}: detected the scene and planned again: "
+                                      f"{why}" + (f" ({hints})" if hints else ""))
+                    result.message = f"{failure}; planned again from what perception sees: " \
+                                     f"{why}"
+                    result.model = model.state
+                    break
+                if not sol.steps:
+                    recoveries.append(f"{failure}: detected the scene: the goal holds already")
+                    result = ExecutionResult(True, done, "done: the goal holds (seen after "
+                                                         "re-detecting the scene)",
+                                             model=model.state, perceived=seen)
+                    break
+                recoveries.append(f"{failure}: detected the scene and planned again from "
+                                  f"what is there: {len(sol.steps)} step"
+                                  f"{'s' if len(sol.steps) != 1 else ''} "
+                                  f"({'; '.join(s.text for s in sol.steps)})")
+                plan[:] = list(sol.steps)
+                start, check_first = 0, False
         finally:
             self.busy = ""
+            with self._choice_lock:
+                self._waiting = None
+        result.steps_done = done
+        result.recoveries, result.replans = recoveries, replans
+        if result.success and recoveries:
+            result.message += f" (after {len(recoveries)} recover" \
+                              f"{'ies' if len(recoveries) != 1 else 'y'})"
         with self._operation():
             self.world = result.perceived if (result.mismatches and result.perceived) \
                 else result.model
@@ -857,6 +952,80 @@ class TeachingCore:
         if self.world is not None:
             self.on_world(self.world)
         return result
+
+    # ---- recovery -----------------------------------------------------------------------------
+    def _replan(self, name: str, model: MentalModel):
+        """Detect the scene (names following the model), make it the problem's initial state,
+        plan again to its goal: (solution or None, problem, detected state or None)."""
+        try:
+            with self._operation():
+                p = self._problem(name)
+                self.tracker.follow([lm for lm in model.state.landmarks.values()
+                                     if lm.kind == "object"])
+                perc = self._perceive()
+                self.world, self.world_notes = perc.state, perc.notes
+                e = self.problem_editor.redetect(p, perc.state)
+                self._put_problem(e.problem)
+                domain = self.domain()
+        except CoreError:
+            return None, self._problem(name), None
+        self.on_problem(e.problem)
+        reach = self.problem_reach(domain, e.problem)
+        sol = self.solver.solve(domain, e.problem, 0.0, reach, self._reach)
+        with self._operation():
+            self.store.add_plan(self.domain_name, name, serialize.solution_to(sol))
+        self.on_plan(sol)
+        return sol, e.problem, perc.state
+
+    def _skip_failed(self, result: ExecutionResult, model: MentalModel, plan, at: int,
+                     executor: PlanExecutor) -> int:
+        """'continue': the failed step counts as done. Its effects go into the model, and the
+        objects' poses come from perception when it answers. Returns where to go on."""
+        if result.failed_step is not None and not result.mismatches and at < len(plan):
+            step = plan[at]
+            try:
+                _, eff = self.domain().action(step.action).ground(step.args)
+                model.state.apply(eff, f"effect of {step.pddl()} (done by hand)")
+            except Exception:      # noqa: BLE001 - an unknown action: nothing to apply
+                pass
+            at += 1
+        try:
+            seen = self._perceive_following([lm for lm in model.state.landmarks.values()
+                                             if lm.kind == "object"])
+            executor._adopt_poses(model, seen)
+        except CoreError:
+            pass
+        return at
+
+    def _wait_for_choice(self, failure: str, at: int, plan, progress, stop_now) -> str:
+        with self._choice_lock:
+            self._waiting = threading.Event()
+            self._choice = ""
+            event = self._waiting
+        text = f"step {at + 1} failed: waiting for a choice ({', '.join(CHOICES)})"
+        progress(Progress(at, len(plan), 0, 0, text, state="waiting_for_choice",
+                          failure=failure, choices=list(CHOICES)))
+        while not event.wait(0.1):
+            if stop_now() or self._stop.is_set():
+                return STOP
+        with self._choice_lock:
+            choice, self._waiting = self._choice, None
+        if choice != STOP:
+            progress(Progress(at, len(plan), 0, 0, f"chosen: {choice}", state="recovering",
+                              failure=failure))
+        return choice
+
+    def choose(self, choice: str) -> Reply:
+        """Answer an execution that waits after a failed step (on_failure 'ask')."""
+        c = (choice or "").strip().lower()
+        with self._choice_lock:
+            if self._waiting is None:
+                raise CoreError("no execution is waiting for a choice")
+            if c not in CHOICES:
+                raise CoreError(f"choose one of {', '.join(CHOICES)}, not '{choice}'")
+            self._choice = c
+            self._waiting.set()
+        return Reply(f"execution: {c}")
 
     # =========================================================================================
     # transfer
