@@ -25,5 +25,8 @@
     <param name="goal_tolerance" value="0.005"/>   <!-- rad per joint: a keyframe is reached -->
     <param name="speed_fraction" value="0.7"/>  <!-- of the joint velocity limits (workcell: 0.7) -->
     <param name="grasp_distance" value="0.03"/>
+    <!-- a failed step (ExecutePlan on_failure "replan"): plan again from what is seen, at most
+         this many times per execution -->
+    <param name="max_replans" value="3"/>
   </node>
 </launch>

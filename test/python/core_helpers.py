@@ -307,3 +307,97 @@ def make_core(path, world):
         return PlanExecutor(domain, vocabulary, {"left": kin, "right": kin},
                             TableWorldArms(world, kin), world, SPEED_FRACTION)
     return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
+
+
+def ff_planner():
+    """Our planner (iropro_ff, built in the catkin workspace) as the solver's planner callable,
+    through its command line: what /planner/plan answers, without ROS."""
+    import subprocess
+    import tempfile
+
+    from iropro.core import solving as S
+    ws = os.environ.get("IROPRO_WS") or os.path.join(ROOT, "ws")
+    binary = os.path.join(ws, "devel", "lib", "iropro", "iropro_ff")
+    if not os.path.exists(binary):
+        raise RuntimeError(f"{binary} is not built: run tools/build.sh")
+
+    def plan(domain_pddl, problem_pddl, time_limit, optimal=False, optimal_time_limit=0.0):
+        with tempfile.TemporaryDirectory() as t:
+            d, p, out = (os.path.join(t, n) for n in ("d.pddl", "p.pddl", "plan"))
+            with open(d, "w") as f:
+                f.write(domain_pddl)
+            with open(p, "w") as f:
+                f.write(problem_pddl)
+            cmd = [binary, "-o", d, "-f", p, "--plan-file", out, "-q", "-t", str(time_limit)]
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 30)
+            steps = []
+            if r.returncode == 0 and os.path.exists(out):
+                for line in open(out):
+                    line = line.strip()
+                    if line.startswith("("):
+                        words = line.strip("()").split()
+                        steps.append((words[0], tuple(words[1:])))
+            if r.returncode == 0:
+                return S.PlannerReply(S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN,
+                                      steps)
+            if r.returncode == 2:
+                return S.PlannerReply(S.REPLY_UNSOLVABLE, message="no plan exists")
+            if r.returncode == 3:
+                return S.PlannerReply(S.REPLY_TIME_LIMIT, message="time limit")
+            return S.PlannerReply(S.REPLY_PARSE_ERROR, message=(r.stdout + r.stderr)[-2000:])
+    return plan
+
+
+# ---- a cell of two gantry arms with limited reach (reach tests) -----------------------------
+# the left arm's gantry stops short of posA (y -0.33), the right one's short of posC (y 0.25)
+LEFT_GANTRY = dict(lower=(0.3, -0.15, -0.3, -3.0, -1, -1, -1), upper=(1.0, 0.9, 0.6, 3.0, 1, 1, 1))
+RIGHT_GANTRY = dict(lower=(0.3, -0.9, -0.3, -3.0, -1, -1, -1), upper=(1.0, 0.1, 0.6, 3.0, 1, 1, 1))
+
+
+def gantry_move(name, arm, obj_type="object", from_type="element", to_type="element",
+                clear=True):
+    """A taught top pick-and-place on a gantry arm (the tool points down): the shape of the
+    thesis's claw-top and suction-top, keyframes relative to ?obj, ?from and ?to."""
+    from iropro.domain import ActionModel, Keyframe, Parameter
+    P = __import__("iropro.domain", fromlist=["Predicate"]).Predicate
+
+    def pose(ref, z):
+        return Keyframe(arm, "pose", ref, (0.0, 0.0, z), DOWN)
+    kfs = [pose("?obj", 0.10), pose("?obj", -0.02),
+           Keyframe(arm, "gripper", gripper_command="close"),
+           pose("?from", 0.15), pose("?to", 0.15), pose("?to", 0.03),
+           Keyframe(arm, "gripper", gripper_command="open", gripper_position=100.0),
+           pose("?to", 0.12)]
+    pre = [P("on", ("?obj", "?from")), P("clear", ("?to",))]
+    if clear:
+        pre.append(P("clear", ("?obj",)))
+    eff = [P("on", ("?obj", "?to")), P("clear", ("?from",)), P("on", ("?obj", "?from"), True),
+           P("clear", ("?to",), True)]
+    return ActionModel(name, [Parameter("?obj", obj_type), Parameter("?from", from_type),
+                              Parameter("?to", to_type)], pre, eff, arm, kfs)
+
+
+def table_problem(objects, goal=(), name="p"):
+    """A problem as detection makes it: objects (name, type, position or the object under it),
+    the cell's positions, on / clear facts and the static facts of the types."""
+    from iropro.domain import Predicate, Problem
+    prob = Problem(name)
+    for lm in CELL.position_landmarks():
+        prob.landmarks[lm.name] = lm
+        prob.objects[lm.name] = "position"
+    for n, t, below in objects:
+        size = CELL.object_types[t].size
+        if below in CELL.positions:
+            x, y = CELL.positions[below]
+            z = PAD_TOP
+        else:
+            b = prob.landmarks[below]
+            x, y, z = b.position[0], b.position[1], b.position[2] + b.size[2] / 2.0
+        prob.landmarks[n] = Landmark(n, KIND_OBJECT, t, (x, y, z + size[2] / 2.0), size=size)
+        prob.objects[n] = t
+        prob.init.append(Predicate("on", (n, below)))
+    taken = {f.args[1] for f in prob.init}
+    prob.init += [Predicate("clear", (n,)) for n in prob.objects if n not in taken]
+    prob.init += [f for f, _ in CELL.static_facts(list(prob.landmarks.values()))]
+    prob.goal = [Predicate.parse(g) if g.startswith("(") else g for g in goal]
+    return prob

@@ -93,3 +93,31 @@ def shortest_plan(domain: Domain, problem: Problem, reach=None, analysis=None,
                 return list(reversed(steps)), len(seen)
             queue.append(n)
     return None, len(seen)
+
+
+def check_plan(domain: Domain, problem: Problem, reach, steps: Sequence[Step]) -> None:
+    """Replay a plan on the user's facts, each step's reach decided from where the 'on' facts
+    put the objects then (not from any PDDL): raises ValueError naming the first step that
+    does not apply or is out of reach, and when the plan does not reach the goal."""
+    state = WorldState(facts=problem.init)
+    columns = reach.columns if reach is not None else []
+    for i, (name, args) in enumerate(steps, 1):
+        a = domain.action(name)
+        binding = dict(zip([p.name for p in a.parameters], args))
+        pre, eff = a.ground(args)
+        missing = [p for p in pre if not state.holds(p)]
+        if missing:
+            raise ValueError(f"step {i} ({name} {' '.join(args)}) does not apply: "
+                             f"{', '.join(m.pddl() for m in missing)}")
+        r = reach.actions.get(a.name) if reach is not None else None
+        facts = frozenset(state.facts)
+        for g in (r.groups if r is not None else []):
+            key = [binding[v] for v in g.identities]
+            for anchor in g.situations:
+                key += list(_place(facts, columns, binding[anchor]))
+            if tuple(key) not in r.holds.get(g.number, ()):
+                raise ValueError(f"step {i} ({name} {' '.join(args)}) is out of reach: "
+                                 f"keyframes {[k + 1 for k in g.keyframes]} at {tuple(key)}")
+        state.apply(eff)
+    if not problem.goal_holds(state):
+        raise ValueError("the plan does not reach the goal")

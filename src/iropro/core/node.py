@@ -322,7 +322,8 @@ class CoreNode:
                                  float(p("planner_time_limit", 10.0)),
                                  float(p("grasp_distance", 0.03)),
                                  kinematics=self._arm_models,
-                                 optimal_time_limit=float(p("optimal_time_limit", 5.0)))
+                                 optimal_time_limit=float(p("optimal_time_limit", 5.0)),
+                                 max_replans=int(p("max_replans", 3)))
         self._publishers()
         self._services()
         self._server = actionlib.SimpleActionServer("~execute", M.ExecutePlanAction,
@@ -484,6 +485,7 @@ class CoreNode:
         rospy.Service("~describe", S.Describe, self._describe)
         rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
         rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
+        rospy.Service("~execution_choice", S.ExecutionChoice, self._choose)
 
     def _describe(self, req):
         res = S.DescribeResponse()
@@ -511,11 +513,14 @@ class CoreNode:
         def feedback(p):
             self._server.publish_feedback(M.ExecutePlanFeedback(
                 step=p.step, steps_total=p.steps_total, keyframe=p.keyframe,
-                keyframes_total=p.keyframes_total, text=p.text))
+                keyframes_total=p.keyframes_total, text=p.text, state=p.state,
+                failure=p.failure, choices=list(p.choices),
+                plan=[rosmsg.plan_step_to_msg(s) for s in p.plan]))
         steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
         try:
             out = self.core.execute(goal.problem, steps, goal.check_perception, feedback,
-                                    self._server.is_preempt_requested)
+                                    self._server.is_preempt_requested,
+                                    goal.on_failure or "replan", int(goal.max_replans))
         except (CoreError, DomainError) as exc:
             result.success, result.message = False, str(exc)
             rospy.logwarn("execute refused: %s", exc)
@@ -529,11 +534,22 @@ class CoreNode:
         result.success, result.steps_done, result.message = out.success, out.steps_done, \
             out.message
         result.mismatches = rosmsg.predicates_to_msg(out.mismatches)
+        result.recoveries = list(out.recoveries)
+        result.replans = int(out.replans)
         final = out.perceived if (out.mismatches and out.perceived) else out.model
         if final is not None:
             result.final_state = rosmsg.world_state_to_msg(final)
+        for r in out.recoveries:
+            rospy.loginfo("execute: recovery: %s", r)
         rospy.loginfo("execute: %s", out.message)
         end_goal(self._server, result, out)
+
+    def _choose(self, req):
+        try:
+            r = self.core.choose(req.choice)
+            return S.ExecutionChoiceResponse(True, r.message)
+        except CoreError as exc:
+            return S.ExecutionChoiceResponse(False, str(exc))
 
 
 def end_goal(server: actionlib.SimpleActionServer, result, out) -> None:
