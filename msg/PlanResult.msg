@@ -17,3 +17,9 @@ string[] hint_kinds       # parallel to hints: goal_true, contradictory_goal, un
 string[] warnings
 float64 seconds
 uint64 expanded_states
+bool optimal_requested    # a shortest plan was asked for (a problem of the thesis's size)
+bool optimal              # ... and the planner proved this plan shortest
+bool reach_checked        # the planner was given the arms' reach (iropro.core.reach)
+float64 reach_seconds     # the time to work the reach out for this problem
+string planner_domain_pddl    # what the planner was given: reach-aware, objects renamed
+string planner_problem_pddl

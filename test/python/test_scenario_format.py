@@ -100,6 +100,24 @@ def test_a_valid_file_reads_into_steps(tmp_path):
     assert t.problem.goal == ["b1 is on posM"] and t.execute and not t.check_perception
 
 
+def test_plan_rules_and_the_hint_of_a_refusal_are_read(tmp_path):
+    text = BASE + """\
+    plan: {max_steps: 2, actions: [move-vacuum], arms: [right], unmoved: [b1]}
+  - name: two
+    problem:
+      name: p
+      goal: [b1 is on posC]
+    expect: no plan
+    hint: does not reach posC
+"""
+    s = load(tmp_path, text).get("small").scenario
+    one, two = s.tasks
+    assert (one.rules.max_steps, one.rules.actions, one.rules.arms, one.rules.unmoved) == \
+        (2, ["move-vacuum"], ["right"], ["b1"])
+    assert one.action_arms == {"move-vacuum": "right"}
+    assert two.hint == "does not reach posC" and two.rules.max_steps == 0
+
+
 def test_a_scene_step_changes_the_objects_later_facts_may_name(tmp_path):
     text = BASE.replace("    problem:\n      name: p\n      goal: [b1 is on posM]\n",
                         "      - scene:\n          objects:\n"
@@ -230,6 +248,25 @@ CASES = [
     ("title: a small scenario", "title: a small scenario\ntitle: again", 3, "title",
      ["duplicate key"]),
     ("    scene:", "    scene:\n      objects: [\n", 9, "", ["YAML syntax error"]),
+    # what the plan must look like
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    plan: {steps: 2}\n",
+     21, "tasks[0].plan.steps", ["unknown field"]),
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    plan: {max_steps: 1.5}\n",
+     21, "tasks[0].plan.max_steps", ["whole number"]),
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    plan: {max_steps: 0}\n",
+     21, "tasks[0].plan.max_steps", ["positive"]),
+    ("      goal: [b1 is on posM]\n",
+     "      goal: [b1 is on posM]\n    plan: {actions: [move-grip]}\n", 21,
+     "tasks[0].plan.actions[0]", ["unknown action 'move-grip'", "move-vacuum"]),
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    plan: {arms: [middle]}\n",
+     21, "tasks[0].plan.arms[0]", ["left or right"]),
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    plan: {unmoved: [b9]}\n",
+     21, "tasks[0].plan.unmoved[0]", ["'b9' is not an object of the scene"]),
+    ("      goal: [b1 is on posM]\n", "      goal: [b1 is on posM]\n    hint: out of reach\n",
+     21, "tasks[0].hint", ["expect: no plan"]),
+    ("      goal: [b1 is on posM]\n",
+     "      goal: [b1 is on posM]\n    expect: no plan\n    plan: {max_steps: 2}\n", 22,
+     "tasks[0].plan", ["expects no plan"]),
 ]
 # the one case above that is not an error (another pose is still saved): dropped
 CASES = [c for c in CASES if c[4]]

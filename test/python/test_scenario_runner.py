@@ -254,3 +254,77 @@ def test_summary_table_marks_failures(tmp_path):
                           exec_seconds=4.26, ok=False, reason="fell")]
     rows = summary_table([s])
     assert rows[2] == "| s | a | yes | no | no | 12 | 4.3 | 0.0 | **no** |"
+
+
+# ---- what a plan must look like ---------------------------------------------------------
+def test_an_expected_refusal_for_another_reason_fails(tmp_path):
+    stack = FakeStack(outcome={"q": "no plan"},
+                      after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
+    right = SCENARIO.replace("    expect: no plan\n", "    expect: no plan\n    hint: puts a CUBE\n")
+    (res,), _, _ = run(tmp_path, stack, right, report=False)
+    assert res.tasks[1].ok, res.tasks[1].reason
+    wrong = SCENARIO.replace("    expect: no plan\n", "    expect: no plan\n"
+                                                    "    hint: does not reach posA\n")
+    stack = FakeStack(outcome={"q": "no plan"},
+                      after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
+    (res,), _, _ = run(tmp_path, stack, wrong, report=False)
+    t = res.tasks[1]
+    assert not t.ok and "for another reason" in t.reason and "does not reach posA" in t.reason
+
+
+RULES = """\
+scenario: rules
+tasks:
+  - name: one
+    scene:
+      objects:
+        - {name: c1, type: cube, at: posB}
+        - {name: c2, type: cube, on: c1}
+        - {name: c3, type: cube, at: posC}
+    teach:
+      - demonstrate: claw-side
+        arm: left
+        path: [{to: c3, offset: [0, 0, 0.1]}, {gripper: close}, {to: posM}, {gripper: open}]
+      - demonstrate: suction-top
+        arm: right
+        path: [{to: c3, offset: [0, 0, 0.1]}, {gripper: close}, {to: posM}, {gripper: open}]
+    problem:
+      name: p
+      goal: [c1 is on posM]
+    plan: {max_steps: 1, actions: [suction-top], arms: [right], unmoved: [c2]}
+"""
+DOMAIN = """(define (domain d) (:requirements :strips :typing)
+  (:types position object - element cube - object)
+  (:predicates (on ?o - object ?e - element) (clear ?e - element))
+  (:action claw-side :parameters (?obj - cube ?from ?to - position)
+    :precondition (and (on ?obj ?from) (clear ?to))
+    :effect (and (on ?obj ?to) (not (on ?obj ?from)) (clear ?from) (not (clear ?to))))
+  (:action suction-top :parameters (?obj - cube ?from ?to - position)
+    :precondition (and (on ?obj ?from) (clear ?to) (clear ?obj))
+    :effect (and (on ?obj ?to) (not (on ?obj ?from)) (clear ?from) (not (clear ?to)))))"""
+PROBLEM = """(define (problem p) (:domain d)
+  (:objects obj1 obj2 obj3 - cube posA posB posC posM - position)
+  (:init (on obj1 posB) (on obj2 obj1) (on obj3 posC) (clear obj2) (clear obj3) (clear posA)
+         (clear posM))
+  (:goal (on obj1 posM)))"""
+
+
+def test_plan_rules_name_every_step_that_breaks_them(tmp_path):
+    path = tmp_path / "r.yaml"
+    path.write_text(RULES)
+    task = load_catalog(CELL, [str(path)]).get("rules").scenario.tasks[0]
+    runner = ScenarioRunner(FakeStack(), load_catalog(CELL, [str(path)]), CELL, "",
+                            lambda s: None, Timing())
+    tr = TaskResult("rules", "one", "", "plan", names={"c1": "obj1", "c2": "obj2", "c3": "obj3"},
+                    domain_pddl=DOMAIN, problem_pddl=PROBLEM,
+                    steps=[("claw-side", ("obj1", "posB", "posM")),
+                           ("suction-top", ("obj3", "posC", "posA"))])
+    broken = runner.broken_rules(task, tr)
+    assert broken == [
+        "2 steps, at most 1 wanted",
+        "step 1 uses claw-side, not one of suction-top",
+        "step 1 uses the left arm (claw-side), not right",
+        # c2 rides on c1, which the side grasp carries: it moves too
+        "step 1 moves c2, which must stay where it is"]
+    tr.steps = [("suction-top", ("obj3", "posC", "posA"))]
+    assert runner.broken_rules(task, tr) == []

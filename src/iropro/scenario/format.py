@@ -32,7 +32,8 @@ REFERENCE_NEAREST = "nearest"
 
 SCENARIO_KEYS = {"scenario", "title", "source", "description", "requires", "tasks", "tolerance"}
 TASK_KEYS = {"name", "title", "note", "scene", "teach", "problem", "expect", "execute",
-             "check_perception", "final", "tolerance", "timeout"}
+             "check_perception", "final", "tolerance", "timeout", "plan", "hint"}
+PLAN_KEYS = {"max_steps", "actions", "arms", "unmoved"}
 PROBLEM_KEYS = {"name", "initial", "after", "delete_facts", "add_facts", "types", "goal"}
 TOLERANCE_KEYS = {"xy", "z", "tilt_deg"}
 DEMO_KEYS = {"demonstrate", "arm", "path", "generate", "replay", "note"}
@@ -143,6 +144,15 @@ class Problem:
 
 
 @dataclass
+class PlanRules:
+    """What a plan must look like (empty: anything goes)."""
+    max_steps: int = 0                           # 0 = no limit
+    actions: List[str] = field(default_factory=list)    # only these actions (empty: any)
+    arms: List[str] = field(default_factory=list)       # only these arms (empty: any)
+    unmoved: List[str] = field(default_factory=list)    # objects no step may move
+
+
+@dataclass
 class Task:
     line: int
     name: str
@@ -161,6 +171,10 @@ class Task:
     # set by ScenarioReader.check: the objects on the table when the problem is posed (after
     # the teaching steps), name -> type
     scene_objects: Dict[str, str] = field(default_factory=dict)
+    rules: PlanRules = field(default_factory=PlanRules)
+    hint: str = ""                               # expect no plan: a hint must say this
+    # set by ScenarioReader.check: the taught actions then, name -> arm
+    action_arms: Dict[str, str] = field(default_factory=dict)
 
     def facts_to_check(self) -> List[str]:
         """What must hold in the simulator at the end: the goal plus the extra final facts."""
@@ -189,10 +203,11 @@ class Context:
     tasks: List[str] = field(default_factory=list)
     last_executed: str = ""                                    # the model is where it left things
     model_valid: bool = False
+    arms: Dict[str, str] = field(default_factory=dict)         # action (lower) -> its arm
 
     def copy(self) -> "Context":
         return Context(dict(self.actions), dict(self.objects), list(self.tasks),
-                       self.last_executed, self.model_valid)
+                       self.last_executed, self.model_valid, dict(self.arms))
 
 
 # ------------------------------------------------------------------------------------------
@@ -346,9 +361,41 @@ class ScenarioReader:
             if raw.get("timeout") is not None else 0.0
         text = {k: self._string(doc, raw[k], f"{f}.{k}", "a string", allow_empty=True)
                 for k in ("title", "note") if raw.get(k) is not None}
-        return Task(doc.line(f), name, text.get("title", name), text.get("note", ""),
+        rules = PlanRules()
+        if raw.get("plan") is not None:
+            if expect == EXPECT_NO_PLAN:
+                raise doc.error(f"{f}.plan", "a task that expects no plan has no plan to check: "
+                                             "say the hint it must give with 'hint:'")
+            rules = self._rules(doc, raw["plan"], f"{f}.plan")
+        hint = ""
+        if raw.get("hint") is not None:
+            if expect != EXPECT_NO_PLAN:
+                raise doc.error(f"{f}.hint", "'hint' is what an expected 'no plan' must say: "
+                                             "use it with 'expect: no plan'")
+            hint = self._string(doc, raw["hint"], f"{f}.hint", "words a hint must contain")
+        task = Task(doc.line(f), name, text.get("title", name), text.get("note", ""),
                     scene_yaml, scene_objects, teach, problem, expect, execute, check, final,
                     self._tolerance(doc, raw.get("tolerance"), f"{f}.tolerance", tol), timeout)
+        task.rules, task.hint = rules, hint
+        return task
+
+    def _rules(self, doc, raw, f) -> PlanRules:
+        self._mapping(doc, raw, f, PLAN_KEYS, "plan rules")
+        r = PlanRules()
+        if raw.get("max_steps") is not None:
+            v = self._number(doc, raw["max_steps"], f"{f}.max_steps", positive=True)
+            if v != int(v):
+                raise doc.error(f"{f}.max_steps", f"must be a whole number of steps, got {v}")
+            r.max_steps = int(v)
+        for key in ("actions", "arms", "unmoved"):
+            items = [self._string(doc, x, f"{f}.{key}[{i}]", "a name")
+                     for i, x in enumerate(self._list(doc, raw.get(key), f"{f}.{key}",
+                                                      key))]
+            setattr(r, key, items)
+        for i, a in enumerate(r.arms):
+            if a not in ("left", "right"):
+                raise doc.error(f"{f}.arms[{i}]", f"an arm is left or right, got '{a}'")
+        return r
 
     def _scene(self, doc, raw, f):
         """The simulator's own scene format, checked by the simulator's parser, with this file's
@@ -580,6 +627,17 @@ class ScenarioReader:
             checked.update(p.types)
             for k, text in enumerate(task.final):
                 self._fact(doc, text, f"{f}.final[{k}]", checked)
+            taught = ", ".join(ctx.actions.values()) or "none yet"
+            for k, a in enumerate(task.rules.actions):
+                if a.lower() not in ctx.actions:
+                    raise doc.error(f"{f}.plan.actions[{k}]", f"unknown action '{a}' (taught so "
+                                                              f"far: {taught})")
+            for k, o in enumerate(task.rules.unmoved):
+                if o not in ctx.objects:
+                    raise doc.error(f"{f}.plan.unmoved[{k}]", f"'{o}' is not an object of the "
+                                                              f"scene (known: "
+                                                              f"{', '.join(ctx.objects)})")
+            task.action_arms = {ctx.actions[k]: ctx.arms.get(k, "") for k in ctx.actions}
             ctx.tasks.append(task.name)
             if task.execute:
                 ctx.last_executed = task.name
@@ -612,6 +670,7 @@ class ScenarioReader:
                                             f"position (known: "
                                             f"{', '.join(list(ctx.objects) + list(self.cell.positions))})")
             ctx.actions[step.action.lower()] = step.action
+            ctx.arms[step.action.lower()] = step.arm
             ctx.model_valid = False      # start/stop detect the scene: the model is redone
             return
         key = "action"
@@ -623,9 +682,11 @@ class ScenarioReader:
             if step.value.lower() in ctx.actions and \
                     (step.op == "copy_action" or step.value.lower() != step.action.lower()):
                 raise doc.error(f"{f}.as", f"there is already an action named '{step.value}'")
+            arm = ctx.arms.get(step.action.lower(), "")
             if step.op == "rename_action":
                 del ctx.actions[step.action.lower()]
             ctx.actions[step.value.lower()] = step.value
+            ctx.arms[step.value.lower()] = arm
         elif step.op == "delete_action":
             del ctx.actions[step.action.lower()]
 

@@ -5,7 +5,10 @@
                                   core's hints for failures, the teaching log
     summary.json                  everything of the table, machine-readable
     <scenario>/<task>/final.png   the camera's view of the table when the task ended
-    <scenario>/<task>/domain.pddl, problem.pddl, plan.txt   what the planner was given and said
+    <scenario>/<task>/domain.pddl, problem.pddl, plan.txt   the taught domain and the problem,
+                                                         and what the planner said
+    <scenario>/<task>/planner-domain.pddl, planner-problem.pddl   what the planner was given
+                                                         (with the arms' reach, names canonical)
     <scenario>/session.json, <scenario>/pddl/   the core's own export at the end of the scenario
 """
 from __future__ import annotations
@@ -81,7 +84,9 @@ class ReportWriter:
         folder = self._task_folder(s, t)
         os.makedirs(folder, exist_ok=True)
         out = []
-        for name, text in (("domain.pddl", t.domain_pddl), ("problem.pddl", t.problem_pddl)):
+        for name, text in (("domain.pddl", t.domain_pddl), ("problem.pddl", t.problem_pddl),
+                           ("planner-domain.pddl", getattr(t, "planner_domain_pddl", "")),
+                           ("planner-problem.pddl", getattr(t, "planner_problem_pddl", ""))):
             if text:
                 path = os.path.join(folder, name)
                 with open(path, "w", encoding="utf-8") as f:
@@ -94,6 +99,8 @@ class ReportWriter:
                 f.write(f"{i + 1}. {step}\n")
             for h in t.hints:
                 f.write(f"hint: {h}\n")
+            for r in getattr(t, "recoveries", []):
+                f.write(f"recovery: {r}\n")
         out.append(path)
         path = os.path.join(folder, "log.txt")
         with open(path, "w", encoding="utf-8") as f:
@@ -180,11 +187,17 @@ class ReportWriter:
             out += ["", f"Why it failed: {t.reason}"]
         if t.hints:
             out += ["", "The core's hints:", ""] + [f"- {h}" for h in t.hints]
+        if getattr(t, "recoveries", []):
+            out += ["", "What execution did about failed steps:", ""] + \
+                [f"- {r}" for r in t.recoveries]
         if t.checks:
             out += ["", "In the simulator at the end:", ""]
             out += [f"- {'✓' if c.holds else '✗'} {c.fact}: {c.reason}" for c in t.checks]
         out += ["", f"Files: [domain.pddl]({rel}/domain.pddl), [problem.pddl]({rel}/problem.pddl)"
-                    f", [plan.txt]({rel}/plan.txt), [log.txt]({rel}/log.txt)."]
+                    f", [plan.txt]({rel}/plan.txt), [log.txt]({rel}/log.txt)" +
+                (f", what the planner was given: [planner-domain.pddl]({rel}/planner-domain.pddl)"
+                 f", [planner-problem.pddl]({rel}/planner-problem.pddl)."
+                 if getattr(t, "planner_domain_pddl", "") else ".")]
         if t.log:
             out += ["", "<details><summary>What the person did, and the core's answers"
                         "</summary>", "", "```"] + t.log + ["```", "", "</details>"]

@@ -21,7 +21,8 @@ import traceback
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-from ..domain import KIND_OBJECT, Landmark, Predicate
+from .. import pddl
+from ..domain import KIND_OBJECT, Landmark, Predicate, WorldState
 from . import paths
 from .facts import FactReader, GroundTruthJudge, nearest_names
 from .format import (Catalog, Demonstrate, EXPECT_NO_PLAN, Edit, Gripper, Home,
@@ -124,9 +125,14 @@ class TaskResult:
     problem_text: List[str] = field(default_factory=list)
     domain_pddl: str = ""
     problem_pddl: str = ""
+    planner_domain_pddl: str = ""       # the planning task: reach-aware, objects renamed
+    planner_problem_pddl: str = ""
+    optimal: bool = False               # the planner proved the plan shortest
     picture: str = ""
     step_pictures: List[Tuple[int, str]] = field(default_factory=list)   # after step k
     names: Dict[str, str] = field(default_factory=dict)   # scene name -> the robot's name
+    recoveries: List[str] = field(default_factory=list)   # what execution did about failures
+    steps: List[Tuple[str, Tuple[str, ...]]] = field(default_factory=list)   # (action, args)
 
     def summary(self) -> dict:
         return {"name": self.name, "scenario": self.scenario, "plan": self.plan,
@@ -135,7 +141,7 @@ class TaskResult:
                 "plan_seconds": round(self.plan_seconds, 4),
                 "exec_seconds": round(self.exec_seconds, 2),
                 "expected": self.expected, "ok": self.ok, "reason": self.reason,
-                "hints": self.hints}
+                "hints": self.hints, "recoveries": self.recoveries}
 
 
 @dataclass
@@ -569,15 +575,22 @@ class ScenarioRunner:
         tr.plan = [s.text or f"{s.action}({', '.join(s.args)})" for s in res.steps]
         tr.planned = res.outcome in (PLAN_FOUND, GOAL_TRUE)
         tr.hints = list(res.hints)
+        tr.planner_domain_pddl = getattr(res, "planner_domain_pddl", "")
+        tr.planner_problem_pddl = getattr(res, "planner_problem_pddl", "")
+        tr.optimal = bool(getattr(res, "optimal", False))
         d = self._core("describe", timeout=self.timing.call, problem=p.name)
         tr.domain_pddl, tr.problem_pddl = d.domain_pddl, d.problem_pddl
         tr.action_text = list(d.description)
+        tr.steps = [(s.action, tuple(s.args)) for s in res.steps]
         for i, step in enumerate(tr.plan):
             self.say(f"[demo]     {i + 1}. {step}")
         if tr.planned:
             if task.expect == EXPECT_NO_PLAN:
                 raise TaskFailed(f"expected no plan, but the planner found one: "
                                  f"{'; '.join(tr.plan) or res.outcome}")
+            broken = self.broken_rules(task, tr)
+            if broken:
+                raise TaskFailed("the plan is not as the scenario says: " + "; ".join(broken))
             return
         self.say(f"[demo]   {res.outcome}: {res.message}")
         hints = self._core("show_hints", tr, problem=p.name, refuse_ok=True)
@@ -585,6 +598,12 @@ class ScenarioRunner:
         tr.hints = list(dict.fromkeys(list(res.hints) + list(hints.result.hints)))
         if task.expect != EXPECT_NO_PLAN:
             raise TaskFailed(f"{res.outcome}: {res.message}", tr.hints)
+        if task.hint:
+            said = [self.scene_words(h, tr) for h in tr.hints]
+            if not any(task.hint.lower() in h.lower() for h in said):
+                raise TaskFailed(f"no plan, as expected, but for another reason: no hint says "
+                                 f"'{task.hint}' (hints: {' | '.join(said) or 'none'})",
+                                 tr.hints)
 
     def run_plan(self, task: Task, tr: TaskResult) -> None:
         timeout = task.timeout or (self.timing.execution_base + self.timing.step * len(tr.plan))
@@ -615,6 +634,8 @@ class ScenarioRunner:
                     t = threading.Thread(target=picture, args=(last["index"] - 1,), daemon=True)
                     t.start()
                     shots.append(t)
+        keep = list(task.rules.unmoved)          # ground truth speaks the scene's names
+        before = {lm.name: lm for lm in self.stack.ground_truth()} if keep else {}
         t0, s0 = self.stack.now(), self.stack.sim_time()
         state, result = self.stack.execute(task.problem.name, task.check_perception, timeout,
                                            feedback)
@@ -624,10 +645,79 @@ class ScenarioRunner:
             t.join(25.0)
         tr.step_pictures.sort()
         tr.log.append(f"execute({task.problem.name}): {state}: {result.message if result else ''}")
+        tr.recoveries = list(getattr(result, "recoveries", []) or [])
+        for r in tr.recoveries:
+            self.say(f"[demo]     recovered: {self.scene_words(r, tr)}")
+            tr.log.append(f"recovery: {r}")
+        if keep:
+            after = {lm.name: lm for lm in self.stack.ground_truth()}
+            for o in keep:
+                a, b = before.get(o), after.get(o)
+                if a is not None and b is not None and math.dist(a.position, b.position) > 0.02:
+                    raise TaskFailed(f"{o} moved during execution by "
+                                     f"{math.dist(a.position, b.position) * 100:.0f} cm, and "
+                                     f"the scenario says it must stay where it is")
         if state != "succeeded" or result is None or not result.success:
             why = result.message if result is not None and result.message else state
             raise TaskFailed(f"execution {state}: {why}")
         tr.executed = True
+
+    # ---- what a plan must look like -----------------------------------------------------------
+    @staticmethod
+    def scene_words(text: str, tr: TaskResult) -> str:
+        """A core text with the robot's object names put back to the scenario's."""
+        back = {robot: scene for scene, robot in tr.names.items()}
+        for robot in sorted(back, key=len, reverse=True):
+            text = _replace_word(text, robot, back[robot])
+        return text
+
+    def broken_rules(self, task: Task, tr: TaskResult) -> List[str]:
+        """The scenario's plan rules the plan breaks (at most N steps, only these actions or
+        arms, objects no step moves), each in a sentence."""
+        rules, out = task.rules, []
+        if rules.max_steps and len(tr.steps) > rules.max_steps:
+            out.append(f"{len(tr.steps)} steps, at most {rules.max_steps} wanted")
+        allowed = {a.lower() for a in rules.actions}
+        for i, (a, _) in enumerate(tr.steps, 1):
+            if allowed and a.lower() not in allowed:
+                out.append(f"step {i} uses {a}, not one of {', '.join(rules.actions)}")
+            arm = next((v for k, v in task.action_arms.items() if k.lower() == a.lower()), "")
+            if rules.arms and arm and arm not in rules.arms:
+                out.append(f"step {i} uses the {arm} arm ({a}), not {' or '.join(rules.arms)}")
+        if rules.unmoved:
+            moved = self.moved_objects(tr)
+            for o in rules.unmoved:
+                robot = tr.names.get(o, o)
+                for i, names in enumerate(moved, 1):
+                    if robot in names:
+                        out.append(f"step {i} moves {o}, which must stay where it is")
+                        break
+        return out
+
+    @staticmethod
+    def moved_objects(tr: TaskResult) -> List[set]:
+        """Per plan step: the objects it moves (the ones its effects put somewhere else, and
+        what stands on them), from the PDDL the core describes and the initial state."""
+        try:
+            dom, _ = pddl.read_domain(tr.domain_pddl, "domain")
+            prob, _ = pddl.read_problem(tr.problem_pddl, "problem", dom)
+        except pddl.PddlError:
+            return [set() for _ in tr.steps]
+        state = WorldState(facts=prob.init)
+        out = []
+        for name, args in tr.steps:
+            a = dom.action(name)
+            _, eff = a.ground([prob.resolve(x) for x in args])
+            moved = {e.args[0] for e in eff if e.name == "on" and not e.negated}
+            under = {f.args[0]: f.args[1] for f in state.facts if f.name == "on"}
+            grew = True
+            while grew:
+                riders = {x for x, y in under.items() if y in moved} - moved
+                grew = bool(riders)
+                moved |= riders
+            out.append(moved)
+            state.apply(eff)
+        return out
 
     # ---- the table ----------------------------------------------------------------------------
     def _judge(self, task: Task, tr: TaskResult) -> None:
@@ -643,6 +733,11 @@ class ScenarioRunner:
             v = judge.judge(fact)
             tr.checks.append(Check(text, v.holds, v.reason))
         tr.goal_satisfied_in_sim = all(c.holds for c in tr.checks[:len(goal)])
+
+
+def _replace_word(text: str, word: str, by: str) -> str:
+    import re
+    return re.sub(rf"(?<![\w-]){re.escape(word)}(?![\w-])", by, text)
 
 
 def _fact(m) -> Predicate:
