@@ -4,6 +4,7 @@
        /iropro_gui/panels (MarkerArray). It drives only iropro_core's services and action. -->
   <arg name="user" default=""/>                   <!-- shown in the status panel (empty: $USER) -->
   <arg name="check_perception" default="true"/>   <!-- execution compares the scene after each step -->
+  <arg name="on_failure" default="ask"/>          <!-- a failed step: ask (retry / continue / re-plan / stop), replan, stop -->
   <arg name="workcell_file" default=""/>          <!-- empty: config/workcell.yaml -->
   <node pkg="iropro" type="gui_node" name="gui" output="screen">
     <param name="server_name" value="iropro_gui"/>          <!-- topics /iropro_gui/update, /feedback, /panels -->
@@ -14,6 +15,7 @@
     <param name="workcell_file" value="$(arg workcell_file)"/>
     <param name="user" value="$(arg user)"/>
     <param name="check_perception" value="$(arg check_perception)"/>
+    <param name="on_failure" value="$(arg on_failure)"/>
     <rosparam param="menu_position">[0.6, -1.55, 0.25]</rosparam>   <!-- the menu button, in base -->
     <param name="text_height" value="0.052"/>     <!-- panel text, metres -->
     <!-- the top of each panel column in base: status (top), action side (left), problem and plan (right) -->

@@ -24,3 +24,4 @@ tasks:
       name: cube-on-roof
       goal: [k1 is on r1]
     expect: no plan
+    hint: "'k1 is stackable on r1' is not so"   # refused for the new condition, not for reach

@@ -16,3 +16,4 @@ tasks:
       name: unreachable
       goal: [k1 is on b1]
     expect: no plan
+    hint: generalise obj's type from base to object   # the types block it, not the arm

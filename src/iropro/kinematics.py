@@ -300,14 +300,14 @@ class ArmKinematics:
                       f"{math.degrees(best.rotation_error):.1f} deg away)")
 
     def solve_batch(self, positions, orientations, starts, pos_tol=0.002, rot_tol=0.02,
-                    clamp=True, iterations=150, patience=0,
-                    rotations=None) -> List[SolveResult]:
+                    clamp=True, iterations=150, patience=0, rotations=None,
+                    min_gain=0.01) -> List[SolveResult]:
         """Damped least squares for many (target, start) pairs at once; item i solves target i
         from start i. Each item runs exactly the iterations ik() runs for it alone: it stops
         once within a fifth of the tolerances, each step is at most 0.3 rad on any joint and,
         with clamp, kept within the joint limits. patience > 0 also stops an item whose error
-        has not shrunk by 1 % in that many iterations (a local minimum at a joint limit; the
-        reach analysis uses it, ik() does not). rotations (N x 3 x 3) may stand in for the
+        has not shrunk by the fraction min_gain in that many iterations (a local minimum at a
+        joint limit; the reach analysis uses it, ik() does not). rotations (N x 3 x 3) may stand in for the
         orientations. Returns the final joints and errors per item."""
         P = np.asarray(positions, dtype=float).reshape(-1, 3)
         q = np.array(starts, dtype=float).reshape(-1, 7)
@@ -335,7 +335,7 @@ class ArmKinematics:
             done = (dp <= 0.2 * pos_tol) & (dr <= 0.2 * rot_tol)
             if patience:
                 err = dp + 0.1 * dr
-                better = err < 0.99 * best[idx]
+                better = err < (1.0 - min_gain) * best[idx]
                 best[idx] = np.where(better, err, best[idx])
                 since[idx] = np.where(better, 0, since[idx] + 1)
                 done |= since[idx] >= patience

@@ -81,6 +81,7 @@ class InProcessCore(CoreClient):
             "show_hints": lambda r: c.show_hints(r.get("problem", "")),
             "detect_world": lambda r: c.detect_world(),
             "stop": lambda r: c.stop(),
+            "execution_choice": lambda r: c.choose(r["choice"]),
         }
 
     def attach(self, controller: GuiController):
@@ -107,18 +108,20 @@ class InProcessCore(CoreClient):
                      r.problem, r.state, [f"{k}: {v}" for k, v in r.notes.items()],
                      plan_view(r.solution))
 
-    def execute(self, problem, check_perception, done):
-        """Synchronous here: progress as the execute action's feedback would give it."""
-        self.calls.append(("execute", {"problem": problem}))
+    def execute(self, problem, check_perception, done, on_failure="replan"):
+        """Synchronous here: progress as the execute action's feedback would give it (with
+        on_failure "ask", a test answers from another thread)."""
+        self.calls.append(("execute", {"problem": problem, "on_failure": on_failure}))
         progress = []
 
         def feedback(p):
             progress.append(p)
-            self.controller.on_progress(Progress(problem, "running", p.step, p.steps_total,
+            self.controller.on_progress(Progress(problem, p.state, p.step, p.steps_total,
                                                  p.keyframe, p.keyframes_total, p.text, "",
-                                                 p.step))
+                                                 p.step, p.failure, list(p.choices)))
         try:
-            out = self.core.execute(problem, (), check_perception, feedback)
+            out = self.core.execute(problem, (), check_perception, feedback,
+                                    on_failure=on_failure)
         except (CoreError, DomainError) as exc:
             return Reply(False, str(exc))
         self.progress = progress
@@ -126,7 +129,8 @@ class InProcessCore(CoreClient):
         last = self.controller.view.progress
         self.controller.on_progress(Progress(problem, state, last.step, last.steps_total,
                                              last.keyframe, last.keyframes_total, last.text,
-                                             out.message, out.steps_done))
+                                             out.message, out.steps_done,
+                                             recoveries=list(out.recoveries)))
         self.last_result = out
         done(out.success, out.message)
         return Reply(True, f"sent {problem}'s plan")

@@ -226,3 +226,52 @@ def test_replay_runs_the_demonstration_on_the_scene_as_it_is_now(gui):
     assert world.where()["b0"] == ("base", "posC", 0.0)
     assert controller.display.relaxed == {"left": False, "right": False}   # the core held them
     assert ("replay_demo", {"action": "action1"}) in client.calls
+
+
+def test_a_failed_step_waits_in_the_menu_for_the_persons_choice(gui):
+    import threading
+    import time
+    controller, client, world = gui
+    teach_by_dragging(controller, client, world)
+    click(controller, "Actions", "Demonstration", "Generate")
+    click(controller, "Actions", "Conditions", "Add precondition", "… is clear", "obj is clear")
+    click(controller, "Problems", "New problem")
+    click(controller, "Problems", "Detect initial state", "with the camera")
+    click(controller, "Problems", "Goal", "Add a goal fact", "...", "obj1 is on posB")
+    click(controller, "Problems", "Solve problem1")
+    assert controller.display.on_failure == "ask"          # the GUI's default: a person is there
+    click(controller, "Problems", "When a step fails", "(*) ask me")
+    world.boxes["b0"][1:3] = CELL.positions["posM"]         # someone moved it meanwhile
+    seen = {}
+
+    def person():
+        end = time.monotonic() + 20
+        while time.monotonic() < end:
+            root = main_menu(controller)
+            node = root.find("Execution waits: step 1 failed")
+            if node is not None:
+                seen["entries"] = [p[-1] for p, _ in node.leaves()]
+                seen["panel"] = panels.plan_panel(controller.view, controller.display).text
+                click(controller, "Execution waits: step 1 failed",
+                      "Re-plan from what the camera sees", root=root)
+                return
+            time.sleep(0.02)
+    t = threading.Thread(target=person, daemon=True)
+    t.start()
+    click(controller, "Problems", "Execute plan")
+    t.join(25)
+    assert seen["entries"][1:] == ["Retry the step (after setting things right)",
+                                   "Continue: the step is done (I did it by hand)",
+                                   "Re-plan from what the camera sees", "Stop here"]
+    assert seen["entries"][0].startswith("(why: before step 1: ")
+    assert "the robot waits: iRoPro menu > Execution waits" in seen["panel"]
+    assert world.where()["b0"][1] == "posB"
+    assert controller.view.progress.state == "succeeded"
+    assert ("execute", {"problem": "problem1", "on_failure": "ask"}) in client.calls
+    assert "recovered: before step 1" in panels.plan_panel(controller.view,
+                                                           controller.display).text
+    # no execution waits any more: a stale click changes nothing
+    controller.run(menu.Command("execution_choice", (("choice", "retry"),)))
+    assert controller.display.status.level == "refused"
+    click(controller, "Problems", "When a step fails", "( ) detect the scene and plan again")
+    assert controller.display.on_failure == "replan"

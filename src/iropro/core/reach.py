@@ -47,7 +47,8 @@ POS_ROUND = 0.002            # metres: targets this close share one IK answer
 ROT_ROUND = 0.01             # rotation matrix entries (about 0.6 deg)
 HEIGHT_ROUND = 0.005         # metres: stack heights this close count as one
 YAW_ROUND = math.radians(2)  # object turns this close count as one
-PATIENCE = 15                # iterations without progress before a start is given up
+PATIENCE = 6                  # iterations without a 5 % gain before a start is given up
+MIN_GAIN = 0.05
 
 
 # --------------------------------------------------------------------------------------------
@@ -245,8 +246,10 @@ class KeyframeProgram:
             return boxes[ref].top_frame()
         return np.broadcast_to(geometry.landmark_frame(statics[ref]), (n, 4, 4))
 
-    def run(self, boxes: Dict[str, Boxes], statics: Dict[str, Landmark], n: int) -> np.ndarray:
-        """Targets (pose keyframes, scenes, 4, 4) of every pose keyframe in every scene."""
+    def run(self, boxes: Dict[str, Boxes], statics: Dict[str, Landmark], n: int,
+            final: Optional[Dict[str, Boxes]] = None) -> np.ndarray:
+        """Targets (pose keyframes, scenes, 4, 4) of every pose keyframe in every scene; the
+        boxes as the step leaves them go into `final` when given."""
         boxes = {k: v.copy() for k, v in boxes.items()}
         last: Dict[str, np.ndarray] = {}
         held: Dict[str, Tuple[str, np.ndarray]] = {}
@@ -280,6 +283,8 @@ class KeyframeProgram:
                     s = boxes[support]
                     boxes[v].centre[:, 2] = s.centre[:, 2] + s.size[:, 2] / 2.0 + \
                         boxes[v].size[:, 2] / 2.0
+        if final is not None:
+            final.update(boxes)
         return np.stack(targets) if targets else np.zeros((0, n, 4, 4))
 
 
@@ -521,7 +526,8 @@ class ReachAnalysis:
         statics = {lm.name: lm for lm in self.cell.position_landmarks()}
         statics.update(problem.landmarks)
         ctx = _Context(problem, types, columns, objects, places, levels,
-                       self._heights(problem, objects, levels), self._yaws(problem, objects),
+                       self._heights(problem, objects, levels),
+                       self._yaws(actions, problem, types, objects),
                        statics)
         out = ProblemReach({}, columns, levels, places, warnings=warnings)
         todo: Dict[tuple, tuple] = {}
@@ -877,18 +883,57 @@ class ReachAnalysis:
             out[k] = sorted(sums) if sums else out[k - 1]
         return out
 
-    def _yaws(self, problem: Problem, objects: List[str]) -> Dict[str, list]:
-        """The turns an object can have: as detected, and set square to the table (along x or
-        along y): a placed object takes the turn of its place and of the hand that placed it."""
-        out = {}
-        for n in objects:
-            lm = problem.landmarks[n]
-            opts = set()
-            for yaw in (geometry.yaw_of(lm.orientation), 0.0, math.pi / 2):
-                c = float(_canonical_yaw(yaw, lm.size[0], lm.size[1]))
-                opts.add(round(c / YAW_ROUND) * YAW_ROUND)
-            out[n] = sorted(opts)
-        return out
+    def _yaws(self, actions: Sequence[ActionModel], problem: Problem, types: TypeHierarchy,
+              objects: List[str]) -> Dict[str, list]:
+        """The turns each object can have during a plan: as detected, and every turn a taught
+        action leaves it in when it puts it down (on a position, or on an object in any turn
+        that object can have), until no new one appears. A turn is the landmark frame's
+        (canonical_yaw), rounded."""
+        def canon(yaw, lm):
+            c = float(_canonical_yaw(yaw, lm.size[0], lm.size[1]))
+            return round(c / YAW_ROUND) * YAW_ROUND
+        lms = problem.landmarks
+        out = {n: {canon(geometry.yaw_of(lms[n].orientation), lms[n])} for n in objects}
+        movers = []
+        for a in actions:
+            if not any(k.kind == KEYFRAME_POSE for k in a.keyframes):
+                continue
+            prog = self.program(a)
+            x = next(iter(prog.moved), None)
+            y = prog.moved.get(x, "") if x else ""
+            if x and y and x in prog.params:
+                movers.append((prog, x, y))
+        pad = tuple(self.cell.pad_size)
+        for _ in range(3):
+            grew = False
+            supports = {0.0} | {v for n in objects for v in out[n]}
+            for prog, x, y in movers:
+                t = prog.types.get(x, "")
+                for n in objects:
+                    ot = problem.objects.get(n, "")
+                    if t not in types or ot not in types or not types.is_a(ot, t):
+                        continue
+                    rows = [(y0, ys) for y0 in sorted(out[n]) for ys in sorted(supports)]
+                    ref = self._reference_boxes(prog)
+                    boxes = self._batch(ref, len(rows))
+                    for i, (y0, ys) in enumerate(rows):
+                        boxes[x].yaw[i], boxes[x].size[i] = y0, lms[n].size
+                        boxes[y].yaw[i] = ys
+                        if prog.types.get(y) == "position" or y not in boxes:
+                            continue
+                    if y in boxes and prog.types.get(y) == "position":
+                        boxes[y].size[:] = pad
+                    final: Dict[str, Boxes] = {}
+                    prog.run(boxes, {lm.name: lm for lm in self.cell.position_landmarks()},
+                             len(rows), final)
+                    for yaw in final[x].yaw:
+                        c = canon(float(yaw), lms[n])
+                        if c not in out[n]:
+                            out[n].add(c)
+                            grew = True
+            if not grew:
+                break
+        return {n: sorted(v) for n, v in out.items()}
 
     # ---- targets and IK ---------------------------------------------------------------------
     def _targets(self, prog: KeyframeProgram, g: Group, checks: List[Check], ctx: _Context,
@@ -942,8 +987,8 @@ class ReachAnalysis:
 
     def _ik_batch(self, kin, items) -> None:
         """First each target from its keyframe's demonstrated joints; the rest from the joints
-        of the nearest target solved (the arm bent the right way already) and from the
-        neutral start. Execution starts from the solution found here (IKCache.seed_for), so
+        of the nearest target solved (the arm bent the right way already) and from each of
+        ik()'s fixed starts. Execution starts from the solution found here (IKCache.seed_for), so
         it reaches what is found reachable without searching again."""
         tol = (self.position_tolerance, self.orientation_tolerance)
         ms = np.array([m for _, m, _ in items])
@@ -953,7 +998,7 @@ class ReachAnalysis:
         first = np.array([np.clip(seed, lower, upper) if len(seed) == n else neutral
                           for _, _, seed in items])
         res = kin.solve_batch(ms[:, :3, 3], None, first, *tol, patience=PATIENCE,
-                              rotations=ms[:, :3, :3])
+                              min_gain=MIN_GAIN, rotations=ms[:, :3, :3])
         left = []
         for i, ((ck, m, _), r) in enumerate(zip(items, res)):
             if r.within(*tol):
@@ -965,7 +1010,7 @@ class ReachAnalysis:
         arm = items[0][0][0]
         known = [(k, q) for k, q in self.cache.solved.items()
                  if q is not None and k[0] == arm and k not in self.cache.vetoed]
-        starts = [np.repeat(neutral[None], len(left), 0)]
+        starts = [np.repeat(np.asarray(s, float)[None], len(left), 0) for s in kin.starts()]
         if known:
             kp = np.array([self.cache.poses[k][:3, 3] for k, _ in known])
             lp = ms[left, :3, 3]
@@ -975,7 +1020,7 @@ class ReachAnalysis:
         idx = np.tile(np.array(left), len(starts))
         found: Dict[tuple, np.ndarray] = {}
         for i, r in zip(idx, kin.solve_batch(ms[idx, :3, 3], None, S, *tol, patience=PATIENCE,
-                                             rotations=ms[idx, :3, :3])):
+                                             min_gain=MIN_GAIN, rotations=ms[idx, :3, :3])):
             ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints

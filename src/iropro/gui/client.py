@@ -37,9 +37,11 @@ class CoreClient:
         raise NotImplementedError
 
     def execute(self, problem: str, check_perception: bool,
-                done: Callable[[bool, str], None]) -> Reply:
+                done: Callable[[bool, str], None], on_failure: str = "replan") -> Reply:
         """Send the execute goal and return at once (accepted or not); done(success, message)
-        is called when the core finishes. Progress is read from the action's topics."""
+        is called when the core finishes. Progress is read from the action's topics.
+        on_failure: what the core does when a step fails (ExecutePlan.on_failure); with
+        "ask" it waits for call("execution_choice", choice=...)."""
         raise NotImplementedError
 
     def cancel_execution(self) -> None:

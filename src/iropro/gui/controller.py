@@ -15,7 +15,7 @@ from typing import Callable, Optional
 
 from ..domain import ActionModel, Problem, WorldState
 from .client import CoreClient, Reply
-from .menu import Command
+from .menu import ON_FAILURE, Command
 from .view import CoreView, Display, PlanView, Progress, ShelfView, Status, VIEWS
 
 # Core services whose reply describes a detection (facts with their reasons)
@@ -201,7 +201,7 @@ class GuiController:
             self.say(f"no plan to execute for {problem}: {why}. Solve it first (Problems > "
                      f"Solve); nothing moved", "refused")
             return
-        if self.view.progress.state == "running":
+        if self.view.progress.active:
             self.say("a plan is already executing: wait for it or stop it", "refused")
             return
 
@@ -218,13 +218,36 @@ class GuiController:
         self.view.progress = Progress(problem=problem, state="running",
                                       steps_total=len(plan.steps))
         self.say(f"executing {problem}: {len(plan.steps)} steps", "busy")
-        reply = self.client.execute(problem, self.check_perception, done)
+        reply = self.client.execute(problem, self.check_perception, done,
+                                    self.display.on_failure)
         if reply.success:
             # the core holds both arms before the robot moves
             self.display.relaxed = {arm: False for arm in self.display.relaxed}
         else:
             self.display.busy, self.view.progress = before
             self._said(reply)
+
+    def _execution_choice(self, cmd: Command) -> None:
+        choice = cmd.get("choice", "")
+        if self.view.progress.state != "waiting_for_choice":
+            self.say(f"no execution is waiting for a choice ('{choice}' not sent)", "refused")
+            return
+        reply = self.client.call("execution_choice", choice=choice)
+        if reply.success:
+            self.view.progress.state = "recovering"
+            self.say(f"execution: {choice} (the robot goes on)", "busy")
+        else:
+            self._said(reply)
+
+    def _on_failure(self, cmd: Command) -> None:
+        policy = cmd.get("policy", "")
+        words = dict(ON_FAILURE)
+        if policy not in words:
+            self.say(f"'{policy}' is not a choice for a failed step ({', '.join(words)})",
+                     "refused")
+            return
+        self.display.on_failure = policy
+        self.say(f"when a step fails, the robot will {words[policy]}", "ok")
 
     def _stop(self, cmd: Command) -> None:
         self.client.cancel_execution()

@@ -147,8 +147,9 @@ def arm_label(cell, arm: str) -> str:
 # --------------------------------------------------------------------------------------------
 def main_menu(view: CoreView, display: Display, vocabulary: Vocabulary, cell) -> MenuNode:
     root = MenuNode("iRoPro")
+    waiting_menu(root, view)
     actions_menu(root.sub("Actions"), view, vocabulary, cell)
-    problems_menu(root.sub("Problems"), view, vocabulary)
+    problems_menu(root.sub("Problems"), view, vocabulary, display)
     shelf_menu(root.sub("Shelf"), view)
     v = root.sub("View")
     for name in VIEWS:
@@ -261,7 +262,41 @@ def parameters_menu(m: MenuNode, a: ActionModel, vocabulary: Vocabulary) -> None
             node.add(t, core("change_type", target=a.name, name=names_of(p.name), type=t))
 
 
-def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
+# what execution does when a step fails (ExecutePlan.on_failure), and the choices it offers
+ON_FAILURE = (("ask", "ask me (retry, continue, re-plan or stop)"),
+              ("replan", "detect the scene and plan again by itself"),
+              ("stop", "stop"))
+CHOICES = (("retry", "Retry the step (after setting things right)"),
+           ("continue", "Continue: the step is done (I did it by hand)"),
+           ("replan", "Re-plan from what the camera sees"),
+           ("stop", "Stop here"))
+
+
+def waiting_menu(m: MenuNode, view: CoreView) -> None:
+    """An execution that waits after a failed step: the thesis's per-step choices, first in
+    the main menu while it waits."""
+    prog = view.progress
+    if prog.state != "waiting_for_choice":
+        return
+    w = m.sub(f"Execution waits: step {prog.step + 1} failed")
+    w.add(f"(why: {prog.failure})", explain(f"step {prog.step + 1} failed: {prog.failure}"))
+    for choice, label in CHOICES:
+        if not prog.choices or choice in prog.choices:
+            w.add(label, command("execution_choice", choice=choice))
+
+
+def execution_menu(m: MenuNode, display: Optional[Display]) -> None:
+    """What execution does when a step fails."""
+    if display is None:
+        return
+    f = m.sub("When a step fails")
+    for policy, label in ON_FAILURE:
+        mark = "(*) " if display.on_failure == policy else "( ) "
+        f.add(mark + label, command("on_failure", policy=policy))
+
+
+def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary,
+                  display: Optional[Display] = None) -> None:
     existing = view.problem_names
     generated = names.numbered("problem", existing)
     m.add(f"New problem: named {generated}", core("add_problem", problem=generated))
@@ -305,6 +340,7 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
     m.add("Show plan", command("show_plan", problem=name))
     m.add("Show hints (why no plan?)", core("show_hints", problem=name))
     m.add("Execute plan", command("execute", problem=name))
+    execution_menu(m, display)
     m.add("Stop the robot", command("stop"))
 
 

@@ -97,6 +97,7 @@ class GuiNode:
                                     wait=float(p("service_wait", 2.0)))
         self.controller = GuiController(self.client, check_perception=bool(
             p("check_perception", True)), refresher=self._resubscribe, changed=self.touch)
+        self.controller.display.on_failure = str(p("on_failure", "ask"))
         d = self.controller.display
         d.user = p("user", "") or os.environ.get("USER", "")
         d.session = os.path.basename(str(rospy.get_param(f"{self.core_ns}/db_path", "") or ""))
@@ -216,9 +217,14 @@ class GuiNode:
     def _on_exec_feedback(self, m):
         f = m.feedback
         old = self.controller.view.progress
-        self.controller.on_progress(Progress(old.problem, "running", f.step, f.steps_total,
+        state = f.state or "running"
+        self.controller.on_progress(Progress(old.problem, state, f.step, f.steps_total,
                                              f.keyframe, f.keyframes_total, f.text, "",
-                                             f.step))
+                                             f.step, f.failure, list(f.choices)))
+        if state == "waiting_for_choice":
+            self.controller.say(f"step {f.step + 1} failed: {f.failure}. The robot waits: "
+                                f"iRoPro menu > Execution waits (retry, continue, re-plan, "
+                                f"stop)", "warning")
         self.touch()
 
     def _on_exec_result(self, m):
@@ -230,7 +236,8 @@ class GuiNode:
         self.controller.on_progress(Progress(old.problem, state, old.step, old.steps_total,
                                              old.keyframe, old.keyframes_total, old.text,
                                              m.result.message or m.status.text,
-                                             int(m.result.steps_done)))
+                                             int(m.result.steps_done),
+                                             recoveries=list(m.result.recoveries)))
         self.controller.display.busy = ""
         self.touch()
 

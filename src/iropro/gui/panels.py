@@ -197,15 +197,26 @@ def plan_panel(view: CoreView, display: Display) -> Panel:
                   BUSY)
         elif running and prog.state in ("failed", "stopped") and i == prog.steps_done:
             p.add(label + f"   - {prog.state}", BAD)
+        elif running and prog.state in ("recovering", "waiting_for_choice") and i == prog.step:
+            p.add(label + "   - failed", BAD)
         else:
             p.add(label)
     if running:
         if prog.state == "running":
             p.add(f"executing: {prog.text}", BUSY)
+        elif prog.state == "recovering":
+            p.add(f"recovering: {prog.failure}", WARN)
+            p.add(prog.text, BUSY, indent="  ")
+        elif prog.state == "waiting_for_choice":
+            p.add(f"step {prog.step + 1} failed: {prog.failure}", BAD)
+            p.add("the robot waits: iRoPro menu > Execution waits > retry the step, continue "
+                  "(it is done), re-plan, or stop", WARN, indent="  ")
         elif prog.state == "succeeded":
             p.add(f"executed: {prog.message}", GOOD)
         else:
             p.add(f"execution {prog.state}: {prog.message}", BAD)
+        for r in prog.recoveries:
+            p.add(f"recovered: {r}", WARN, indent="  ")
     hints = view.hint_lines if view.hints_for.lower() == plan.problem.lower() else plan.hints
     if hints:
         p.add("WHY (hints):" if plan.outcome != OUTCOME_PLAN_FOUND else "HINTS:", WARN)

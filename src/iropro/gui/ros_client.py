@@ -46,6 +46,7 @@ def service_types(core_ns: str) -> Dict[str, Tuple[str, type]]:
     out["describe"] = (f"{core_ns}/describe", S.Describe)
     out["relax_arm"] = (f"{core_ns}/relax_arm", S.SetRelaxed)
     out["stop"] = (f"{core_ns}/stop", Trigger)
+    out["execution_choice"] = (f"{core_ns}/execution_choice", S.ExecutionChoice)
     return out
 
 
@@ -104,7 +105,8 @@ class RosCoreClient(CoreClient):
         return self._reply(service, res)
 
     def _reply(self, service: str, res) -> Reply:
-        r = Reply(bool(getattr(res, "success", True)), getattr(res, "message", ""))
+        r = Reply(bool(getattr(res, "success", getattr(res, "ok", True))),
+                  getattr(res, "message", ""))
         r.warnings = list(getattr(res, "warnings", []))
         r.description = list(getattr(res, "description", []))
         r.names = list(getattr(res, "names", []))
@@ -147,7 +149,7 @@ class RosCoreClient(CoreClient):
 
     # ---- execution ----------------------------------------------------------------------------
     def execute(self, problem: str, check_perception: bool,
-                done: Callable[[bool, str], None]) -> Reply:
+                done: Callable[[bool, str], None], on_failure: str = "replan") -> Reply:
         if not self.executor.wait_for_server(rospy.Duration(self.wait)):
             return Reply(False, f"the teaching core's {self.core_ns}/execute action is not "
                                 f"running")
@@ -158,7 +160,8 @@ class RosCoreClient(CoreClient):
             done(status == GoalStatus.SUCCEEDED and bool(result and result.success), message)
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
-                                                  check_perception=check_perception),
+                                                  check_perception=check_perception,
+                                                  on_failure=on_failure),
                                 done_cb=finished)
         return Reply(True, f"sent {problem}'s plan to the robot")
 

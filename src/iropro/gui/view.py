@@ -44,7 +44,8 @@ class Progress:
     """Execution as the execute action's feedback and result tell it."""
 
     problem: str = ""
-    state: str = "idle"             # idle, running, succeeded, failed, stopped
+    state: str = "idle"             # idle, running, recovering, waiting_for_choice,
+    #                                 succeeded, failed, stopped
     step: int = 0                   # 0-based, as in the feedback
     steps_total: int = 0
     keyframe: int = 0
@@ -52,6 +53,13 @@ class Progress:
     text: str = ""
     message: str = ""
     steps_done: int = 0
+    failure: str = ""               # what failed, while recovering or waiting for a choice
+    choices: List[str] = field(default_factory=list)
+    recoveries: List[str] = field(default_factory=list)   # what the core did, at the end
+
+    @property
+    def active(self) -> bool:
+        return self.state in ("running", "recovering", "waiting_for_choice")
 
 
 @dataclass
@@ -110,6 +118,7 @@ class Display:
     reference: str = ""             # landmark for saved poses; "" = the nearest
     relaxed: Dict[str, bool] = field(default_factory=lambda: {"left": False, "right": False})
     busy: str = ""                  # a long operation the GUI is waiting for
+    on_failure: str = "ask"         # what execution does when a step fails: ask, replan, stop
 
 
 def step_label(i: int, step: PlanStep) -> str:
