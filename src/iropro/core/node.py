@@ -212,24 +212,21 @@ class RosArms(ArmDriver):
 
 def ros_planner(service: str, margin: float):
     """The planner callable over /planner/plan: unreachable -> PlannerUnavailable, no answer in
-    time_limit + margin -> PlannerTimeout. optimal asks for a shortest plan (Plan.srv's optimal
-    fields; a planner without them answers with its usual search, optimal false)."""
+    time_limit + margin -> PlannerTimeout. `optimal` asks for a shortest plan (the planner's A*
+    gets `optimal_time_limit` s of the time limit, 0 = the node's default, then falls back)."""
     def plan(domain_pddl, problem_pddl, time_limit, optimal=False, optimal_time_limit=0.0):
         try:
             rospy.wait_for_service(service, timeout=2.0)
         except rospy.ROSException:
             raise solving.PlannerUnavailable(f"no service {service}") from None
         proxy = rospy.ServiceProxy(service, S.Plan)
-        req = S.PlanRequest(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
-                            time_limit=time_limit)
-        if optimal and hasattr(req, "optimal"):
-            req.optimal = True
-            req.optimal_time_limit = float(optimal_time_limit)
         box = {}
 
         def call():
             try:
-                box["res"] = proxy(req)
+                box["res"] = proxy(domain_pddl=domain_pddl, problem_pddl=problem_pddl,
+                                   time_limit=time_limit, optimal=bool(optimal),
+                                   optimal_time_limit=float(optimal_time_limit))
             except Exception as exc:      # noqa: BLE001 (reported below)
                 box["err"] = exc
         worker = threading.Thread(target=call, daemon=True)
@@ -243,7 +240,7 @@ def ros_planner(service: str, margin: float):
         return solving.PlannerReply(r.outcome, [(s.action, tuple(s.args)) for s in r.steps],
                                     r.message, list(r.warnings), list(r.unreachable_goals),
                                     list(r.impossible_actions), r.seconds, r.expanded_states,
-                                    bool(getattr(r, "optimal", False)))
+                                    r.optimal)
     return plan
 
 
