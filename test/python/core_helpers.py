@@ -329,7 +329,11 @@ def ff_planner():
             with open(p, "w") as f:
                 f.write(problem_pddl)
             cmd = [binary, "-o", d, "-f", p, "--plan-file", out, "-q", "-t", str(time_limit)]
+            if optimal:
+                cmd += ["--optimal"] + (["--optimal-time", str(optimal_time_limit)]
+                                        if optimal_time_limit > 0 else [])
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 30)
+            proved = "(proved shortest)" in r.stdout
             steps = []
             if r.returncode == 0 and os.path.exists(out):
                 for line in open(out):
@@ -338,8 +342,10 @@ def ff_planner():
                         words = line.strip("()").split()
                         steps.append((words[0], tuple(words[1:])))
             if r.returncode == 0:
-                return S.PlannerReply(S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN,
-                                      steps)
+                reply = S.PlannerReply(S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN,
+                                       steps)
+                reply.optimal = bool(optimal and proved)
+                return reply
             if r.returncode == 2:
                 return S.PlannerReply(S.REPLY_UNSOLVABLE, message="no plan exists")
             if r.returncode == 3:

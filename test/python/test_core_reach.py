@@ -165,9 +165,7 @@ def test_the_three_cube_cycle_uses_both_arms_and_is_as_short_as_brute_force_find
     best, _ = shortest_plan(dom, pp, reach)
     assert sol.outcome == S.PLAN_FOUND and len(best) == 4
     check_plan(dom, pp, reach, [(s.action, s.args) for s in sol.steps])
-    assert len(sol.steps) >= len(best)
-    if sol.optimal:
-        assert len(sol.steps) == len(best)
+    assert sol.optimal and len(sol.steps) == len(best)      # A* proved it, brute force agrees
     assert set(arms_of(dom, sol)) == {"left", "right"}
 
 
@@ -249,9 +247,7 @@ def test_planned_lengths_match_brute_force_on_small_problems(case):
         return
     assert sol.outcome == S.PLAN_FOUND
     check_plan(dom, pp, reach, [(s.action, s.args) for s in sol.steps])
-    assert len(sol.steps) >= len(best)
-    if sol.optimal:
-        assert len(sol.steps) == len(best)
+    assert sol.optimal and len(sol.steps) == len(best)
 
 
 # ---- when the arms cannot do it: hints ------------------------------------------------------

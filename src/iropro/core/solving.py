@@ -180,7 +180,10 @@ class Solver:
             sol.outcome, sol.message = PLANNER_ERROR, f"the planner call failed: {exc}"
             return sol
         sol.seconds, sol.expanded_states = reply.seconds, reply.expanded_states
-        sol.warnings += [task.user_text(w) for w in reply.warnings]
+        sol.optimal = bool(getattr(reply, "optimal", False)) and bool(options)
+        # the planner's own word on a fallback is said once, in plain English, below
+        sol.warnings += [task.user_text(w) for w in reply.warnings
+                         if not (options and not sol.optimal and "optimal" in w.lower())]
         sol.optimal = bool(getattr(reply, "optimal", False)) and bool(options)
         return self._interpret(domain, prob, reply, sol, limit, task, reach, analysis)
 
