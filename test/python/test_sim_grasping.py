@@ -188,3 +188,27 @@ def test_supply_refills_once_taken_and_cubes_rest_on_the_shelf_board(fresh):
     for k, (x, y, z) in enumerate(targets, start=1):
         assert np.linalg.norm(pose(fresh, f"cube{k}") - (x, y, z + 0.025)) < 0.003
     assert np.linalg.norm(pose(fresh, "cube4")[:2] - spot) < 0.001
+
+
+def test_a_person_moves_one_object_and_the_rest_stays(fresh):
+    load(fresh, """objects:
+  - {name: c1, type: cube, at: posA}
+  - {name: c2, type: cube, at: posB}
+  - {name: b1, type: base, at: posM}""")
+    before = pose(fresh, "c2")
+    x, y = CELL.positions["posC"]
+    lm = fresh.move_object("c1", x, y)
+    assert np.allclose(lm.position[:2], (x, y), atol=0.005)
+    assert lm.position[2] == pytest.approx(TABLE + 0.025, abs=0.004)       # on the table
+    assert np.allclose(pose(fresh, "c2"), before, atol=1e-4)
+    bx, by = CELL.positions["posM"]
+    on_base = fresh.move_object("c1", bx, by)                               # onto the base
+    assert on_base.position[2] == pytest.approx(TABLE + 0.04 + 0.025, abs=0.005)
+    with pytest.raises(ValueError, match="no object 'c9'"):
+        fresh.move_object("c9", x, y)
+    with pytest.raises(ValueError, match="not on the table"):
+        fresh.move_object("c1", 2.0, 0.0)
+    load(fresh, f"objects: [{{name: k1, type: cube, x: {X}, y: {Y}}}]")
+    assert pick(fresh, "left", X, Y, CLAW_Z)["holding"]
+    with pytest.raises(ValueError, match="held by the left gripper"):
+        fresh.move_object("k1", x, y)

@@ -300,7 +300,9 @@ class TeachingCore:
         """For execution checks: names follow the mental model, then a fresh detection."""
         with self._lock:
             self.tracker.follow(objects)
-            return self._perceive().state
+            # only the model's objects may lend their names: one a person moved keeps its own
+            # (not that of an object remembered from earlier near where it now is)
+            return self._perceive(among=[lm.name for lm in objects]).state
 
     # =========================================================================================
     # world
@@ -911,11 +913,11 @@ class TeachingCore:
                 progress(Progress(at, len(plan), 0, 0, f"re-planning after: {failure}",
                                   state="recovering", failure=failure))
                 sol, prob, seen = self._replan(p.name, model)
-                if seen is not None:
+                if sol.found:
                     model = MentalModel(prob.initial_state())
-                if sol is None or not sol.found:
-                    why = sol.message if sol is not None else "perception failed"
-                    hints = "; ".join(h.text for h in sol.hints) if sol is not None else ""
+                if not sol.found:
+                    why = sol.message
+                    hints = "; ".join(h.text for h in sol.hints)
                     recoveries.append(f"{failure}: detected the scene and planned again: "
                                       f"{why}" + (f" ({hints})" if hints else ""))
                     result.message = f"{failure}; planned again from what perception sees: " \
@@ -960,15 +962,23 @@ class TeachingCore:
         try:
             with self._operation():
                 p = self._problem(name)
-                self.tracker.follow([lm for lm in model.state.landmarks.values()
-                                     if lm.kind == "object"])
-                perc = self._perceive()
+                objects = [lm for lm in model.state.landmarks.values() if lm.kind == "object"]
+                self.tracker.follow(objects)
+                # the objects keep the names the plan gave them, wherever a person put them
+                perc = self._perceive(among=[lm.name for lm in objects])
                 self.world, self.world_notes = perc.state, perc.notes
                 e = self.problem_editor.redetect(p, perc.state)
+                lost = sorted({a for g in p.goal for a in g.args} - set(e.problem.objects))
+                if lost:
+                    # the goal cannot be planned for without them: say so, change nothing
+                    return Solution(name, "no plan", f"perception no longer sees "
+                                                     f"{language.and_list(lost)}, which the "
+                                                     f"goal names"), p, perc.state
                 self._put_problem(e.problem)
                 domain = self.domain()
-        except CoreError:
-            return None, self._problem(name), None
+        except CoreError as exc:
+            return Solution(name, "no plan", f"the scene could not be detected: {exc}"), \
+                self._problem(name), None
         self.on_problem(e.problem)
         reach = self.problem_reach(domain, e.problem)
         sol = self.solver.solve(domain, e.problem, 0.0, reach, self._reach)

@@ -27,10 +27,11 @@ from trajectory_msgs.msg import JointTrajectoryPoint
 
 from .. import workcell, yamlio
 from ..msg import (FollowJointTrajectoryAction, FollowJointTrajectoryFeedback,
-                   FollowJointTrajectoryResult, GripperState, LandmarkArray)
+                   FollowJointTrajectoryResult, GripperState, Landmark, LandmarkArray)
 from ..rosmsg import landmark_to_msg
-from ..srv import (GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse, SetGripper,
-                   SetGripperResponse, SetRelaxed, SetRelaxedResponse)
+from ..srv import (GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse,
+                   MoveObject, MoveObjectResponse, SetGripper, SetGripperResponse, SetRelaxed,
+                   SetRelaxedResponse)
 from . import camera as camera_mod
 from . import scene as scene_mod
 from .simulator import ARMS, Simulator
@@ -183,6 +184,7 @@ class SimNode:
         rospy.Service("/sim/load_scene", LoadScene, self.srv_load_scene)
         rospy.Service("/sim/reset", Trigger, self.srv_reset)
         rospy.Service("/sim/get_ground_truth", GetLandmarks, self.srv_ground_truth)
+        rospy.Service("/sim/move_object", MoveObject, self.srv_move_object)
         for arm in ARMS:
             rospy.Subscriber(f"/sim/teach_target/{arm}", PoseStamped, self.on_teach_target,
                              callback_args=arm, queue_size=1)
@@ -428,6 +430,16 @@ class SimNode:
         with self._snap_lock:
             self._relaxed = {arm: False for arm in ARMS}
         return TriggerResponse(True, f"reset: arms at the start pose, {len(self.sim.scene)} objects")
+
+    def srv_move_object(self, req):
+        try:
+            lm = self.thread.call(lambda: self.sim.move_object(req.name, req.x, req.y, req.yaw))
+        except ValueError as exc:
+            return MoveObjectResponse(False, str(exc), Landmark())
+        rospy.loginfo("sim: %s moved to (%.3f, %.3f)", req.name, req.x, req.y)
+        return MoveObjectResponse(True, f"{req.name} at ({lm.position[0]:.3f}, "
+                                        f"{lm.position[1]:.3f}, {lm.position[2]:.3f})",
+                                  landmark_to_msg(lm))
 
     def srv_ground_truth(self, _req):
         return GetLandmarksResponse(self.thread.call(self._truth_msg))

@@ -111,6 +111,36 @@ class Simulator:
             self.feeder.feed()
         self.advance(0.3)
 
+    def move_object(self, name: str, x: float, y: float, yaw: float = 0.0):
+        """Take one object and set it down upright at (x, y) on whatever is there (the table or
+        the highest object under it), then let it settle. Refused (ValueError) for an unknown
+        object, one a gripper holds, or a place off the table."""
+        obj = self.world.objects.get(name)
+        if obj is None:
+            raise ValueError(f"no object '{name}' in the scene "
+                             f"(objects: {', '.join(self.world.objects) or 'none'})")
+        held = [arm for arm, g in self.grippers.items() if g.held == name]
+        if held:
+            raise ValueError(f"{name} is held by the {held[0]} gripper")
+        t = self.cell.table
+        if abs(x - t.center[0]) > t.size[0] / 2 or abs(y - t.center[1]) > t.size[1] / 2:
+            raise ValueError(f"({x:.3f}, {y:.3f}) is not on the table")
+        floor = t.height
+        carried = {g.held for g in self.grippers.values() if g.held}
+        for other, o in self.world.objects.items():
+            if other == name or other in carried:      # not onto what a gripper holds up
+                continue
+            pos, _ = self.world.object_pose(other)
+            if abs(pos[0] - x) < (o.size[0] + obj.size[0]) / 2 and \
+                    abs(pos[1] - y) < (o.size[1] + obj.size[1]) / 2:
+                floor = max(floor, pos[2] + o.size[2] / 2)
+        quat = self.world.p.getQuaternionFromEuler((0, 0, yaw))
+        self.world.p.resetBasePositionAndOrientation(obj.body, [x, y, floor + obj.size[2] / 2 +
+                                                                0.002], quat)
+        self.world.p.resetBaseVelocity(obj.body, [0, 0, 0], [0, 0, 0])
+        self.advance(0.3)
+        return next(lm for lm in self.ground_truth() if lm.name == name)
+
     def reset(self):
         """Arms to the start pose, grippers open/off, the current scene put back as loaded."""
         self.reset_robot()
