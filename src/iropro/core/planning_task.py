@@ -67,6 +67,13 @@ class PlanningTask:
     def problem_pddl(self) -> str:
         return pddl.write_problem(self.problem)
 
+    def is_variant(self, name: str) -> bool:
+        """A planning action that is not a taught action as such (one carrying a pile)."""
+        for n, a in self.actions.items():
+            if n.lower() == name.lower():
+                return a.riders > 0
+        return False
+
     def user_name(self, name: str) -> str:
         for n, u in self.to_user.items():
             if n.lower() == name.lower():

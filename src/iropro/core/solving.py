@@ -226,10 +226,13 @@ class Solver:
             sol.message = "no plan reaches the goal with the actions taught so far"
             if reply.message:
                 sol.message += f" ({task.user_text(reply.message)})"
+            # what the planner says of an action the user never saw (a variant carrying a
+            # pile) says nothing the user can act on
+            impossible = [task.user_text(t) for t in reply.impossible_actions
+                          if not task.is_variant(t.split(":")[0].strip())]
             sol.hints = self.hints.find(domain, prob,
                                         [task.user_text(t) for t in reply.unreachable_goals],
-                                        [task.user_text(t) for t in reply.impossible_actions],
-                                        reach=reach, analysis=analysis)
+                                        impossible, reach=reach, analysis=analysis)
             return sol
         if reply.outcome == REPLY_TIME_LIMIT:
             sol.outcome = TIMEOUT
