@@ -49,6 +49,12 @@ HEIGHT_ROUND = 0.005         # metres: stack heights this close count as one
 YAW_ROUND = math.radians(2)  # object turns this close count as one
 PATIENCE = 6                  # iterations without a 5 % gain before a start is given up
 MIN_GAIN = 0.05
+# iterations for: a target from its keyframe's joints; from the other starts; a margin target
+# from its nominal one's solution. A target not solved within them counts as out of reach.
+ITERATIONS = (60, 100, 30)
+# a target whose first attempt ends this far (metres) from it, turned within this (radians),
+# is given up without trying the other starts
+HOPELESS = (0.008, 0.012)
 
 
 # --------------------------------------------------------------------------------------------
@@ -64,6 +70,11 @@ def _canonical_yaw(yaw, sx, sy):
     k = np.floor((y + period / 2) / period)
     out = y - k * period
     return np.where(out <= -period / 2 + 1e-12, out + period, out)
+
+
+def P_STACKABLE(args) -> Predicate:
+    """(stackable ?x ?y) over an effect's (on ?x ?y) arguments."""
+    return Predicate("stackable", tuple(args))
 
 
 def _rz(yaw) -> np.ndarray:
@@ -473,6 +484,8 @@ class _Context:
     heights: Dict[int, List[float]]
     yaws: Dict[str, List[float]]
     statics: Dict[str, Landmark]
+    static: frozenset = frozenset()       # predicates no action changes
+    max_level: Dict[str, int] = field(default_factory=dict)   # object -> highest level it can have
 
 
 class ReachAnalysis:
@@ -525,10 +538,13 @@ class ReachAnalysis:
         levels = max(1, len(objects))
         statics = {lm.name: lm for lm in self.cell.position_landmarks()}
         statics.update(problem.landmarks)
+        changed = {e.name for a in actions for e in a.effects}
+        static = frozenset({f.name for f in problem.init} - changed)
         ctx = _Context(problem, types, columns, objects, places, levels,
                        self._heights(problem, objects, levels),
                        self._yaws(actions, problem, types, objects),
-                       statics)
+                       statics, static,
+                       self._max_levels(actions, problem, objects, places, levels))
         out = ProblemReach({}, columns, levels, places, warnings=warnings)
         todo: Dict[tuple, tuple] = {}
         work = []
@@ -761,10 +777,16 @@ class ReachAnalysis:
 
     # ---- the scenes a group is checked in ---------------------------------------------------
     def _candidates(self, prog: KeyframeProgram, v: str, ctx: _Context) -> List[str]:
+        """The landmarks v can be bound to: of its type, and with every fact the action needs
+        of v alone and no action changes (obj is thin: the claw) true of them."""
         t = prog.types.get(v, "")
+        needs = [p for p in prog.action.preconditions
+                 if p.args == (v,) and p.name in ctx.static]
+        init = set(ctx.problem.init)
         return [n for n, ot in ctx.problem.objects.items()
                 if n in ctx.problem.landmarks and t in ctx.types and ot in ctx.types and
-                ctx.types.is_a(ot, t)]
+                ctx.types.is_a(ot, t) and
+                all((p.substitute({v: n}).positive() in init) != p.negated for p in needs)]
 
     def _checks(self, prog: KeyframeProgram, g: Group, ctx: _Context) -> List[Check]:
         """Every assignment of the group's identities and situations that can occur."""
@@ -775,6 +797,10 @@ class ReachAnalysis:
         for ids in itertools.product(*id_choices):
             bound = dict(zip(g.identities, ids))
             for sits in itertools.product(*sit_choices):
+                # an object never stands higher than what may stand under it allows
+                if any(bound.get(a) in ctx.max_level and lv > ctx.max_level[bound[a]]
+                       for a, (_, lv) in zip(g.situations, sits)):
+                    continue
                 scenes = self._scenes(prog, g, bound, dict(zip(g.situations, sits)), ctx)
                 if scenes:
                     out.append(Check(g, ids + tuple(x for s in sits for x in s), scenes))
@@ -873,6 +899,44 @@ class ReachAnalysis:
         lm = ctx.statics[col]
         return float(lm.position[0]), float(lm.position[1])
 
+    @staticmethod
+    def _max_levels(actions, problem: Problem, objects: List[str], places, levels: int):
+        """object -> the highest level it can reach during a plan. When every action that puts
+        an object on another needs 'obj is stackable on to' (the house's rules), an object
+        stands at most one above the highest thing it may stand on; otherwise anything can be
+        piled up to the number of objects. Never below where it stands now."""
+        needs = True
+        for a in actions:
+            types = a.type_of()
+            for e in a.effects:
+                onto = types.get(e.args[1], "") if len(e.args) == 2 else ""
+                if e.name == "on" and not e.negated and len(e.args) == 2 and \
+                        onto != "position" and P_STACKABLE(e.args) not in a.preconditions:
+                    needs = False
+        out = {n: levels for n in objects}
+        if not needs:
+            return out
+        may = {}
+        for f in problem.init:
+            if f.name == "stackable" and not f.negated and len(f.args) == 2:
+                may.setdefault(f.args[0], set()).add(f.args[1])
+        memo: Dict[str, int] = {}
+
+        def top(n, seen):
+            if n not in objects:
+                return 0                          # a position, or nothing known: the table
+            if n in memo:
+                return memo[n]
+            if n in seen:                         # may stand on each other: no bound
+                return levels
+            best = max([top(s, seen | {n}) for s in may.get(n, ())] or [-1]) + 1
+            memo[n] = min(levels, best)
+            return memo[n]
+        for n in objects:
+            here = places[n].level if n in places else 0
+            out[n] = max(top(n, frozenset()), here)
+        return out
+
     def _heights(self, problem: Problem, objects: List[str], levels: int) -> Dict[int, list]:
         """k -> the heights k objects of this problem can stack to (rounded)."""
         hs = sorted(problem.landmarks[n].size[2] for n in objects)
@@ -953,12 +1017,15 @@ class ReachAnalysis:
         per_kf = []
         for k in g.keyframes:
             pk = prog.poses[k]
+            parents = None
             for ms in self._with_margin(pk.arm, targets[k]):
                 ks = self.cache.keys(pk.arm, ms)
                 for i, ck in enumerate(ks):
                     if ck not in self.cache.solved and ck not in todo:
-                        todo[ck] = (pk.arm, ms[i].copy(), pk.seed)
+                        todo[ck] = (pk.arm, ms[i].copy(), pk.seed,
+                                    parents[i] if parents is not None else None)
                 per_kf.append(ks)
+                parents = ks          # the margin's targets follow their nominal ones
         for i, (c, _) in enumerate(rows):
             c.targets.append([ks[i] for ks in per_kf])
 
@@ -974,18 +1041,29 @@ class ReachAnalysis:
         return [ms, far]
 
     def _ik(self, todo) -> int:
-        by_arm: Dict[str, List[tuple]] = {}
-        for ck, (arm, m, seed) in todo.items():
-            by_arm.setdefault(arm, []).append((ck, m, seed))
-        for arm, items in by_arm.items():
-            kin = self.kinematics[arm]
-            if hasattr(kin, "solve_batch") and hasattr(kin, "starts"):
-                self._ik_batch(kin, items)
-            else:
-                self._ik_each(kin, items)
+        """The nominal targets first; then each margin target from its nominal one's joints
+        (a centimetre away: a few iterations), and not at all when the nominal one failed."""
+        for margin_round in (False, True):
+            by_arm: Dict[str, List[tuple]] = {}
+            for ck, (arm, m, seed, parent) in todo.items():
+                if (parent is not None) != margin_round:
+                    continue
+                if parent is not None:
+                    good, q = self.cache.get(parent)
+                    if not good:
+                        self.cache.put(ck, m, None)
+                        continue
+                    seed = tuple(q)
+                by_arm.setdefault(arm, []).append((ck, m, seed))
+            for arm, items in by_arm.items():
+                kin = self.kinematics[arm]
+                if hasattr(kin, "solve_batch") and hasattr(kin, "starts"):
+                    self._ik_batch(kin, items, search=not margin_round)
+                else:
+                    self._ik_each(kin, items)
         return len(todo)
 
-    def _ik_batch(self, kin, items) -> None:
+    def _ik_batch(self, kin, items, search: bool = True) -> None:
         """First each target from its keyframe's demonstrated joints; the rest from the joints
         of the nearest target solved (the arm bent the right way already) and from each of
         ik()'s fixed starts. Execution starts from the solution found here (IKCache.seed_for), so
@@ -998,13 +1076,23 @@ class ReachAnalysis:
         first = np.array([np.clip(seed, lower, upper) if len(seed) == n else neutral
                           for _, _, seed in items])
         res = kin.solve_batch(ms[:, :3, 3], None, first, *tol, patience=PATIENCE,
-                              min_gain=MIN_GAIN, rotations=ms[:, :3, :3])
+                              min_gain=MIN_GAIN, rotations=ms[:, :3, :3],
+                              iterations=ITERATIONS[0] if search else ITERATIONS[2])
         left = []
         for i, ((ck, m, _), r) in enumerate(zip(items, res)):
             if r.within(*tol):
                 self.cache.put(ck, m, r.joints)
+            elif search and r.rotation_error <= HOPELESS[1] and \
+                    r.position_error >= HOPELESS[0]:
+                # turned right but stopped short: the arm's length, not a bend to undo; other
+                # starts did not help such a target in any demonstrated session (bench/reach.py)
+                self.cache.put(ck, m, None)
             else:
                 left.append(i)
+        if not search:
+            for i in left:
+                self.cache.put(items[i][0], items[i][1], None)
+            return
         if not left:
             return
         arm = items[0][0][0]
@@ -1020,7 +1108,8 @@ class ReachAnalysis:
         idx = np.tile(np.array(left), len(starts))
         found: Dict[tuple, np.ndarray] = {}
         for i, r in zip(idx, kin.solve_batch(ms[idx, :3, 3], None, S, *tol, patience=PATIENCE,
-                                             min_gain=MIN_GAIN, rotations=ms[idx, :3, :3])):
+                                             min_gain=MIN_GAIN, rotations=ms[idx, :3, :3],
+                                             iterations=ITERATIONS[1])):
             ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints
