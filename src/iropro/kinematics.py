@@ -307,8 +307,8 @@ class ArmKinematics:
         once within a fifth of the tolerances, each step is at most 0.3 rad on any joint and,
         with clamp, kept within the joint limits. patience > 0 also stops an item whose error
         has not shrunk by the fraction min_gain in that many iterations (a local minimum at a
-        joint limit; the reach analysis uses it, ik() does not). rotations (N x 3 x 3) may stand in for the
-        orientations. Returns the final joints and errors per item."""
+        joint limit; the reach analysis uses it, ik() does not). rotations (N x 3 x 3) may
+        stand in for the orientations. Returns the final joints and errors per item."""
         P = np.asarray(positions, dtype=float).reshape(-1, 3)
         q = np.array(starts, dtype=float).reshape(-1, 7)
         n = len(q)

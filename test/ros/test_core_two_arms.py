@@ -94,8 +94,8 @@ class TwoArmsOnTheSimulator(unittest.TestCase):
         folder = tempfile.mkdtemp(prefix="iropro-two-arms-")
         cls.proc = start_core(os.path.join(folder, "iropro.db"))
         kin = {a: ArmKinematics(a) for a in ("left", "right")}
-        actions = [taught("claw-top", *CLAW, kin["left"]), taught("suction-top", *CUP,
-                                                                   kin["right"])]
+        actions = [taught("claw-top", *CLAW, kin["left"]),
+                   taught("suction-top", *CUP, kin["right"])]
         dom = Domain("iropro", CELL.types, list(CELL.predicates.values()), actions)
         files = transfer.export_bundle(os.path.join(folder, "actions.json"), dom,
                                        transfer.Contents(actions))

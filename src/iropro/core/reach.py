@@ -1168,8 +1168,8 @@ def _partial_text(p: str, pick: set, place: set) -> str:
     return f"{p} {'only higher up' if low else 'in part'} ({', '.join(bits)})"
 
 
-def initial_places(problem: Problem, columns: Sequence[str]) -> Tuple[Dict[str, Place],
-                                                                         List[str]]:
+def initial_places(problem: Problem,
+                   columns: Sequence[str]) -> Tuple[Dict[str, Place], List[str]]:
     """Each object's column and level, from the problem's 'on' facts."""
     under = {}
     for f in problem.init:
@@ -1200,5 +1200,3 @@ def _action_key(a: ActionModel) -> tuple:
             tuple((k.arm, k.kind, k.reference, tuple(np.round(k.position, 5)),
                    tuple(np.round(k.orientation, 5)), k.gripper_command)
                   for k in a.keyframes))
-
-

@@ -25,7 +25,6 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable, List, Optional, Sequence, Tuple
 
-from .. import pddl
 from ..domain import (KIND_OBJECT, KIND_POSITION, Domain, DomainError, PlanStep, Problem,
                       WorldState, simulate_plan)
 from . import language, planning_task
