@@ -20,6 +20,8 @@ uint64 expanded_states
 bool optimal_requested    # a shortest plan was asked for (a problem of the thesis's size)
 bool optimal              # ... and the planner proved this plan shortest
 bool reach_checked        # the planner was given the arms' reach (iropro.core.reach)
+bool at_edge              # no plan kept every step well inside the arms' reach: some step
+                          # works at the edge of it (the warnings say which)
 float64 reach_seconds     # the time to work the reach out for this problem
 string planner_domain_pddl    # what the planner was given: reach-aware, objects renamed
 string planner_problem_pddl

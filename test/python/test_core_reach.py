@@ -115,7 +115,7 @@ def test_reach_is_decided_per_column_and_level_and_said_in_english():
     assert not any(ra.can_pick(a, prog, "posA", lv) for lv in (1, 2))
     assert not ra.can_place(a, prog, "posA", 0, "?to")
     assert ra.describe(claw, None, CELL.types, "the claw") == [
-        "the claw (claw-top) reaches posB, posC and posM; not posA"]
+        "reach: the claw (claw-top) reaches posB, posC and posM; not posA"]
 
 
 def test_an_arm_that_reaches_a_position_only_above_the_table_says_so():
@@ -248,6 +248,24 @@ def test_planned_lengths_match_brute_force_on_small_problems(case):
     assert sol.outcome == S.PLAN_FOUND
     check_plan(dom, pp, reach, [(s.action, s.args) for s in sol.steps])
     assert sol.optimal and len(sol.steps) == len(best)
+
+
+def test_a_place_only_at_the_edge_of_reach_is_used_when_no_plan_does_without_and_said():
+    # the cup's gantry stops 5 mm short of posC: within what execution accepts, not within
+    # the IK's own tolerance
+    ra = two_arm_cell(right=dict(lower=(0.3, -0.9, -0.3, -3.0, -1, -1, -1),
+                                 upper=(1.0, 0.245, 0.6, 3.0, 1, 1, 1)))
+    cup = gantry_move("suction-top", "right")
+    dom = thesis_domain(cup)
+    assert "posC only at the edge of its reach" in ra.describe(cup, None, CELL.types)[0]
+    sol, reach, pp = solve(dom, table_problem([("c1", "cube", "posC")], ["(on c1 posA)"]), ra)
+    assert sol.outcome == S.PLAN_FOUND and sol.at_edge
+    assert any("step 1 works at the edge of the arm's reach" in w for w in sol.warnings)
+    # with a way round through places well inside, that way is taken instead
+    claw = gantry_move("claw-top", "left")
+    sol, _, _ = solve(thesis_domain(claw, cup),
+                      table_problem([("c1", "cube", "posC")], ["(on c1 posA)"]), ra)
+    assert sol.outcome == S.PLAN_FOUND and not sol.at_edge and len(sol.steps) == 2
 
 
 # ---- when the arms cannot do it: hints ------------------------------------------------------

@@ -32,6 +32,29 @@ def test_the_action_panel_reads_as_english():
     assert deleted.color == panels.BAD and added.color == panels.GOOD
 
 
+def test_the_action_panel_says_where_the_arm_reaches_as_the_core_says_it():
+    v = view()
+    v.action_lines = ["demonstrated with: obj = obj1, from = posA, to = posC",
+                      "reach: the suction cup (move) reaches posA, posB and posM; not posC"]
+    text = panels.action_panel(v, Display(), VOCAB, CELL).text.replace("\n  ", " ")
+    assert "WHERE: the suction cup (move) reaches posA, posB and posM; not posC" in text
+
+
+def test_a_failed_step_waiting_for_a_choice_says_where_to_give_it():
+    waiting = Progress("swap", "waiting_for_choice", 1, 3, 0, 0, "", "", 1,
+                       "the right gripper closed on nothing", ["retry", "stop"])
+    p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), waiting), Display())
+    lines = {l.text: l.color for l in p.lines}
+    assert lines["2. move obj2 from posB to posA   - failed"] == panels.BAD
+    assert lines["step 2 failed: the right gripper closed on nothing"] == panels.BAD
+    assert any("Execution waits" in t for t in lines)
+    done = Progress("swap", "succeeded", 2, 3, 7, 8, "", "done: 3 steps", 3,
+                    recoveries=["step 2/3: closed on nothing: planned again"])
+    p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), done), Display())
+    assert "  recovered: step 2/3: closed on nothing: planned again" in \
+        p.text.replace("\n    ", " ")
+
+
 def test_plan_colours_by_outcome():
     found = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS)), Display())
     assert found.lines[0].color == panels.GOOD

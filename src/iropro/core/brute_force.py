@@ -121,3 +121,24 @@ def check_plan(domain: Domain, problem: Problem, reach, steps: Sequence[Step]) -
         state.apply(eff)
     if not problem.goal_holds(state):
         raise ValueError("the plan does not reach the goal")
+
+
+def edge_steps(domain: Domain, problem: Problem, reach, steps: Sequence[Step]) -> List[int]:
+    """The steps (1-based) whose reach tuples hold only at the edge of the workspace, i.e. are
+    not in reach's own (well inside) relations."""
+    state = WorldState(facts=problem.init)
+    out = []
+    for i, (name, args) in enumerate(steps, 1):
+        a = domain.action(name)
+        binding = dict(zip([p.name for p in a.parameters], args))
+        r = reach.actions.get(a.name)
+        facts = frozenset(state.facts)
+        for g in (r.groups if r is not None else []):
+            key = [binding[v] for v in g.identities]
+            for anchor in g.situations:
+                key += list(_place(facts, reach.columns, binding[anchor]))
+            if tuple(key) not in r.holds.get(g.number, ()):
+                out.append(i)
+                break
+        state.apply(a.ground(args)[1])
+    return out

@@ -259,6 +259,7 @@ def plan_result_msg(sol) -> M.PlanResult:
     m.seconds, m.expanded_states = float(sol.seconds), int(sol.expanded_states)
     m.optimal_requested, m.optimal = bool(sol.optimal_requested), bool(sol.optimal)
     m.reach_checked, m.reach_seconds = bool(sol.reach_checked), float(sol.reach_seconds)
+    m.at_edge = bool(getattr(sol, "at_edge", False))
     m.planner_domain_pddl, m.planner_problem_pddl = sol.domain_pddl, sol.problem_pddl
     return m
 

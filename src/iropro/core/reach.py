@@ -29,6 +29,7 @@ when a scene is detected again or edited.
 """
 from __future__ import annotations
 
+import copy
 import itertools
 import math
 import time
@@ -55,6 +56,8 @@ ITERATIONS = (60, 100, 30)
 # a target whose first attempt ends this far (metres) from it, turned within this (radians),
 # is given up without trying the other starts
 HOPELESS = (0.008, 0.012)
+# what execution still accepts at the edge of the workspace (PlanExecutor's tolerances)
+EDGE = (0.01, 0.1)
 
 
 # --------------------------------------------------------------------------------------------
@@ -346,6 +349,15 @@ class ActionReach:
     checked: Dict[int, set] = field(default_factory=dict)
     why: Dict[int, Dict[tuple, str]] = field(default_factory=dict)
     error: str = ""           # why the action cannot be analysed (no motion, ...)
+    # the tuples that hold only at the edge of the workspace too (what execution accepts,
+    # without the margin); a superset of holds
+    holds_edge: Dict[int, set] = field(default_factory=dict)
+
+    def at_edge(self) -> "ActionReach":
+        """The same relations, counting the edge of the workspace as reachable."""
+        out = copy.copy(self)
+        out.holds = {g: set(self.holds.get(g, ())) | set(t) for g, t in self.holds_edge.items()}
+        return out
 
     def facts(self) -> List[Predicate]:
         out = []
@@ -383,9 +395,22 @@ class ProblemReach:
     targets: int = 0                      # distinct IK targets the problem needed
     solved: int = 0                       # of them, solved now (not from the cache)
     warnings: List[str] = field(default_factory=list)
+    edge: bool = False                    # the relations count the workspace's edge in
 
     def facts(self) -> List[Predicate]:
         return [f for r in self.actions.values() for f in r.facts()]
+
+    @property
+    def edge_only(self) -> bool:
+        """Is anything reachable at the edge of the workspace and not well inside it?"""
+        return any(set(t) - r.holds.get(g, set()) for r in self.actions.values()
+                   for g, t in r.holds_edge.items())
+
+    def at_edge(self) -> "ProblemReach":
+        out = copy.copy(self)
+        out.actions = {n: r.at_edge() for n, r in self.actions.items()}
+        out.edge = True
+        return out
 
     def can(self, action: str, group: int, *values) -> bool:
         r = self.actions.get(action)
@@ -399,6 +424,7 @@ class IKCache:
 
     def __init__(self):
         self.solved: Dict[tuple, Optional[np.ndarray]] = {}
+        self.levels: Dict[tuple, int] = {}
         self.poses: Dict[tuple, np.ndarray] = {}
         self.vetoed: set = set()
 
@@ -414,18 +440,25 @@ class IKCache:
         rows = np.ascontiguousarray(np.concatenate([p, r], axis=1))
         return [(arm, b) for b in map(bytes, rows)]
 
-    def put(self, key, pose: np.ndarray, joints: Optional[np.ndarray]) -> None:
-        self.solved[key] = joints
+    def put(self, key, pose: np.ndarray, joints: Optional[np.ndarray], level: int = 2) -> None:
+        """level 2: solved to the IK's own tolerance; 1: only to execution's (the edge of the
+        workspace: a centimetre, 0.1 rad); 0 (joints None): not at all."""
+        self.solved[key] = joints if level > 0 else None
+        self.levels[key] = level if joints is not None else 0
         self.poses[key] = pose
 
+    def level(self, key) -> int:
+        if key in self.vetoed:
+            return 0
+        return self.levels.get(key, 0)
+
     def get(self, key):
-        """(reachable?, joints); (None, None) when never solved."""
+        """(reachable to the IK's tolerance?, joints); (None, None) when never solved."""
         if key in self.vetoed:
             return False, None
         if key not in self.solved:
             return None, None
-        q = self.solved[key]
-        return q is not None, q
+        return self.levels.get(key, 0) >= 2, self.solved[key]
 
     def _near(self, arm: str, target: geometry.Pose):
         m = geometry.matrix(*target)
@@ -557,13 +590,20 @@ class ReachAnalysis:
                     mine = [c for c in checks if c.group.number == g.number]
                     self._targets(prog, g, mine, ctx, todo)
                 work.append((r, checks))
-        out.targets = len({k for _, cs in work for c in cs for ks in c.targets for k in ks})
+        out.targets = len({k for _, cs in work for c in cs for ks in c.targets for k, _ in ks})
         out.solved = self._ik(todo)
+        level = self.cache.level
         for r, checks in work:
             for c in checks:
                 r.checked.setdefault(c.group.number, set()).add(c.key)
-                if c.targets and all(self.cache.get(k)[0] for ks in c.targets for k in ks):
+                if not c.targets:
+                    continue
+                # well inside: every target (and its margin twin) to the IK's own tolerance;
+                # at the edge: every target as execution would still accept it
+                if all(level(k) >= 2 for ks in c.targets for k, _ in ks):
                     r.holds.setdefault(c.group.number, set()).add(c.key)
+                if all(level(k) >= 1 for ks in c.targets for k, margin in ks if not margin):
+                    r.holds_edge.setdefault(c.group.number, set()).add(c.key)
         out.seconds = time.perf_counter() - start
         self._last = (key, out)
         return out
@@ -571,8 +611,8 @@ class ReachAnalysis:
     def describe(self, action: ActionModel, sample: Optional[Landmark], types: TypeHierarchy,
                  gripper: str = "") -> List[str]:
         """The action's reach in English over the cell's positions, for an object like the
-        one it was demonstrated on: "the claw (claw-top) reaches posM, posC and posB; not
-        posA". Levels 1 to 3 are looked at: an object on the table, or on one or two others."""
+        one it was demonstrated on: "reach: the claw (claw-top) reaches posM, posC and posB;
+        not posA". Levels 1 to 3 are looked at: an object on the table, or on one or two others."""
         if not action.keyframes:
             return []
         prog, _ = self._program(action)
@@ -608,7 +648,7 @@ class ReachAnalysis:
         r = self.analyse([action], prob, types).actions[action.name]
         who = gripper or f"the {action.arm} arm"
         if r.error:
-            return [f"{who} ({action.name}) {r.error}"]
+            return [f"reach: {who} ({action.name}) {r.error}"]
         # the levels the action's types allow: from a position only = from the table
         frm = prog.below.get(obj)
         takes = {1} if frm and not self._admits_kind(prog, frm, KIND_OBJECT, types) else \
@@ -616,23 +656,31 @@ class ReachAnalysis:
              else {1, 2, 3})
         puts = {0} if not self._admits_kind(prog, to, KIND_OBJECT, types) else \
             ({1, 2} if not self._admits_kind(prog, to, KIND_POSITION, types) else {0, 1, 2})
-        ok, partial, never = [], [], []
+        ok, partial, edge, never = [], [], [], []
+        wide = r.at_edge()
         for p in sorted(positions):
             pick = {lv for lv in takes if self.can_pick(r, prog, p, lv)}
             place = {lv for lv in puts if self.can_place(r, prog, p, lv, to)}
             if pick == takes and place == puts:
                 ok.append(p)
             elif not pick and not place:
-                never.append(p)
+                if {lv for lv in takes if self.can_pick(wide, prog, p, lv)} == takes and \
+                        {lv for lv in puts if self.can_place(wide, prog, p, lv, to)} == puts:
+                    edge.append(p)
+                else:
+                    never.append(p)
             else:
                 partial.append(_partial_text(p, pick, place))
         parts = []
         if ok:
             parts.append(f"reaches {language.and_list(ok)}")
         parts += partial
+        if edge:
+            parts.append(f"{language.and_list(edge)} only at the edge of its reach (used when "
+                         f"no plan does without)")
         if never:
             parts.append(f"not {language.and_list(never)}")
-        return [f"{who} ({action.name}) " + "; ".join(parts)] if parts else []
+        return [f"reach: {who} ({action.name}) " + "; ".join(parts)] if parts else []
 
     # ---- questions about one action's relations ------------------------------------------------
     def relevant(self, prog: KeyframeProgram, r: ActionReach, anchor: str) -> List[Group]:
@@ -1024,7 +1072,7 @@ class ReachAnalysis:
                     if ck not in self.cache.solved and ck not in todo:
                         todo[ck] = (pk.arm, ms[i].copy(), pk.seed,
                                     parents[i] if parents is not None else None)
-                per_kf.append(ks)
+                per_kf.append([(ck, parents is not None) for ck in ks])
                 parents = ks          # the margin's targets follow their nominal ones
         for i, (c, _) in enumerate(rows):
             c.targets.append([ks[i] for ks in per_kf])
@@ -1079,19 +1127,23 @@ class ReachAnalysis:
                               min_gain=MIN_GAIN, rotations=ms[:, :3, :3],
                               iterations=ITERATIONS[0] if search else ITERATIONS[2])
         left = []
+        edge = {}
         for i, ((ck, m, _), r) in enumerate(zip(items, res)):
             if r.within(*tol):
                 self.cache.put(ck, m, r.joints)
-            elif search and r.rotation_error <= HOPELESS[1] and \
-                    r.position_error >= HOPELESS[0]:
+                continue
+            if r.within(*EDGE):
+                edge[ck] = r.joints               # as execution would accept it: keep that
+            if search and r.rotation_error <= HOPELESS[1] and r.position_error >= HOPELESS[0]:
                 # turned right but stopped short: the arm's length, not a bend to undo; other
                 # starts did not help such a target in any demonstrated session (bench/reach.py)
-                self.cache.put(ck, m, None)
+                self.cache.put(ck, m, edge.get(ck), 1)
             else:
                 left.append(i)
         if not search:
             for i in left:
-                self.cache.put(items[i][0], items[i][1], None)
+                ck, m, _ = items[i]
+                self.cache.put(ck, m, edge.get(ck), 1)
             return
         if not left:
             return
@@ -1113,30 +1165,44 @@ class ReachAnalysis:
             ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints
+            elif ck not in edge and r.within(*EDGE):
+                edge[ck] = r.joints
         for i in left:
             ck, m, _ = items[i]
-            self.cache.put(ck, m, found.get(ck))
+            if ck in found:
+                self.cache.put(ck, m, found[ck])
+            else:
+                self.cache.put(ck, m, edge.get(ck), 1)
 
     def _ik_each(self, kin, items) -> None:
+        """Each target on its own with ik(): to its own tolerance, else (level 1) to what
+        execution accepts at the edge of the workspace."""
         import inspect
-        kwargs = {}
+        tolerances = [{}]
         try:
             ps = inspect.signature(kin.ik).parameters
             if "pos_tol" in ps and "rot_tol" in ps:
-                kwargs = {"pos_tol": self.position_tolerance,
-                          "rot_tol": self.orientation_tolerance}
+                tolerances = [{"pos_tol": self.position_tolerance,
+                               "rot_tol": self.orientation_tolerance},
+                              {"pos_tol": EDGE[0], "rot_tol": EDGE[1]}]
         except (TypeError, ValueError):
             pass
         for ck, m, seed in items:
             pos, quat = geometry.pose_of(m)
-            try:
-                q = np.asarray(kin.ik(pos, quat, seed=list(seed) or None, **kwargs), float)
+            q, level = None, 0
+            for lv, kwargs in zip((2, 1), tolerances):
+                try:
+                    q = np.asarray(kin.ik(pos, quat, seed=list(seed) or None, **kwargs), float)
+                except Exception:      # noqa: BLE001 - a stand-in's refusal: unreachable
+                    q = None
+                    continue
                 if np.any(q < np.asarray(kin.lower) - 1e-6) or \
                         np.any(q > np.asarray(kin.upper) + 1e-6):
                     q = None
-            except Exception:      # noqa: BLE001 - a stand-in's refusal means unreachable
-                q = None
-            self.cache.put(ck, m, q)
+                    continue
+                level = lv
+                break
+            self.cache.put(ck, m, q, level)
 
     # ---- keys ---------------------------------------------------------------------------------
     @staticmethod

@@ -79,6 +79,7 @@ class Solution:
     optimal: bool = False             # proved shortest by the planner
     reach_checked: bool = False       # the planner was given the arms' reach
     reach_seconds: float = 0.0
+    at_edge: bool = False             # some step works at the edge of its arm's reach
 
     @property
     def found(self) -> bool:
@@ -132,7 +133,33 @@ class Solver:
     def solve(self, domain: Domain, problem: Problem, time_limit: Optional[float] = None,
               reach=None, analysis=None) -> Solution:
         """reach: the problem's iropro.core.reach.ProblemReach (with its analysis), or None to
-        plan on the symbols alone (no geometry, no arm models)."""
+        plan on the symbols alone (no geometry, no arm models).
+
+        First every step must be well inside its arm's reach (the IK's own tolerance, a
+        centimetre to spare); when that leaves no plan, places at the edge of the workspace
+        (what execution still accepts) are allowed too, and the solution says which steps use
+        them."""
+        sol = self._solve(domain, problem, time_limit, reach, analysis)
+        if sol.outcome != NO_PLAN or reach is None or not sol.reach_checked or \
+                not reach.edge_only:
+            return sol
+        edge = self._solve(domain, problem, time_limit, reach.at_edge(), analysis)
+        if not edge.found:
+            edge.message = sol.message
+            return edge
+        from .brute_force import edge_steps
+        prob, _ = planning_problem(domain, problem)
+        steps = edge_steps(domain, prob, reach, [(s.action, s.args) for s in edge.steps])
+        edge.at_edge = True
+        edge.warnings.append(
+            "no plan keeps every step well inside the arms' reach; in this one step" +
+            ("s " if len(steps) != 1 else " ") + language.and_list([str(i) for i in steps]) +
+            (" work" if len(steps) != 1 else " works") +
+            " at the edge of the arm's reach (execution accepts up to a centimetre off there)")
+        return edge
+
+    def _solve(self, domain: Domain, problem: Problem, time_limit: Optional[float] = None,
+               reach=None, analysis=None) -> Solution:
         limit = self.time_limit if not time_limit or time_limit <= 0 else float(time_limit)
         prob, warnings = planning_problem(domain, problem)
         sol = Solution(problem.name, NO_PLAN, "", warnings=warnings)

@@ -111,6 +111,9 @@ def action_panel(view: CoreView, display: Display, vocabulary: Vocabulary, cell=
     bound = [l for l in view.action_lines if l.startswith("demonstrated with")]
     if bound:
         p.add(bound[0], DIM)
+    for line in view.action_lines:          # where its arm gets to, as the core worked it out
+        if line.startswith("reach: "):
+            p.add("WHERE: " + line[len("reach: "):], TEXT)
     if display.focus == "demonstration":
         demonstration_lines(p, a, view)
     return p.clip(24 if p.focused else MAX_LINES)
