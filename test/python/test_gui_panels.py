@@ -44,7 +44,7 @@ def test_a_failed_step_waiting_for_a_choice_says_where_to_give_it():
     waiting = Progress("swap", "waiting_for_choice", 1, 3, 0, 0, "", "", 1,
                        "the right gripper closed on nothing", ["retry", "stop"])
     p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), waiting), Display())
-    lines = {l.text: l.color for l in p.lines}
+    lines = {ln.text: ln.color for ln in p.lines}
     assert lines["2. move obj2 from posB to posA   - failed"] == panels.BAD
     assert lines["step 2 failed: the right gripper closed on nothing"] == panels.BAD
     assert any("Execution waits" in t for t in lines)
