@@ -15,7 +15,8 @@ from the robot's model, taken from the session. Per task:
   reach again  the same problem detected again with every object 2 mm off (what a second
                detection of the same table gives): only new IK targets are solved
   targets      distinct IK targets the problem needed (cold), and how many were new again
-  optimal      the planner's plan length in optimal mode (A* with LM-cut), * = proved shortest
+  optimal      the planner's plan length in optimal mode (A* with LM-cut), * = proved shortest,
+               (edge) = some step at the edge of its arm's reach (no plan does without)
   fast         the plan length of its satisficing search (FF's enforced hill-climbing)
   optimum      the fewest steps, by brute-force breadth-first search over the same actions and
                reach (iropro.core.brute_force), or - when too big for it
@@ -148,12 +149,14 @@ def main():
             sol = solver.solve(dom, prob, 30.0, reach, ra)
             quick = fast.solve(dom, prob, 30.0, reach, ra)
             try:
-                best, _ = shortest_plan(dom, pp, reach, ra, max_states=60000)
+                # a plan at the edge of the workspace is compared with the optimum there
+                best, _ = shortest_plan(dom, pp, reach.at_edge() if sol.at_edge else reach, ra,
+                                        max_states=60000)
                 optimum = "none" if best is None else str(len(best))
             except RuntimeError:
                 optimum = "-"
-            length = (f"{len(sol.steps)}{'*' if sol.optimal else ''}" if sol.found else
-                      sol.outcome)
+            length = (f"{len(sol.steps)}{'*' if sol.optimal else ''}"
+                      f"{' (edge)' if sol.at_edge else ''}" if sol.found else sol.outcome)
             rows.append((name, task.name + (" (tuned)" if task.name in TUNED else ""),
                          len([n for n, lm in pp.landmarks.items() if lm.kind == KIND_OBJECT]),
                          statistics.median(cold), warm, reach.targets, reach2.solved, length,
@@ -175,8 +178,8 @@ def main():
           f"(cpu: median {statistics.median(r[10] for r in rows):.0f}, worst "
           f"{max(r[10] for r in rows):.0f} ms; target {TARGET_MS:.0f} ms); again: worst "
           f"{max(r[4] for r in rows):.0f} ms; "
-          f"{sum(1 for r in rows if r[7].rstrip('*') == r[9])} of {len(rows)} plans as short "
-          f"as brute force finds")
+          f"{sum(1 for r in rows if r[7].split()[0].rstrip('*') == r[9])} of {len(rows)} "
+          f"plans as short as brute force finds")
 
 
 if __name__ == "__main__":
