@@ -87,6 +87,12 @@ def jittered(problem, rng, d=0.002):
     return p
 
 
+def same_length(planned: str, optimum: str) -> bool:
+    if optimum == "none":
+        return planned == "no plan"
+    return planned.split()[0].rstrip("*") == optimum
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("report", nargs="?", default="")
@@ -178,8 +184,8 @@ def main():
           f"(cpu: median {statistics.median(r[10] for r in rows):.0f}, worst "
           f"{max(r[10] for r in rows):.0f} ms; target {TARGET_MS:.0f} ms); again: worst "
           f"{max(r[4] for r in rows):.0f} ms; "
-          f"{sum(1 for r in rows if r[7].split()[0].rstrip('*') == r[9])} of {len(rows)} "
-          f"plans as short as brute force finds")
+          f"{sum(1 for r in rows if same_length(r[7], r[9]))} of {len(rows)} "
+          f"tasks as short as brute force finds (or no plan where it finds none)")
 
 
 if __name__ == "__main__":
