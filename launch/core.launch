@@ -8,6 +8,10 @@
   <arg name="perception" default="segment"/>  <!-- segment (the camera) | ground_truth (simulator only) -->
   <arg name="workcell_file" default=""/>
   <arg name="robot_namespace" default="robot"/>  <!-- where the robot's topics are (relative, or /robot) -->
+  <!-- demonstrations are also saved as recordings (.csv + .bag) here; empty: $ROS_HOME/iropro_recordings -->
+  <arg name="recordings_dir" default=""/>
+  <!-- more folders of recordings to learn from (':'-separated): the study's, by default -->
+  <arg name="recordings_dirs" default="$(find iropro)/test/data/demos"/>
 
   <!-- ground truth: a stand-in for tabletop_segmentation that asks the simulator -->
   <node if="$(eval perception == 'ground_truth')" pkg="iropro" type="ground_truth_segmentation"
@@ -42,5 +46,8 @@
     <!-- a failed step (ExecutePlan on_failure "replan"): plan again from what is seen, at most
          this many times per execution -->
     <param name="max_replans" value="3"/>
+    <param name="save_recordings" value="true"/>
+    <param name="recordings_dir" value="$(arg recordings_dir)"/>
+    <param name="recordings_dirs" value="$(arg recordings_dirs)"/>
   </node>
 </launch>

@@ -9,6 +9,7 @@ name is relative (or private), so the stack runs under a namespace.
 """
 from __future__ import annotations
 
+import os
 import threading
 import traceback
 
@@ -25,6 +26,7 @@ from . import solving
 from .errors import CoreError
 from ..baxter.client import BaxterRobot
 from .execution import PlanExecutor
+from .from_recording import RecordingRefused
 from .robot_ros import ARMS, GripperTargets, RosArms, RosRobot  # noqa: F401 (shelf uses them)
 from .session import Reply, TeachingCore
 from .store import Store, default_path
@@ -136,6 +138,15 @@ class CoreNode:
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
         self._kinematics_lock = threading.Lock()
+        self._learning_kinematics = None   # the learner's own (models are not thread-safe)
+        saved = p("recordings_dir", "") or os.path.join(
+            os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "iropro_recordings")
+        library = p("recordings_dirs", [])
+        if isinstance(library, str):
+            library = [d for d in library.split(":") if d]
+        if p("save_recordings", True):
+            from .trajectory_log import TrajectoryLog
+            self.robot.log = TrajectoryLog(saved, self.cell, self.baxter.names)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
                                  ros_planner(p("planner_service", "planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
@@ -144,7 +155,9 @@ class CoreNode:
                                  float(p("grasp_distance", 0.03)),
                                  kinematics=self._arm_models,
                                  optimal_time_limit=float(p("optimal_time_limit", 5.0)),
-                                 max_replans=int(p("max_replans", 3)))
+                                 max_replans=int(p("max_replans", 3)),
+                                 recordings_dirs=[saved] + list(library),
+                                 learning_kinematics=self._learning_models)
         self._publishers()
         self._services()
         self._targets = GripperTargets(self.robot, self.arms, self._arm_model,
@@ -184,6 +197,13 @@ class CoreNode:
     def kinematics(self, arm):
         """Execution's model of one arm, loaded on first use."""
         return self._arm_models()[arm]
+
+    def _learning_models(self):
+        """Arm models for turning recordings into poses: a set of their own, since learning
+        runs in a service thread while execution may use the others."""
+        if self._learning_kinematics is None:
+            self._learning_kinematics = {a: self._arm_model(a) for a in ARMS}
+        return self._learning_kinematics
 
     def _executor(self, domain):
         kins = self._arm_models()
@@ -260,6 +280,7 @@ class CoreNode:
             "gripper": lambda r: c.gripper(r.arm, r.gripper_command, r.gripper_position),
             "stop_demo": lambda r: c.stop_demo(),
             "replay_demo": lambda r: c.replay_demo(r.action),
+            "list_recordings": lambda r: c.list_recordings(),
         }
         for name, fn in actions.items():
             self._serve(name, A, fn)
@@ -298,10 +319,31 @@ class CoreNode:
             r.paths[0] if r.paths else "", r.format or "json"))
         self._serve("import", S.Transfer, lambda r: c.import_(list(r.paths), r.format,
                                                               r.replace))
+        rospy.Service("~learn_demo", S.LearnDemo, self._learn_demo)
         rospy.Service("~describe", S.Describe, self._describe)
         rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
         rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
         rospy.Service("~execution_choice", S.ExecutionChoice, self._choose)
+
+    def _learn_demo(self, req):
+        res = S.LearnDemoResponse()
+        try:
+            res.path = self.core.recording_path(req.path)
+            r = self.core.learn_recording(req.path, req.name, req.object_type)
+            _fill(res, r)
+            res.report = r.report
+            rospy.loginfo("learn_demo: %s", r.message)
+        except RecordingRefused as exc:
+            res.success, res.message, res.refusal = False, str(exc), exc.kind
+            rospy.logwarn("learn_demo refused (%s): %s", exc.kind, exc)
+        except (CoreError, DomainError, yamlio.InputError) as exc:
+            res.success, res.message, res.refusal = False, str(exc), "other"
+            rospy.logwarn("learn_demo refused: %s", exc)
+        except Exception as exc:         # a bug must not take the node down
+            res.success, res.message, res.refusal = False, f"internal error in learn_demo: " \
+                                                           f"{exc}", "other"
+            rospy.logerr("learn_demo: %s", traceback.format_exc())
+        return res
 
     def _describe(self, req):
         res = S.DescribeResponse()

@@ -38,6 +38,7 @@ class RosRobot(Robot, GripperDriver):
         self.segment_timeout = segment_timeout
         self.tf = tf_buffer
         self._holding: Dict[str, Optional[bool]] = {}
+        self.log = None          # a trajectory_log.TrajectoryLog when demonstrations are saved
 
     def joint_names(self, arm):
         """The arm's joints in the order iropro.kinematics uses (left_s0 ... left_w2)."""
@@ -107,6 +108,16 @@ class RosRobot(Robot, GripperDriver):
 
     def holds(self, arm):
         return self._holding.get(arm)
+
+    # a demonstration's continuous motion (docs/LEARNING.md)
+    def start_recording(self):
+        if self.log is not None:
+            self.log.start()
+
+    def stop_recording(self, stem):
+        if self.log is None or not self.log.active:
+            return []
+        return self.log.stop(stem)
 
     # GripperDriver (execution)
     def command(self, arm, command, position):
