@@ -30,9 +30,9 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, KIND_POSITION,
-                      ActionModel, Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate,
-                      Vocabulary, WorldState)
+from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, ActionModel,
+                      Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
+                      WorldState)
 from . import geometry
 from .demonstration import BASE, point_to_box_distance
 from .errors import CoreError
@@ -103,29 +103,9 @@ class MentalModel:
         # per arm: what stands on the held object (transitively), with its offset to the tool;
         # a side grasp carries a whole pile, and the model must carry it too
         self.riders: Dict[str, List[Tuple[str, np.ndarray]]] = {}
-        # where the bottoms of objects standing on positions were perceived: what is set down on
-        # a position rests there, as perception will see it (a position may be a tape mark on
-        # the table, not the pad of the cell's nominal thickness; the keyframes were taught
-        # relative to perceived boxes)
-        self.floors: Dict[str, float] = {}
-        for lm in self.state.landmarks.values():
-            if lm.kind == KIND_OBJECT and any(
-                    self.state.holds(Predicate("on", (lm.name, p.name)))
-                    for p in self.state.landmarks.values() if p.kind == KIND_POSITION):
-                self.floors[lm.name] = lm.position[2] - lm.size[2] / 2.0
-
-    def floor(self, name: str, default: float) -> float:
-        """The height an object set down on a position rests at: where it stood on one when
-        perceived, else where the others did, else the position's top."""
-        if name in self.floors:
-            return self.floors[name]
-        if self.floors:
-            return float(np.median(list(self.floors.values())))
-        return default
 
     def copy(self) -> "MentalModel":
         m = MentalModel(self.state, self.grasp_distance)
-        m.floors = dict(self.floors)
         m.held = {a: (n, o.copy()) for a, (n, o) in self.held.items()}
         m.riders = {a: [(n, o.copy()) for n, o in r] for a, r in self.riders.items()}
         return m
@@ -184,8 +164,6 @@ class MentalModel:
         below = self.state.landmarks.get(support) if support else self._under(lm, riding)
         if below is not None:
             top = below.position[2] + below.size[2] / 2.0
-            if below.kind == KIND_POSITION:
-                top = self.floor(name, top)
             dz = top + lm.size[2] / 2.0 - lm.position[2]
             for o in [lm] + riders:       # what rides on it settles by as much as it does
                 o.position = (o.position[0], o.position[1], o.position[2] + dz)
@@ -605,6 +583,3 @@ class PlanExecutor:
             if n in model.state.landmarks and lm.kind == KIND_OBJECT:
                 mine = model.state.landmarks[n]
                 mine.position, mine.orientation, mine.size = lm.position, lm.orientation, lm.size
-                if any(seen.holds(Predicate("on", (n, p))) for p, o in seen.landmarks.items()
-                       if o.kind == KIND_POSITION):
-                    model.floors[n] = lm.position[2] - lm.size[2] / 2.0
