@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Regenerates the committed URDF files from iropro.sim.model and config/workcell.yaml.
 
-    python3 urdf/generate.py            # writes urdf/baxter.urdf, urdf/workcell.urdf, urdf/objects/*
-    python3 urdf/generate.py --check    # exits 1 when a committed file differs (the tests do this)
+    python3 urdf/generate.py          # writes urdf/baxter.urdf, urdf/workcell.urdf, urdf/objects/*
+    python3 urdf/generate.py --check  # exits 1 when a committed file differs (the tests do this)
 """
 import argparse
 import os

@@ -92,7 +92,8 @@ class Workcell:
                     continue
                 if self.may_stack(obj.type, sup.type):
                     out.append((Predicate("stackable", (obj.name, sup.name)),
-                                f"a {obj.type} may stand on a {sup.type} (workcell stacking rules)"))
+                                f"a {obj.type} may stand on a {sup.type} "
+                                "(workcell stacking rules)"))
         return out
 
 

@@ -44,7 +44,8 @@ def test_names_may_be_variables_or_the_demonstrations_landmarks(inferred, editor
     move, bindings = inferred
     for given in ("obj is clear", "?obj is clear", "OBJ is clear", "obj1 is clear",
                   P("clear", ("?obj",)), "(clear ?obj)"):
-        assert P("clear", ("?obj",)) in editor.add(move, "pre", given, bindings).action.preconditions
+        edited = editor.add(move, "pre", given, bindings).action
+        assert P("clear", ("?obj",)) in edited.preconditions
     with pytest.raises(CoreError, match=r"'posM' is not a parameter of move \(its parameters: "
                                         r"obj, from, to; in its demonstration obj1 is obj, posA "
                                         r"is from, posC is to\)"):

@@ -42,8 +42,8 @@ def recorded_spot(kin, path):
 
 
 def nearest_position(x, y):
-    return min(CELL.positions, key=lambda n: math.hypot(CELL.positions[n][0] - x,
-                                                       CELL.positions[n][1] - y))
+    return min(CELL.positions,
+               key=lambda n: math.hypot(CELL.positions[n][0] - x, CELL.positions[n][1] - y))
 
 
 @pytest.mark.parametrize("path, obj_type", [(ROOF, "roof"), (BASE, "base")])
@@ -55,8 +55,8 @@ def test_a_recording_becomes_the_thesis_move(tmp_path, kin, path, obj_type):
     a = r.action
     name = "move-electric-roof" if obj_type == "roof" else "move-vacuum-base"
     assert a.name == name and a.arm == ext.arm
-    assert [(p.name, p.type) for p in a.parameters] == [("?obj", obj_type), ("?from", "position"),
-                                                         ("?to", "position")]
+    assert [(p.name, p.type) for p in a.parameters] == [
+        ("?obj", obj_type), ("?from", "position"), ("?to", "position")]
     assert set(a.preconditions) == {P("on", ("?obj", "?from")), P("clear", ("?to",))}
     assert P("on", ("?obj", "?to")) in a.effects and P("clear", ("?from",)) in a.effects
     # keyframes bound to the parameters, gripper steps where the recording had them
@@ -137,8 +137,8 @@ def test_bad_recordings_are_refused_before_anything_moves(tmp_path, kin):
     assert world.detections == 0 and core.list_actions().names == []
 
 
-def test_an_object_a_little_elsewhere_is_learned_relative_to_where_it_was_recorded(tmp_path,
-                                                                                     kin):
+def test_an_object_a_little_elsewhere_is_learned_relative_to_where_it_was_recorded(
+        tmp_path, kin):
     """4 cm off the recorded spot (within the 7 cm that counts as the same place): the poses
     are relative to where the recording had it, so the re-enactment takes it where it is."""
     ext, x, y, yaw = recorded_spot(kin, BASE)

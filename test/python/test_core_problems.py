@@ -186,7 +186,6 @@ def test_hint_objects_no_parameter_accepts():
     assert "unreachable_goal" in kinds
 
 
-
 def test_hint_objects_when_no_action_has_parameters_yet():
     # an action whose demonstration failed has no parameters: the hint says to teach one
     # (this crashed solve with "max() arg is an empty sequence" before)
@@ -200,6 +199,7 @@ def test_hint_objects_when_no_action_has_parameters_yet():
                            "Teach an action for cubes (demonstrate it and generate its "
                            "conditions)")
     assert any("obj2 (a roof)" in t for t in unusable)
+
 
 def test_hint_precondition_never_true_and_never_made_true():
     prob, _ = swap_scene()

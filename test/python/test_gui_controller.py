@@ -1,11 +1,13 @@
 """The GUI's clicks through the real teaching core (in-process): the whole loop of the thesis,
 and the bad interactions, each checked in the core's store and on the simulated table."""
 from core_helpers import CELL, tool_above
-from gui_helpers import VOCAB, click, gui, main_menu  # noqa: F401  (gui is a fixture)
+import gui_helpers
+from gui_helpers import VOCAB, click, main_menu
 
 from iropro.domain import Predicate
 from iropro.gui import menu, panels
 
+gui = gui_helpers.gui   # the fixture: a GUI on an in-process core (the tests take it by name)
 P = Predicate
 
 

@@ -139,8 +139,8 @@ def test_add_menus_offer_only_well_typed_new_facts():
                    menu.leaves_with(root.find("Actions", "Conditions", title), "core",
                                     service="add_condition", section=section)]
         assert offered
-        present = {l.positive() for l in (a.preconditions if section == "precondition"
-                                          else a.effects)}
+        present = {lit.positive() for lit in (a.preconditions if section == "precondition"
+                                              else a.effects)}
         for lit in offered:
             VOCAB.check(lit, a.type_of())
             assert lit.positive() not in present
@@ -176,8 +176,9 @@ def test_long_fact_groups_are_split_by_first_argument():
 
 
 def test_shelf_menu_from_the_proposals():
-    shelf = ShelfView("ok", "2 objects placed", [ShelfProposal(1, "1 row x 3 columns", 0.41),
-                                                  ShelfProposal(2, "2 rows x 2 columns", 0.2)],
+    shelf = ShelfView("ok", "2 objects placed",
+                      [ShelfProposal(1, "1 row x 3 columns", 0.41),
+                       ShelfProposal(2, "2 rows x 2 columns", 0.2)],
                       selected_rank=2, specified={"stacks": 5})
     root = main(CoreView(shelf=shelf))
     props = root.find("Shelf", "Suggested arrangements").children

@@ -27,8 +27,8 @@ def test_the_action_panel_reads_as_english():
     assert p.lines[0].text == "Action move  (right arm, suction)"
     assert "works on: obj (base), from (position), to (position)" in text
     assert "  obj is on from" in text and "  to is not clear" in text
-    deleted = [l for l in p.lines if l.text.strip() == "obj is not on from"][0]
-    added = [l for l in p.lines if l.text.strip() == "obj is on to"][0]
+    deleted = [line for line in p.lines if line.text.strip() == "obj is not on from"][0]
+    added = [line for line in p.lines if line.text.strip() == "obj is on to"][0]
     assert deleted.color == panels.BAD and added.color == panels.GOOD
 
 
@@ -36,13 +36,13 @@ def test_plan_colours_by_outcome():
     found = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS)), Display())
     assert found.lines[0].color == panels.GOOD
     assert found.lines[0].text == "Plan for swap: plan found, 3 steps"
-    assert [l.text for l in found.lines[1:4]] == ["1. move obj1 from posA to posC",
-                                                  "2. move obj2 from posB to posA",
-                                                  "3. move obj1 from posC to posB"]
+    assert [line.text for line in found.lines[1:4]] == ["1. move obj1 from posA to posC",
+                                                        "2. move obj2 from posB to posA",
+                                                        "3. move obj1 from posC to posB"]
     none = panels.plan_panel(view(PlanView("swap", "no plan", "goal unreachable",
                                            hints=["generalise to"])), Display())
     assert none.lines[0].color == panels.BAD and "no plan" in none.lines[0].text
-    assert any(l.text == "  generalise to" and l.color == panels.WARN for l in none.lines)
+    assert any(line.text == "  generalise to" and line.color == panels.WARN for line in none.lines)
     true = panels.plan_panel(view(PlanView("swap", "goal already true")), Display())
     assert true.lines[0].color == panels.TITLE
     other = panels.plan_panel(view(PlanView("other", "plan found", steps=STEPS)), Display())
@@ -53,14 +53,14 @@ def test_execution_progress_step_by_step():
     prog = Progress("swap", "running", 1, 3, 3, 8, "step 2/3 (move obj2 from posB to posA) - "
                                                    "keyframe 4/8", "", 1)
     p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), prog), Display())
-    lines = {l.text: l.color for l in p.lines}
+    lines = {line.text: line.color for line in p.lines}
     assert lines["1. move obj1 from posA to posC   - done"] == panels.GOOD
     assert lines[">> 2. move obj2 from posB to posA   (keyframe 4/8)"] == panels.BUSY
     assert lines["3. move obj1 from posC to posB"] == panels.TEXT
     failed = Progress("swap", "failed", 1, 3, 7, 8, "", "after step 2/3: obj2 is not on posA",
                       1)
     p = panels.plan_panel(view(PlanView("swap", "plan found", steps=STEPS), failed), Display())
-    lines = {l.text: l.color for l in p.lines}
+    lines = {line.text: line.color for line in p.lines}
     assert lines["2. move obj2 from posB to posA   - failed"] == panels.BAD
     assert any(t.startswith("execution failed: after step 2/3") for t in lines)
 
@@ -70,16 +70,16 @@ def test_status_panel_shows_user_outcome_and_warnings():
                                             ["a warning"]))
     p = panels.status_panel(CoreView(), d)
     assert p.lines[0].text == "user User6"
-    bad = [l for l in p.lines if l.text.startswith("not done")][0]
+    bad = [line for line in p.lines if line.text.startswith("not done")][0]
     assert bad.color == panels.BAD
     good = panels.status_panel(CoreView(), Display(status=Status("saved", "ok")))
-    assert [l.color for l in good.lines if l.text == "saved"] == [panels.GOOD]
+    assert [line.color for line in good.lines if line.text == "saved"] == [panels.GOOD]
 
 
 def test_long_panels_wrap_and_clip():
     p = panels.Panel("hints")
     p.add("word " * 60)
-    assert len(p.lines) > 1 and all(len(l.text) <= panels.WIDTH + 2 for l in p.lines)
+    assert len(p.lines) > 1 and all(len(line.text) <= panels.WIDTH + 2 for line in p.lines)
     for i in range(40):
         p.add(f"line {i}")
     p.clip(10)

@@ -6,8 +6,6 @@ import json
 import os
 from types import SimpleNamespace as NS
 
-import pytest
-
 from iropro import workcell
 from iropro.domain import KIND_OBJECT, Landmark
 from iropro.scenario.format import load_catalog
@@ -37,8 +35,9 @@ def msg(lm):
 class FakeStack(Stack):
     """The core and the simulator, as far as a task without demonstrations needs them.
 
-    outcome: what the planner says (or problem name -> that); after: where the objects are once the plan ran;
-    silent: services that never answer (StackError, as RosStack raises after its deadline)."""
+    outcome: what the planner says (or problem name -> that); after: where the objects are once
+    the plan ran; silent: services that never answer (StackError, as RosStack raises after its
+    deadline)."""
 
     def __init__(self, outcome="plan found", after=None, silent=(), exec_state="succeeded"):
         self.truth = []
@@ -169,7 +168,8 @@ def test_no_plan_expected_ends_with_the_hints(tmp_path):
     ReportWriter(folder).write(results)
     t = results[0].tasks[1]
     assert t.ok and not t.planned and not t.executed and t.outcome == "no plan"
-    assert t.hints == ["no action puts a cube on a base", "generalise ?to of move-vacuum to element"]
+    assert t.hints == ["no action puts a cube on a base",
+                       "generalise ?to of move-vacuum to element"]
     assert any("hint: generalise ?to" in line for line in lines)
     assert ("show_hints", {"problem": "q"}) in stack.calls
     text = open(os.path.join(folder, "README.md")).read()
@@ -220,7 +220,8 @@ def test_a_scenario_whose_requirement_never_ran_is_reported(tmp_path):
 
 # ---- the report folder ---------------------------------------------------------------------
 def test_report_files_table_and_json(tmp_path):
-    stack = FakeStack(outcome={"q": "no plan"}, after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
+    stack = FakeStack(outcome={"q": "no plan"},
+                      after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
     results, _, folder = run(tmp_path, stack)
     machine = Machine.now("today")
     machine.wall_seconds = 90.0

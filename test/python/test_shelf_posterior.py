@@ -11,7 +11,7 @@ from iropro.shelf import (Arrangement, ArrangementError, ArrangementPosterior, A
 from iropro.shelf.arrangement import enumerate_arrangements
 
 A = Arrangement.of
-O = ObservedArrangement
+Obs = ObservedArrangement
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +75,7 @@ def test_nothing_placed_is_the_prior(post):
 
 
 def test_exceeded_rows_columns_stacks_have_zero_posterior(post):
-    b = post.update(O(2, 3, 1, 0, 0))
+    b = post.update(Obs(2, 3, 1, 0, 0))
     for a in (A([1, 3, 1, None, 0]), A([2, 2, 1, 0, 0]), A([2, 7, 5, 0, 1])):
         assert (b.rank_of(a) is None) == (a.columns < 3 or a.rows < 2 or a.column_gap == 1)
     # survivors: m >= 3, n = 2, both gaps touching; P(m,s) over m >= 3 is 8.0 % + 19 zero cells
@@ -86,7 +86,7 @@ def test_exceeded_rows_columns_stacks_have_zero_posterior(post):
 
 
 def test_stacks_exceeded_but_more_stacks_stay_possible(post):
-    b = post.update(O(1, 1, 3))
+    b = post.update(Obs(1, 1, 3))
     assert b.rank_of(A([1, 1, 2])) is None
     # P(1,5) = 2.3 % beats P(1,3) = 0.7 %: a demonstration alone cannot prefer exactly 3 stacks
     # (1,1,5) 1.15, (2,1,5,0) and (2,1,5,1) 0.575 each, then (1,1,3) 0.35 ties with
@@ -97,7 +97,7 @@ def test_stacks_exceeded_but_more_stacks_stay_possible(post):
 
 
 def test_contradicted_gaps_have_zero_posterior(post):
-    b = post.update(O(2, 1, 1, 1, None))          # two rows, apart
+    b = post.update(Obs(2, 1, 1, 1, None))          # two rows, apart
     assert b.rank_of(A([2, 1, 1, 0])) is None
     assert b.best() == A([2, 1, 1, 1])
     # one column shown: the column gap is open, both values survive and tie -> touching first
@@ -106,18 +106,18 @@ def test_contradicted_gaps_have_zero_posterior(post):
 
 
 def test_gaps_only_matter_with_two_rows_or_columns(post):
-    b = post.update(O(1, 1, 1, 1, 1))             # gaps from one object mean nothing
+    b = post.update(Obs(1, 1, 1, 1, 1))             # gaps from one object mean nothing
     assert b.count == 195
 
 
 def test_three_rows_are_as_many_as_fit_and_six_levels_are_five_or_more(post):
-    b = post.update(O(4, 1, 6, 0, None))
+    b = post.update(Obs(4, 1, 6, 0, None))
     assert b.best() == A([2, 1, 5, 0])
 
 
 def test_eight_columns_exceed_the_model(post):
     with pytest.raises(InferenceError) as e:
-        post.update(O(1, 8, 1, None, 0))
+        post.update(Obs(1, 8, 1, None, 0))
     assert "8 columns are placed; the model allows at most 7" in str(e.value)
 
 
@@ -149,17 +149,18 @@ def test_gap_specification_keeps_arrangements_without_that_gap(post):
 
 
 def test_specification_and_placements_together(post):
-    b = post.update(O(1, 2, 1, None, 0), Specification({"s": 2}))
+    b = post.update(Obs(1, 2, 1, None, 0), Specification({"s": 2}))
     assert b.best() == A([1, 2, 2, None, 0])
     assert b.rank_of(A([1, 2, 1, None, 0])) is None
 
 
 @pytest.mark.parametrize("spec,observed,message", [
-    ({"m": 2}, O(1, 3, 1, None, 0), "columns is specified as 2, but 3 columns are already placed"),
-    ({"n": 1}, O(2, 1, 1, 0, None), "rows is specified as 1, but 2 rows"),
-    ({"s": 1}, O(1, 1, 2), "stacks is specified as 1, but 2 stacks"),
-    ({"dm": 1}, O(1, 2, 1, None, 0), "column_gap is specified as apart, but the placed columns "
-                                     "are touching"),
+    ({"m": 2}, Obs(1, 3, 1, None, 0),
+     "columns is specified as 2, but 3 columns are already placed"),
+    ({"n": 1}, Obs(2, 1, 1, 0, None), "rows is specified as 1, but 2 rows"),
+    ({"s": 1}, Obs(1, 1, 2), "stacks is specified as 1, but 2 stacks"),
+    ({"dm": 1}, Obs(1, 2, 1, None, 0),
+     "column_gap is specified as apart, but the placed columns are touching"),
 ])
 def test_specification_contradicting_placements_is_explained(post, spec, observed, message):
     with pytest.raises(InferenceError) as e:

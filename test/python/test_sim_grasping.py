@@ -72,7 +72,8 @@ def test_claw_does_not_hold_what_is_narrower_than_its_closed_jaw():
     cell = workcell.load_text(text, "thin-peg-cell")
     s = Simulator(cell, camera=False)
     try:
-        s.load_scene(scene_mod.load_text(f"objects: [{{name: peg, type: roof, x: {X}, y: {Y}}}]", cell))
+        s.load_scene(scene_mod.load_text(f"objects: [{{name: peg, type: roof, x: {X}, y: {Y}}}]",
+                                         cell))
         state = pick(s, "left", X, Y, CLAW_Z)
         assert not state["holding"]
         assert state["position"] < 3.0            # the fingers closed all the way past it

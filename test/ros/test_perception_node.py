@@ -98,7 +98,8 @@ def camera_transforms():
         m = np.eye(4)
         m[:3, :3] = rot
         q = quaternion_from_matrix(m)
-        t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w = q
+        r = t.transform.rotation
+        r.x, r.y, r.z, r.w = q
         out.append(t)
     return out
 
@@ -114,8 +115,10 @@ def make_cloud(points, rgb, frame=OPTICAL):
     msg = PointCloud2()
     msg.header.frame_id = frame
     msg.height, msg.width = height, width
-    msg.fields = [PointField("x", 0, PointField.FLOAT32, 1), PointField("y", 4, PointField.FLOAT32, 1),
-                  PointField("z", 8, PointField.FLOAT32, 1), PointField("rgb", 12, PointField.FLOAT32, 1)]
+    msg.fields = [PointField("x", 0, PointField.FLOAT32, 1),
+                  PointField("y", 4, PointField.FLOAT32, 1),
+                  PointField("z", 8, PointField.FLOAT32, 1),
+                  PointField("rgb", 12, PointField.FLOAT32, 1)]
     msg.is_bigendian = False
     msg.point_step = 16
     msg.row_step = 16 * width
@@ -189,9 +192,11 @@ class PerceptionNodeTest(unittest.TestCase):
             got = sorted([o.size.x, o.size.y], reverse=True) + [o.size.z]
             want = sorted(size[:2], reverse=True) + [size[2]]
             for g, w in zip(got, want):
-                self.assertAlmostEqual(g, w, delta=0.01, msg=f"object at {bx}, {by}: {got} vs {want}")
+                self.assertAlmostEqual(g, w, delta=0.01,
+                                       msg=f"object at {bx}, {by}: {got} vs {want}")
             self.assertAlmostEqual(o.pose.pose.position.z, TABLE_Z + size[2] / 2, delta=0.01)
-        latched = rospy.wait_for_message("/tabletop_segmentation/result", SegmentationResult, timeout=10)
+        latched = rospy.wait_for_message("/tabletop_segmentation/result", SegmentationResult,
+                                         timeout=10)
         self.assertEqual(len(latched.objects), 3)
         markers = rospy.wait_for_message("/tabletop_segmentation/markers", MarkerArray, timeout=10)
         self.assertEqual(len(markers.markers), 1 + 1 + 2 * 3)

@@ -39,13 +39,13 @@ def contradictions(vocabulary: Vocabulary, literals: Iterable[Predicate],
     lits = list(dict.fromkeys(literals))
     say = vocabulary.english
     out = []
-    pos = [l for l in lits if not l.negated]
-    neg = {l.positive() for l in lits if l.negated}
+    pos = [lit for lit in lits if not lit.negated]
+    neg = {lit.positive() for lit in lits if lit.negated}
     for f in pos:
         if f in neg:
             out.append(f"'{say(f)}' and '{say(f.negate())}' cannot both hold")
-    ons = [l for l in pos if l.name == ON and len(l.args) == 2]
-    clear = {l.args[0] for l in pos if l.name == CLEAR and len(l.args) == 1}
+    ons = [lit for lit in pos if lit.name == ON and len(lit.args) == 2]
+    clear = {lit.args[0] for lit in pos if lit.name == CLEAR and len(lit.args) == 1}
     for o in ons:
         if o.args[0] == o.args[1]:
             out.append(f"'{say(o)}': nothing can be on itself")
@@ -153,7 +153,7 @@ class ActionEditor:
                                      bindings)
         lst = self._list(action, section)
         if lit not in lst:
-            have = "; ".join(self.vocabulary.english(l) for l in lst) or "none"
+            have = "; ".join(self.vocabulary.english(other) for other in lst) or "none"
             raise CoreError(f"'{self.vocabulary.english(lit)}' is not {_a(section)} of "
                             f"{action.name} (its {section}s: {have})")
         return lit

@@ -464,9 +464,9 @@ class PlanExecutor:
                                   f"{math.degrees(da):.0f} deg off")
                     continue
                 if options:
-                    self.notes.append(f"{self._label}: keyframe {k + 1} reached {dp * 1000:.0f} mm and "
-                                      f"{math.degrees(da):.1f} deg from its target (edge of "
-                                      f"the arm's reach)")
+                    self.notes.append(f"{self._label}: keyframe {k + 1} reached "
+                                      f"{dp * 1000:.0f} mm and {math.degrees(da):.1f} deg from "
+                                      f"its target (edge of the arm's reach)")
                 return [float(v) for v in np.clip(q, lower, upper)]
         where = ", ".join(f"{v:.3f}" for v in target[0])
         raise CoreError(f"keyframe {k + 1}: no arm configuration reaches ({where}) within the "

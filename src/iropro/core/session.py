@@ -396,10 +396,10 @@ class TeachingCore:
         lines = language.describe_state(self.vocabulary, p.state, with_reasons=True)
         if demo.complete:
             pre, eff = changed_facts(demo.before, demo.after)
-            lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
-                                               or "nothing"),
-                     "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
-                                               or "nothing")] + lines
+            lines = ["would infer, when: "
+                     + ("; ".join(language.facts(self.vocabulary, pre)) or "nothing"),
+                     "would infer, then: "
+                     + ("; ".join(language.facts(self.vocabulary, eff)) or "nothing")] + lines
         what = "before" if w in SECTION_BEFORE else "after"
         return Reply(f"captured the {what}-state of {a.name}: {len(p.state.facts)} facts",
                      p.warnings, action=a, state=p.state, lines=lines, notes=p.notes)
@@ -487,10 +487,10 @@ class TeachingCore:
         self.on_world(self.world)
         files, saved = self._save_recording(demo.action)
         pre, eff = changed_facts(demo.before, demo.after)
-        lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
-                                           or "nothing"),
-                 "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
-                                           or "nothing")]
+        lines = ["would infer, when: "
+                 + ("; ".join(language.facts(self.vocabulary, pre)) or "nothing"),
+                 "would infer, then: "
+                 + ("; ".join(language.facts(self.vocabulary, eff)) or "nothing")]
         return Reply(f"demonstration of {demo.action} stopped: {len(demo.keyframes)} keyframes; "
                      f"generate the action to use it{saved}", demo.notes + p.warnings, action=a,
                      state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes,
@@ -939,9 +939,9 @@ class TeachingCore:
                                    f"{p.name}" if hints else
                                 f"nothing in the model stops {p.name} from being solved",
                                 warnings)
-        r.lines = [h.text for h in hints] + language.describe_problem(self.vocabulary, p) + \
-            [line for a in domain.actions for line in language.describe_action(self.vocabulary,
-                                                                                  a)]
+        r.lines = ([h.text for h in hints] + language.describe_problem(self.vocabulary, p)
+                   + [line for a in domain.actions
+                      for line in language.describe_action(self.vocabulary, a)])
         r.solution = Solution(p.name, plan["outcome"] if plan else "", r.message, hints=hints)
         return r
 

@@ -382,7 +382,7 @@ class ActivityMapper:
         n = int(e.text.rsplit(":", 1)[1])
         p = panels.plan_panel(self._problem_view(self._problem(), self._plan(n, "plan found")),
                               Display())
-        steps = [l for l in p.lines if l.text.split(".")[0].isdigit()]
+        steps = [line for line in p.lines if line.text.split(".")[0].isdigit()]
         if p.lines[0].color != panels.GOOD or len(steps) != n:
             return None
         return (f"Problems > Solve: the plan panel's title says 'plan found, {n} step"

@@ -157,7 +157,6 @@ def main_menu(view: CoreView, display: Display, vocabulary: Vocabulary, cell) ->
     return root
 
 
-
 def _saved_items_entries(m: MenuNode, kind: str, existing, current: str, owned: str,
                          none_open: str, rename_suggestions) -> Optional[str]:
     """Open and Delete over every saved action or problem, then Copy, Rename, Check and Close of
@@ -187,6 +186,7 @@ def _saved_items_entries(m: MenuNode, kind: str, existing, current: str, owned: 
     m.add(f"Check {current} (save)", op("save", current))
     m.add(f"Close {current}", op("quit", current))
     return current
+
 
 def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> None:
     existing = view.action_names
@@ -420,8 +420,8 @@ def object_menu(name: str, type_name: str, view: CoreView, display: Display,
                 vocabulary: Vocabulary) -> MenuNode:
     root = MenuNode(name)
     why = _reasons(view, name)
-    root.add(f"{name}: {type_name} (why?)", explain(f"{name}: " + ("; ".join(why) if why else
-                                                                 f"a {type_name}")))
+    root.add(f"{name}: {type_name} (why?)",
+             explain(f"{name}: " + ("; ".join(why) if why else f"a {type_name}")))
     p = view.problem
     if p is not None and p.name and name in p.objects:
         node = root.sub(f"Change type in {p.name}")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import textwrap
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import List, Tuple
 
 from ..domain import ActionModel, KEYFRAME_POSE, Vocabulary
 from .view import (OUTCOME_GOAL_TRUE, OUTCOME_NO_PLAN, OUTCOME_PLAN_FOUND, CoreView, Display,
@@ -58,7 +58,7 @@ class Panel:
 
     @property
     def text(self) -> str:
-        return "\n".join(l.text for l in self.lines)
+        return "\n".join(line.text for line in self.lines)
 
 
 # --------------------------------------------------------------------------------------------
@@ -108,7 +108,7 @@ def action_panel(view: CoreView, display: Display, vocabulary: Vocabulary, cell=
         p.add(vocabulary.english(lit), BAD if lit.negated else GOOD, indent="  ")
     poses = sum(1 for k in a.keyframes if k.kind == KEYFRAME_POSE)
     p.add(f"motion: {poses} poses, {len(a.keyframes) - poses} gripper steps", DIM)
-    bound = [l for l in view.action_lines if l.startswith("demonstrated with")]
+    bound = [line for line in view.action_lines if line.startswith("demonstrated with")]
     if bound:
         p.add(bound[0], DIM)
     if display.focus == "demonstration":

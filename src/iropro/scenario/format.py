@@ -18,7 +18,7 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 import yaml
 
 from .. import yamlio
-from ..domain import DomainError, Predicate
+from ..domain import DomainError
 from ..sim import scene as scene_mod
 from .facts import FactReader, Tolerance
 from .paths import GRASPS
@@ -67,7 +67,7 @@ class Move:
     orientation: Tuple[float, float, float, float]
     grasp: str                                # the preset's name, or "" for a quaternion
     save: bool = True
-    reference: str = ""                       # save_pose reference: "" = `to`; nearest; base; a name
+    reference: str = ""                       # save_pose's frame: "" = `to`; nearest; base; a name
     tolerance: float = 0.003                  # how close the hand gets before the pose counts
     step: float = 0.01                        # metres between the hand's pushes along the way
 
@@ -607,10 +607,10 @@ class ScenarioReader:
                                                           name == REFERENCE_NEAREST):
                             continue
                         if name not in ctx.objects and name not in self.cell.positions:
+                            known = ", ".join(list(ctx.objects) + list(self.cell.positions))
                             raise doc.error(f"{f}.path[{k}].{key}",
                                             f"'{name}' is not an object of the scene or a table "
-                                            f"position (known: "
-                                            f"{', '.join(list(ctx.objects) + list(self.cell.positions))})")
+                                            f"position (known: {known})")
             ctx.actions[step.action.lower()] = step.action
             ctx.model_valid = False      # start/stop detect the scene: the model is redone
             return

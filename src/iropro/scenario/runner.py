@@ -313,8 +313,8 @@ class ScenarioRunner:
             return f"expected no plan, the planner said: {tr.outcome}"
         failed = [c for c in tr.checks if not c.holds]
         if failed:
-            return "in the simulator: " + "; ".join(f"'{c.fact}' is false ({c.reason})"
-                                                      for c in failed)
+            return "in the simulator: " + "; ".join(
+                f"'{c.fact}' is false ({c.reason})" for c in failed)
         return "not done"
 
     def _task(self, task: Task, tr: TaskResult) -> None:

@@ -1,4 +1,5 @@
-"""Shelf arrangements tau = (n, m, s, d^n, d^m) and the finite set the inference ranks (thesis 6.2.2).
+"""Shelf arrangements tau = (n, m, s, d^n, d^m) and the finite set the inference ranks (thesis
+6.2.2).
 
 The set is bounded as in thesis 6.2.3: n in {1, 2} where 2 means "as many rows as fit", m in
 1..7, s in 1..5 where 5 is the ">4" column of table 6.2 ("five or more"), gaps touching (0) or

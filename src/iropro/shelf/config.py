@@ -169,7 +169,8 @@ def parse(doc: yamlio.YamlDoc) -> ShelfConfig:
     g = _section(doc, "board")
     use_demo = _value(doc, "board", g, "use_demonstrated_spacing")
     if not isinstance(use_demo, bool):
-        raise doc.error("board.use_demonstrated_spacing", f"must be true or false, got {use_demo!r}")
+        raise doc.error("board.use_demonstrated_spacing",
+                        f"must be true or false, got {use_demo!r}")
     board = BoardSettings(
         center=_vector(doc, _value(doc, "board", g, "center"), "board.center", 2),
         yaw=_number(doc, _value(doc, "board", g, "yaw"), "board.yaw", lo=-math.pi, hi=math.pi),

@@ -247,7 +247,8 @@ class ArrangementEstimator:
         ordered = sorted(placements, key=lambda p: p.position[axis])
         groups: List[List[Placement]] = []
         for p in ordered:
-            if groups and abs(p.position[axis] - _mean(g.position[axis] for g in groups[-1])) <= tol:
+            if (groups and abs(p.position[axis] - _mean(g.position[axis] for g in groups[-1]))
+                    <= tol):
                 groups[-1].append(p)
             else:
                 groups.append([p])

@@ -1,4 +1,5 @@
-"""The goal inference of thesis 6.2.3-6.2.4: P(tau | tau_M, S) proportional to P(tau_M | tau) P(tau).
+"""The goal inference of thesis 6.2.3-6.2.4: P(tau | tau_M, S) is proportional to
+P(tau_M | tau) P(tau).
 
 The likelihood is an indicator: zero for every arrangement that the placements already exceed
 (more rows, columns or stacks shown than it has) or contradict (a gap shown touching where it has

@@ -88,11 +88,11 @@ class ShelfSession:
         names = {lm.name for lm in on}
         for gone in [n for n in self._order if n not in names]:
             del self._order[gone]
-        for lm in sorted(on, key=lambda l: _natural(l.name)):
+        for lm in sorted(on, key=lambda landmark: _natural(landmark.name)):
             if lm.name not in self._order:
                 self._order[lm.name] = self._next
                 self._next += 1
-        self._landmarks = sorted(on, key=lambda l: self._order[l.name])
+        self._landmarks = sorted(on, key=lambda landmark: self._order[landmark.name])
         return self._recompute()
 
     def specify(self, parameter: str, value) -> ShelfState:

@@ -20,13 +20,20 @@ H = math.pi / 2.0
 # §4: arm joints, identical for both sides below the mount: (name, parent, child, xyz, rpy,
 # lower, upper, effort, velocity).
 ARM_JOINTS = [
-    ("s0", "arm_mount", "upper_shoulder", (0.055695, 0, 0.011038), (0, 0, 0), -1.70168, 1.70168, 50.0, 1.5),
-    ("s1", "upper_shoulder", "lower_shoulder", (0.069, 0, 0.27035), (-H, 0, 0), -2.147, 1.047, 50.0, 1.5),
-    ("e0", "lower_shoulder", "upper_elbow", (0.102, 0, 0), (H, 0, H), -3.05418, 3.05418, 50.0, 1.5),
-    ("e1", "upper_elbow", "lower_elbow", (0.069, 0, 0.26242), (-H, -H, 0), -0.05, 2.618, 50.0, 1.5),
-    ("w0", "lower_elbow", "upper_forearm", (0.10359, 0, 0), (H, 0, H), -3.059, 3.059, 15.0, 4.0),
-    ("w1", "upper_forearm", "lower_forearm", (0.01, 0, 0.2707), (-H, -H, 0), -1.5708, 2.094, 15.0, 4.0),
-    ("w2", "lower_forearm", "wrist", (0.115975, 0, 0), (H, 0, H), -3.059, 3.059, 15.0, 4.0),
+    ("s0", "arm_mount", "upper_shoulder", (0.055695, 0, 0.011038), (0, 0, 0),
+     -1.70168, 1.70168, 50.0, 1.5),
+    ("s1", "upper_shoulder", "lower_shoulder", (0.069, 0, 0.27035), (-H, 0, 0),
+     -2.147, 1.047, 50.0, 1.5),
+    ("e0", "lower_shoulder", "upper_elbow", (0.102, 0, 0), (H, 0, H),
+     -3.05418, 3.05418, 50.0, 1.5),
+    ("e1", "upper_elbow", "lower_elbow", (0.069, 0, 0.26242), (-H, -H, 0),
+     -0.05, 2.618, 50.0, 1.5),
+    ("w0", "lower_elbow", "upper_forearm", (0.10359, 0, 0), (H, 0, H),
+     -3.059, 3.059, 15.0, 4.0),
+    ("w1", "upper_forearm", "lower_forearm", (0.01, 0, 0.2707), (-H, -H, 0),
+     -1.5708, 2.094, 15.0, 4.0),
+    ("w2", "lower_forearm", "wrist", (0.115975, 0, 0), (H, 0, H),
+     -3.059, 3.059, 15.0, 4.0),
 ]
 ARM_JOINT_ORDER = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"]
 
@@ -36,11 +43,11 @@ ARM_JOINT_ORDER = ["s0", "s1", "e0", "e1", "w0", "w1", "w2"]
 ARM_LINKS = {
     "upper_shoulder": (5.70044, (0.01783, 0.00086, 0.19127), [(0.06, 0.2722, 0.1361)]),
     "lower_shoulder": (3.22698, (0.06845, 0.00269, -0.00529), [(0.06, 0.12, 0.0)]),
-    "upper_elbow": (4.31272, (-0.00276, 0.00132, 0.18086), [(0.06, 0.107, -0.0535),
-                                                             (0.06, 0.273, 0.005 + 0.1365)]),
+    "upper_elbow": (4.31272, (-0.00276, 0.00132, 0.18086),
+                    [(0.06, 0.107, -0.0535), (0.06, 0.273, 0.005 + 0.1365)]),
     "lower_elbow": (2.07206, (0.02611, 0.00159, -0.01117), [(0.06, 0.10, 0.0)]),
-    "upper_forearm": (2.24665, (-0.00168, 0.0046, 0.13952), [(0.06, 0.088, -0.044),
-                                                              (0.06, 0.272, 0.136 - 0.01559)]),
+    "upper_forearm": (2.24665, (-0.00168, 0.0046, 0.13952),
+                      [(0.06, 0.088, -0.044), (0.06, 0.272, 0.136 - 0.01559)]),
     "lower_forearm": (1.60979, (0.06041, 0.00697, 0.006), [(0.06, 0.10, 0.0)]),
     "wrist": (0.35093, (0.00198, 0.00125, 0.01855), [(0.06, 0.165, 0.0)]),
     "hand": (0.19125, (0.01093, 0.00042, -0.01532), [(0.04, 0.0464, -0.0232)]),
@@ -146,7 +153,8 @@ class Urdf:
         if not root:      # KDL (robot_state_publisher) refuses a root link with an inertia
             out += ['    <inertial>', f'      <origin xyz="{_vec(com)}" rpy="0 0 0"/>',
                     f'      <mass value="{_f(mass)}"/>',
-                    f'      <inertia ixx="{ixx:.3e}" ixy="0" ixz="0" iyy="{iyy:.3e}" iyz="0" izz="{izz:.3e}"/>',
+                    f'      <inertia ixx="{ixx:.3e}" ixy="0" ixz="0" iyy="{iyy:.3e}" iyz="0" '
+                    f'izz="{izz:.3e}"/>',
                     '    </inertial>']
         for s in shapes:
             origin = f'<origin xyz="{_vec(s.xyz)}" rpy="{_vec(s.rpy)}"/>'
@@ -295,8 +303,8 @@ def claw_finger_boxes(percent_open: float):
         tip_z = CLAW_FINGER_LENGTH - CLAW_TIP_DROP
         for centre, size in (
                 ((0, reflect * CLAW_LATERAL, 0.0615), (0.01, 0.0135, CLAW_FINGER_LENGTH)),
-                ((-0.005 * reflect, -0.003 * reflect, 0.0083), (0.01, CLAW_LATERAL + 0.03275,
-                                                                 0.017)),
+                ((-0.005 * reflect, -0.003 * reflect, 0.0083),
+                 (0.01, CLAW_LATERAL + 0.03275, 0.017)),
                 ((0, reflect * (CLAW_LATERAL - CLAW_TIP_INSET), tip_z), CLAW_TIP)):
             out.append(((centre[0], y0 + centre[1], z0 + centre[2]), size))
     return out
@@ -340,7 +348,8 @@ def _claw(u: Urdf, side):
 def _vacuum(u: Urdf, side):
     u.link(f"{side}_gripper_base", [
         Shape(cylinder(VACUUM_RADIUS, 0.06), (0, 0, 0.03), color=DARK),
-        Shape(cylinder(VACUUM_CUP_RADIUS, 0.02), (0, 0, VACUUM_ENDPOINT - 0.01), color=BLACK),  # cup
+        Shape(cylinder(VACUUM_CUP_RADIUS, 0.02), (0, 0, VACUUM_ENDPOINT - 0.01),
+              color=BLACK),  # cup
     ], mass=0.3, com=(0, 0, 0.04), inertia=(2e-4, 2e-4, 1e-4))
     u.joint(f"{side}_gripper_base_fixed", "fixed", f"{side}_hand", f"{side}_gripper_base")
     u.link(f"{side}_gripper")

@@ -69,7 +69,8 @@ def _demonstrated(path, gripper):
     active = [a for a in ("left", "right") if _closed(a, gripper[a]).any()]
     if len(active) != 1:
         raise InputError(path, None, "", "cannot tell which arm demonstrated (the name has no "
-                                         f"{' or '.join(ACTIONS)}, and {len(active)} grippers acted)")
+                                         f"{' or '.join(ACTIONS)}, and {len(active)} grippers "
+                                         "acted)")
     return active[0], ("roof" if active[0] == "left" else "base")
 
 
@@ -113,8 +114,9 @@ class DemoReplay:
             if arm == "left":
                 sim.robot.reset_arm(arm, q)
                 sim.grippers[arm].reset(float(np.clip(self.demo.gripper[arm][k], 0, 100)))
-                lows.append(min(sim.world.p.getAABB(sim.robot.body, sim.robot.body_link(l))[0][2]
-                                for l in sim.grippers[arm].fingers))
+                lows.append(min(sim.world.p.getAABB(sim.robot.body,
+                                                    sim.robot.body_link(finger))[0][2]
+                                for finger in sim.grippers[arm].fingers))
             else:
                 pos, quat = sim.kinematics[arm].fk(q)
                 axis_z = rotation_matrix(quat)[2, 2]
@@ -134,7 +136,8 @@ class DemoReplay:
             lows = [self._lowest_points(self._window(e)).min() for e in grasps]
             z = min(lows) - CLAW_TABLE_CLEARANCE
         else:
-            z = self._lowest_points(self._window(grasps[0], SUCTION_WINDOW)).min() + SUCTION_PRESS - h
+            lowest = self._lowest_points(self._window(grasps[0], SUCTION_WINDOW)).min()
+            z = lowest + SUCTION_PRESS - h
         return float(z)
 
     def _place_table(self, z):
@@ -142,7 +145,8 @@ class DemoReplay:
         dz = z - self.cell.table.height
         p = self.sim.world.p
         pos, quat = p.getBasePositionAndOrientation(self.sim.world.cell_body)
-        p.resetBasePositionAndOrientation(self.sim.world.cell_body, (pos[0], pos[1], pos[2] + dz), quat)
+        p.resetBasePositionAndOrientation(self.sim.world.cell_body, (pos[0], pos[1], pos[2] + dz),
+                                          quat)
 
     # -- where the object goes ----------------------------------------------------------------
     def grasp_pose(self, event: Event):

@@ -89,8 +89,8 @@ class Robot:
         for name, info in self.joint_info.items():
             if info[2] != pybullet.JOINT_FIXED:
                 # Replace pybullet's default velocity motor by our position servo (below).
-                p.setJointMotorControl2(self.body, self.joint_index[name], pybullet.VELOCITY_CONTROL,
-                                        force=0)
+                p.setJointMotorControl2(self.body, self.joint_index[name],
+                                        pybullet.VELOCITY_CONTROL, force=0)
         for j in self.finger_index:
             p.changeDynamics(self.body, j, lateralFriction=FINGER_FRICTION)
         self.hold_all()
@@ -151,7 +151,8 @@ class Robot:
     def joint_state(self):
         """(names, positions, velocities, efforts) in /robot/joint_states order."""
         s = self.p.getJointStates(self.body, self._published_idx)
-        return (list(self.published_joints), [x[0] for x in s], [x[1] for x in s], [x[3] for x in s])
+        return (list(self.published_joints), [x[0] for x in s], [x[1] for x in s],
+                [x[3] for x in s])
 
     def body_link(self, link) -> int:
         """pybullet link index of the moving link a URDF link was merged into."""
@@ -170,7 +171,8 @@ class Robot:
         return np.array(pos), np.array(quat)
 
     def link_com_pose(self, link):
-        """The inertial frame of the moving link a URDF link belongs to (constraints attach there)."""
+        """The inertial frame of the moving link a URDF link belongs to (constraints attach
+        there)."""
         index = self.body_link(link)
         if index < 0:
             pos, quat = self.p.getBasePositionAndOrientation(self.body)
@@ -196,11 +198,13 @@ def _fixed_frames(urdf_path, moving_links):
         parent = joint.find("parent").get("link")
         children.add(child)
         origin = joint.find("origin")
-        xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
-        rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()]
-        up[child] = (parent, joint.get("type") == "fixed", xyz, pybullet.getQuaternionFromEuler(rpy))
-    links = [l.get("name") for l in robot.findall("link")]
-    root = next(l for l in links if l not in children)
+        attrs = origin.attrib if origin is not None else {}
+        xyz = [float(v) for v in attrs.get("xyz", "0 0 0").split()]
+        rpy = [float(v) for v in attrs.get("rpy", "0 0 0").split()]
+        up[child] = (parent, joint.get("type") == "fixed", xyz,
+                     pybullet.getQuaternionFromEuler(rpy))
+    links = [element.get("name") for element in robot.findall("link")]
+    root = next(name for name in links if name not in children)
     table = {}
     for link in links:
         pos, quat, at = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0), link
@@ -236,7 +240,8 @@ class World:
             raise ValueError(f"unknown renderer {renderer!r} (egl, tiny)")
         self.renderer = renderer
         self.p.setGravity(0, 0, -9.81)
-        self.p.setPhysicsEngineParameter(fixedTimeStep=self.dt, numSolverIterations=solver_iterations,
+        self.p.setPhysicsEngineParameter(fixedTimeStep=self.dt,
+                                         numSolverIterations=solver_iterations,
                                          deterministicOverlappingPairs=1)
         self._tmp = tempfile.mkdtemp(prefix="iropro-sim-")
         self.robot = Robot(self.p, robot_urdf or ROBOT_URDF)
