@@ -52,6 +52,10 @@ catkin_package(
   DEPENDS EIGEN3 OpenCV PCL YAML_CPP)
 
 include_directories(include ${catkin_INCLUDE_DIRS})
+# The system libraries' headers, for every target here (iropro_perception's headers include PCL's
+# and OpenCV's; the tests that link it need them too). Not exported by a target's PUBLIC include
+# paths: catkin_package's DEPENDS hands them to other packages.
+include_directories(SYSTEM ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 
 # C++ components, one folder each under src/ (headers under include/iropro/<component>/).
 foreach(component common planner perception)

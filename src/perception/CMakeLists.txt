@@ -16,7 +16,7 @@ add_library(iropro_perception
   segmentation_image.cpp
   ros_conversion.cpp
   labelled_objects.cpp)
-target_include_directories(iropro_perception SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
+target_include_directories(iropro_perception SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS}
                            ${YAML_CPP_INCLUDE_DIR})
 target_compile_definitions(iropro_perception PUBLIC ${PCL_DEFINITIONS})
 target_link_libraries(iropro_perception iropro_common ${catkin_LIBRARIES} ${PCL_LIBRARIES} ${OpenCV_LIBS}
