@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Every test of iropro: Python unit tests (pytest, no master), C++ unit tests (gtest) and ROS
-# integration tests (rostest), all through ctest (as `catkin_make run_tests` runs them), then the
-# install space (tools/install_check.sh). Ends with one line: `N passed, N failed`.
+# Every test of iropro: the static checks (tools/lint.sh: catkin_lint, flake8, clang-format),
+# Python unit tests (pytest, no master), C++ unit tests (gtest) and ROS integration tests
+# (rostest), all through ctest (as `catkin_make run_tests` runs them), then the install space
+# (tools/install_check.sh). Ends with one line: `N passed, N failed`.
 # Exits non-zero when any test fails. Installs and builds first when needed.
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,6 +12,10 @@ source "$ROOT/tools/env.sh"
 export ROS_HOME; ROS_HOME="$(mktemp -d /tmp/iropro-test-home.XXXXXX)"
 RESULTS="$IROPRO_WS/build/test_results"
 rm -rf "$RESULTS"; mkdir -p "$RESULTS/iropro"
+
+echo "[test] lint (tools/lint.sh: catkin_lint, flake8, clang-format)"
+"$ROOT/tools/lint.sh" --junit "$RESULTS/iropro/lint.xml"
+rc_lint=$?
 
 # GUI tests (rviz, screenshots) draw on a virtual screen with software GL.
 if [ -z "${DISPLAY:-}" ] && command -v Xvfb >/dev/null; then
@@ -34,5 +39,5 @@ echo "[test] summary over $(find "$RESULTS" -name '*.xml' | wc -l) result files"
 python3 "$ROOT/tools/test_summary.py" "$RESULTS"
 rc_sum=$?
 rm -rf "$ROS_HOME"
-if [ $rc_ct != 0 ] || [ $rc_in != 0 ] || [ $rc_sum != 0 ]; then exit 1; fi
+if [ $rc_lint != 0 ] || [ $rc_ct != 0 ] || [ $rc_in != 0 ] || [ $rc_sum != 0 ]; then exit 1; fi
 exit 0
