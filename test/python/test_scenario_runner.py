@@ -261,11 +261,12 @@ def test_summary_table_marks_failures(tmp_path):
 def test_an_expected_refusal_for_another_reason_fails(tmp_path):
     stack = FakeStack(outcome={"q": "no plan"},
                       after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
-    right = SCENARIO.replace("    expect: no plan\n", "    expect: no plan\n    hint: puts a CUBE\n")
+    right = SCENARIO.replace("    expect: no plan\n",
+                             "    expect: no plan\n    hint: puts a CUBE\n")
     (res,), _, _ = run(tmp_path, stack, right, report=False)
     assert res.tasks[1].ok, res.tasks[1].reason
-    wrong = SCENARIO.replace("    expect: no plan\n", "    expect: no plan\n"
-                                                    "    hint: does not reach posA\n")
+    wrong = SCENARIO.replace("    expect: no plan\n",
+                             "    expect: no plan\n    hint: does not reach posA\n")
     stack = FakeStack(outcome={"q": "no plan"},
                       after=[on_pad("b1", "base", "posM"), on_pad("k1", "cube", "posC")])
     (res,), _, _ = run(tmp_path, stack, wrong, report=False)
