@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
+#include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
 
 #include "iropro/perception/labelled_objects.h"
@@ -120,8 +120,7 @@ int main(int argc, char** argv) {
       if (!parseNumbers(argc, argv, k, 6, pose)) return usageError("--camera-pose needs 6 numbers");
       have_pose = true;
     } else if (a == "--transform") {
-      if (!parseNumbers(argc, argv, k, 7, transform))
-        return usageError("--transform needs 7 numbers");
+      if (!parseNumbers(argc, argv, k, 7, transform)) return usageError("--transform needs 7 numbers");
       have_transform = true;
     } else if (a == "--viewpoint") {
       if (!parseNumbers(argc, argv, k, 3, viewpoint)) return usageError("--viewpoint needs 3 numbers");
@@ -163,8 +162,7 @@ int main(int argc, char** argv) {
   for (const auto& s : param_settings) {
     const auto eq = s.find('=');
     if (eq == std::string::npos) return usageError("--param " + s + ": expected NAME=VALUE");
-    if (!setTabletopParam(params, s.substr(0, eq), s.substr(eq + 1), &error))
-      return usageError("--param " + error);
+    if (!setTabletopParam(params, s.substr(0, eq), s.substr(eq + 1), &error)) return usageError("--param " + error);
   }
   if (!validateTabletopParams(params, &error)) return usageError(error);
   const TabletopSegmenter segmenter(params);
@@ -211,14 +209,12 @@ int main(int argc, char** argv) {
   std::string level_message;
   if (have_transform) {
     to_base.translation() = Eigen::Vector3f(transform[0], transform[1], transform[2]);
-    to_base.linear() = Eigen::Quaternionf(static_cast<float>(transform[6]), transform[3],
-                                          transform[4], transform[5])
+    to_base.linear() = Eigen::Quaternionf(static_cast<float>(transform[6]), transform[3], transform[4], transform[5])
                            .normalized()
                            .toRotationMatrix();
   } else if (have_pose) {
     const Eigen::Matrix3f link =
-        (Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitZ()) *
-         Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
+        (Eigen::AngleAxisf(pose[3], Eigen::Vector3f::UnitZ()) * Eigen::AngleAxisf(pose[4], Eigen::Vector3f::UnitY()) *
          Eigen::AngleAxisf(pose[5], Eigen::Vector3f::UnitX()))
             .toRotationMatrix();
     to_base.linear() = link * opticalToLink();
@@ -306,13 +302,11 @@ int main(int argc, char** argv) {
   if (json) {
     std::cout << segmentationToJson(out, object_extras, extra) << std::endl;
   } else {
-    std::printf("%s: %s: %s (%.1f ms)\n", path.c_str(), statusName(out.status),
-                out.message.c_str(), out.seconds * 1e3);
+    std::printf("%s: %s: %s (%.1f ms)\n", path.c_str(), statusName(out.status), out.message.c_str(), out.seconds * 1e3);
     for (std::size_t k = 0; k < out.objects.size(); ++k) {
       const auto& o = out.objects[k];
-      std::printf("  obj%zu: centre (%.3f, %.3f, %.3f) size %.3f x %.3f x %.3f yaw %.2f, %zu points\n",
-                  k + 1, o.box.cx, o.box.cy, o.box.cz, o.box.sx, o.box.sy, o.box.sz, o.box.yaw,
-                  o.indices.size());
+      std::printf("  obj%zu: centre (%.3f, %.3f, %.3f) size %.3f x %.3f x %.3f yaw %.2f, %zu points\n", k + 1, o.box.cx,
+                  o.box.cy, o.box.cz, o.box.sx, o.box.sy, o.box.sz, o.box.yaw, o.indices.size());
     }
   }
   return 0;

@@ -47,28 +47,25 @@ std::string triple(double a, double b, double c) {
 std::string objectToJson(const DetectedObject& o, const std::string& extra) {
   std::ostringstream os;
   os << "{\"center\": " << triple(o.box.cx, o.box.cy, o.box.cz)
-     << ", \"size\": " << triple(o.box.sx, o.box.sy, o.box.sz)
-     << ", \"yaw\": " << jsonNumber(o.box.yaw) << ", \"points\": " << o.indices.size()
-     << ", \"top\": " << jsonNumber(o.top_height) << ", \"bottom\": " << jsonNumber(o.bottom_height)
-     << ", \"supported_by\": " << o.supported_by;
+     << ", \"size\": " << triple(o.box.sx, o.box.sy, o.box.sz) << ", \"yaw\": " << jsonNumber(o.box.yaw)
+     << ", \"points\": " << o.indices.size() << ", \"top\": " << jsonNumber(o.top_height)
+     << ", \"bottom\": " << jsonNumber(o.bottom_height) << ", \"supported_by\": " << o.supported_by;
   if (o.has_color) os << ", \"color\": " << triple(o.r, o.g, o.b);
   os << extra << "}";
   return os.str();
 }
 
-std::string segmentationToJson(const SegmentationOutput& out,
-                               const std::vector<std::string>& object_extras,
+std::string segmentationToJson(const SegmentationOutput& out, const std::vector<std::string>& object_extras,
                                const std::string& extra_members) {
   std::ostringstream os;
-  os << "{\"status\": " << jsonString(statusName(out.status))
-     << ", \"message\": " << jsonString(out.message) << ", \"table\": ";
+  os << "{\"status\": " << jsonString(statusName(out.status)) << ", \"message\": " << jsonString(out.message)
+     << ", \"table\": ";
   if (out.has_table) {
     const TableModel& t = out.table;
     os << "{\"center\": " << triple(t.extent.cx, t.extent.cy, t.extent.cz)
-       << ", \"size\": " << triple(t.extent.sx, t.extent.sy, 0.0)
-       << ", \"yaw\": " << jsonNumber(t.extent.yaw)
-       << ", \"normal\": " << triple(t.normal.x(), t.normal.y(), t.normal.z())
-       << ", \"points\": " << t.inlier_count << "}";
+       << ", \"size\": " << triple(t.extent.sx, t.extent.sy, 0.0) << ", \"yaw\": " << jsonNumber(t.extent.yaw)
+       << ", \"normal\": " << triple(t.normal.x(), t.normal.y(), t.normal.z()) << ", \"points\": " << t.inlier_count
+       << "}";
   } else {
     os << "null";
   }
@@ -77,8 +74,8 @@ std::string segmentationToJson(const SegmentationOutput& out,
     if (k) os << ", ";
     os << objectToJson(out.objects[k], k < object_extras.size() ? object_extras[k] : "");
   }
-  os << "], \"seconds\": " << jsonNumber(out.seconds)
-     << ", \"cpu_seconds\": " << jsonNumber(out.cpu_seconds) << ", \"stages\": {";
+  os << "], \"seconds\": " << jsonNumber(out.seconds) << ", \"cpu_seconds\": " << jsonNumber(out.cpu_seconds)
+     << ", \"stages\": {";
   for (std::size_t k = 0; k < out.stages.size(); ++k) {
     if (k) os << ", ";
     os << jsonString(out.stages[k].first) << ": " << jsonNumber(out.stages[k].second);

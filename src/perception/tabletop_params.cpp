@@ -59,8 +59,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
       integer("cluster_max_points", &P::cluster_max_points, "larger clusters are not objects"),
       integer("patch_block_pixels", &P::patch_block_pixels, "patch tile size, organized clouds"),
       dbl("patch_cell_size", &P::patch_cell_size, "patch cell size, unorganized clouds, metres"),
-      dbl("concavity_tolerance_deg", &P::concavity_tolerance_deg,
-          "concave connections flatter than this still join"),
+      dbl("concavity_tolerance_deg", &P::concavity_tolerance_deg, "concave connections flatter than this still join"),
       boolean("smoothness_check", &P::smoothness_check, "split patches offset along their normals"),
       dbl("smoothness_threshold", &P::smoothness_threshold, "slack of the smoothness check"),
       boolean("sanity_check", &P::sanity_check, "LCCP's sanity criterion"),
@@ -92,8 +91,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
   return list;
 }
 
-bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value,
-                      std::string* error) {
+bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value, std::string* error) {
   for (const auto& info : tabletopParamList()) {
     if (name != info.name) continue;
     const char* begin = value.c_str();
@@ -126,9 +124,7 @@ bool setTabletopParam(TabletopParams& params, const std::string& name, const std
           return false;
         }
         return true;
-      case ParamInfo::STRING:
-        params.*info.s = value;
-        return true;
+      case ParamInfo::STRING: params.*info.s = value; return true;
     }
   }
   if (error) *error = name + ": no such parameter";
@@ -163,13 +159,10 @@ bool validateTabletopParams(const TabletopParams& p, std::string* error) {
       positive("plane_inlier_distance", p.plane_inlier_distance) &&
       positive("plane_refine_distance", p.plane_refine_distance) &&
       positive("plane_sample_stride", p.plane_sample_stride) &&
-      positive("plane_max_iterations", p.plane_max_iterations) &&
-      positive("table_min_points", p.table_min_points) &&
-      positive("cluster_tolerance", p.cluster_tolerance) &&
-      atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
+      positive("plane_max_iterations", p.plane_max_iterations) && positive("table_min_points", p.table_min_points) &&
+      positive("cluster_tolerance", p.cluster_tolerance) && atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
       atLeast("k_factor", p.k_factor, 0) && atLeast("min_segment_patches", p.min_segment_patches, 0) &&
-      atLeast("box_trim_fraction", p.box_trim_fraction, 0) &&
-      atLeast("reference_width", p.reference_width, 0) &&
+      atLeast("box_trim_fraction", p.box_trim_fraction, 0) && atLeast("reference_width", p.reference_width, 0) &&
       positive("patch_cell_size", p.patch_cell_size) &&
       (p.clustering == "convex" || p.clustering == "euclidean" || p.clustering == "auto" ||
        (os << "clustering must be convex, euclidean or auto, got '" << p.clustering << "'", false));

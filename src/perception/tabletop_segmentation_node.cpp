@@ -10,7 +10,6 @@
 #include <mutex>
 #include <string>
 
-#include <Eigen/Geometry>
 #include <pcl/console/print.h>
 #include <pcl_conversions/pcl_conversions.h>
 #include <ros/ros.h>
@@ -19,6 +18,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <Eigen/Geometry>
 
 #include <iropro/Segment.h>
 #include <iropro/SegmentationResult.h>
@@ -39,10 +39,22 @@ bool readParams(const ros::NodeHandle& pnh, TabletopParams& params, std::string*
     bool ok = false;
     const char* expected = "";
     switch (info.kind) {
-      case ParamInfo::DOUBLE: ok = pnh.getParam(info.name, params.*info.d); expected = "a number"; break;
-      case ParamInfo::INT: ok = pnh.getParam(info.name, params.*info.i); expected = "an integer"; break;
-      case ParamInfo::BOOL: ok = pnh.getParam(info.name, params.*info.b); expected = "true or false"; break;
-      case ParamInfo::STRING: ok = pnh.getParam(info.name, params.*info.s); expected = "a string"; break;
+      case ParamInfo::DOUBLE:
+        ok = pnh.getParam(info.name, params.*info.d);
+        expected = "a number";
+        break;
+      case ParamInfo::INT:
+        ok = pnh.getParam(info.name, params.*info.i);
+        expected = "an integer";
+        break;
+      case ParamInfo::BOOL:
+        ok = pnh.getParam(info.name, params.*info.b);
+        expected = "true or false";
+        break;
+      case ParamInfo::STRING:
+        ok = pnh.getParam(info.name, params.*info.s);
+        expected = "a string";
+        break;
     }
     if (!ok) {
       *error = pnh.resolveName(info.name) + ": expected " + expected;
@@ -57,9 +69,9 @@ bool readParams(const ros::NodeHandle& pnh, TabletopParams& params, std::string*
 bool checkLayout(const sensor_msgs::PointCloud2& msg, std::string* why) {
   if (msg.point_step == 0 || msg.row_step < static_cast<std::uint64_t>(msg.width) * msg.point_step ||
       msg.data.size() < static_cast<std::uint64_t>(msg.row_step) * msg.height) {
-    *why = "malformed cloud: " + std::to_string(msg.data.size()) + " bytes of data for " +
-           std::to_string(msg.width) + " x " + std::to_string(msg.height) + " points of " +
-           std::to_string(msg.point_step) + " bytes (row_step " + std::to_string(msg.row_step) + ")";
+    *why = "malformed cloud: " + std::to_string(msg.data.size()) + " bytes of data for " + std::to_string(msg.width) +
+           " x " + std::to_string(msg.height) + " points of " + std::to_string(msg.point_step) + " bytes (row_step " +
+           std::to_string(msg.row_step) + ")";
     return false;
   }
   for (const char* name : {"x", "y", "z"}) {
@@ -103,19 +115,21 @@ class TabletopSegmentationNode {
     pnh_.param("continuous", continuous_, false);
     pnh_.param("continuous_period", continuous_period_, 0.5);
     if (tf_timeout_ < 0 || wait_timeout_ <= 0 || continuous_period_ < 0) {
-      ROS_FATAL("tabletop_segmentation: tf_timeout must be >= 0, wait_timeout > 0 and "
-                "continuous_period >= 0 (got %.3f, %.3f, %.3f)",
-                tf_timeout_, wait_timeout_, continuous_period_);
+      ROS_FATAL(
+          "tabletop_segmentation: tf_timeout must be >= 0, wait_timeout > 0 and "
+          "continuous_period >= 0 (got %.3f, %.3f, %.3f)",
+          tf_timeout_, wait_timeout_, continuous_period_);
       return false;
     }
     result_pub_ = pnh_.advertise<SegmentationResult>("result", 1, /*latch=*/true);
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
     cloud_sub_ = pnh_.subscribe("cloud", 1, &TabletopSegmentationNode::onCloud, this);
     service_ = pnh_.advertiseService("segment", &TabletopSegmentationNode::onSegment, this);
-    ROS_INFO("tabletop_segmentation: listening on %s, results in %s (%s clustering, table >= %d "
-             "points, objects %d-%d points)",
-             cloud_sub_.getTopic().c_str(), target_frame_.c_str(), params.clustering.c_str(),
-             params.table_min_points, params.cluster_min_points, params.cluster_max_points);
+    ROS_INFO(
+        "tabletop_segmentation: listening on %s, results in %s (%s clustering, table >= %d "
+        "points, objects %d-%d points)",
+        cloud_sub_.getTopic().c_str(), target_frame_.c_str(), params.clustering.c_str(), params.table_min_points,
+        params.cluster_min_points, params.cluster_max_points);
     return true;
   }
 
@@ -151,8 +165,8 @@ class TabletopSegmentationNode {
       res.result.header.frame_id = target_frame_;
       res.result.header.stamp = ros::Time::now();
       res.result.status = SegmentationResult::NO_CLOUD;
-      res.result.message = "no " + std::string(fresh_cloud_ ? "new " : "") + "cloud on " +
-                           cloud_sub_.getTopic() + " within " + std::to_string(timeout) + " s";
+      res.result.message = "no " + std::string(fresh_cloud_ ? "new " : "") + "cloud on " + cloud_sub_.getTopic() +
+                           " within " + std::to_string(timeout) + " s";
       res.result.table.pose.pose.orientation.w = 1.0;
       ROS_WARN("tabletop_segmentation: %s", res.result.message.c_str());
       publish(res.result);
@@ -181,12 +195,12 @@ class TabletopSegmentationNode {
     Eigen::Isometry3f to_target = Eigen::Isometry3f::Identity();
     if (msg.header.frame_id != target_frame_) {
       try {
-        const auto tf = tf_buffer_.lookupTransform(target_frame_, msg.header.frame_id,
-                                                   msg.header.stamp, ros::Duration(tf_timeout_));
+        const auto tf = tf_buffer_.lookupTransform(target_frame_, msg.header.frame_id, msg.header.stamp,
+                                                   ros::Duration(tf_timeout_));
         to_target = tf2::transformToEigen(tf).cast<float>();
       } catch (const tf2::TransformException& e) {
-        return fail(Status::TF_ERROR, "cannot transform the cloud from '" + msg.header.frame_id +
-                                          "' to '" + target_frame_ + "': " + e.what());
+        return fail(Status::TF_ERROR, "cannot transform the cloud from '" + msg.header.frame_id + "' to '" +
+                                          target_frame_ + "': " + e.what());
       }
     }
     // The one copy of the frame: the message is shared with other subscribers.

@@ -8,7 +8,6 @@
 #include <sstream>
 #include <stdexcept>
 
-
 #include "iropro/perception/horizontal_plane_finder.h"
 #include "iropro/perception/object_grouping.h"
 #include "iropro/perception/segment_refinement.h"
@@ -61,8 +60,8 @@ class StageClock {
   double cpu_start_, cpu_last_;
 };
 
-std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0,
-                   double e = 0, double f = 0, double g = 0) {
+std::string format(const char* fmt, double a, double b = 0, double c = 0, double d = 0, double e = 0, double f = 0,
+                   double g = 0) {
   char buf[256];
   std::snprintf(buf, sizeof(buf), fmt, a, b, c, d, e, f, g);
   return buf;
@@ -84,8 +83,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   // frame `reference_width` wide; an organized cloud of another size (a 320x240 simulated
   // camera) gets them scaled to its pixel count and spacing.
   TabletopParams scaled = params_;
-  if (params_.reference_width > 0 && cloud.isOrganized() &&
-      static_cast<int>(cloud.width) != params_.reference_width) {
+  if (params_.reference_width > 0 && cloud.isOrganized() && static_cast<int>(cloud.width) != params_.reference_width) {
     const double s = static_cast<double>(cloud.width) / params_.reference_width;
     auto count = [&](int n) { return std::max(1, static_cast<int>(std::lround(n * s * s))); };
     scaled.table_min_points = count(params_.table_min_points);
@@ -133,11 +131,10 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   cloud.sensor_orientation_ = Eigen::Quaternionf(rotation * cloud.sensor_orientation_);
   clock.mark("crop");
   if (cropped.empty()) {
-    return finish(Status::NO_VALID_POINTS,
-                  format("none of the %.0f points is finite and inside the crop box "
-                         "x [%.2f, %.2f] y [%.2f, %.2f] z [%.2f, %.2f] of base",
-                         static_cast<double>(cloud.size()), p.crop_x_min, p.crop_x_max,
-                         p.crop_y_min, p.crop_y_max, p.crop_z_min, p.crop_z_max));
+    return finish(Status::NO_VALID_POINTS, format("none of the %.0f points is finite and inside the crop box "
+                                                  "x [%.2f, %.2f] y [%.2f, %.2f] z [%.2f, %.2f] of base",
+                                                  static_cast<double>(cloud.size()), p.crop_x_min, p.crop_x_max,
+                                                  p.crop_y_min, p.crop_y_max, p.crop_z_min, p.crop_z_max));
   }
 
   // 3. The table plane.
@@ -168,8 +165,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
 
   const std::string table_text =
       format("table at z=%.3f (%.0f points, %.2f x %.2f m)", out.table.extent.cz,
-             static_cast<double>(out.table.inlier_count), out.table.extent.sx,
-             out.table.extent.sy);
+             static_cast<double>(out.table.inlier_count), out.table.extent.sx, out.table.extent.sy);
   if (above.empty()) return finish(Status::NO_OBJECTS, table_text + ", nothing on it");
 
   // 5. Objects.
@@ -177,8 +173,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   // has one (its sensor); an unorganized one only if its sensor origin is above the table (a
   // cloud saved in a world frame often carries the origin as its "sensor").
   const bool viewpoint_above = out.table.heightOf(viewpoint) > 0.1f;
-  const bool convex = p.clustering == "convex" ||
-                      (p.clustering == "auto" && (cloud.isOrganized() || viewpoint_above));
+  const bool convex = p.clustering == "convex" || (p.clustering == "auto" && (cloud.isOrganized() || viewpoint_above));
   std::vector<pcl::Indices> groups;
   if (convex) {
     PatchGraph graph;
@@ -204,8 +199,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     clock.mark("patches");
     ConvexPatchGrouper grouper;
     grouper.setConcavityTolerance(static_cast<float>(p.concavity_tolerance_deg));
-    grouper.setSmoothnessCheck(p.smoothness_check, patch_size,
-                               static_cast<float>(p.smoothness_threshold));
+    grouper.setSmoothnessCheck(p.smoothness_check, patch_size, static_cast<float>(p.smoothness_threshold));
     grouper.setSanityCheck(p.sanity_check);
     grouper.setKFactor(p.k_factor);
     grouper.setUsePclLccp(p.use_pcl_lccp);
@@ -289,9 +283,8 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   // Left to right as the robot sees the table (+y is its left), so names are stable.
   std::vector<std::size_t> order(out.objects.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return out.objects[a].box.cy > out.objects[b].box.cy;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return out.objects[a].box.cy > out.objects[b].box.cy; });
   std::vector<int> new_index(order.size());
   std::vector<DetectedObject> sorted;
   sorted.reserve(order.size());
@@ -305,11 +298,10 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   clock.mark("boxes");
 
   std::ostringstream summary;
-  summary << table_text << ", " << out.objects.size() << " object"
-          << (out.objects.size() == 1 ? "" : "s");
+  summary << table_text << ", " << out.objects.size() << " object" << (out.objects.size() == 1 ? "" : "s");
   if (too_small || too_large) {
-    summary << " (ignored: " << too_small << " clusters under " << p.cluster_min_points
-            << " points, " << too_large << " over " << p.cluster_max_points << ")";
+    summary << " (ignored: " << too_small << " clusters under " << p.cluster_min_points << " points, " << too_large
+            << " over " << p.cluster_max_points << ")";
   }
   if (out.objects.empty()) return finish(Status::NO_OBJECTS, summary.str());
   return finish(Status::OK, summary.str());

@@ -47,8 +47,7 @@ double footprintOverlap(const UprightBox& a, const UprightBox& b) {
   return cv::contourArea(hull);
 }
 
-DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& indices,
-                                     const TableModel& table) const {
+DetectedObject UprightBoxFitter::fit(const Cloud& cloud, const pcl::Indices& indices, const TableModel& table) const {
   DetectedObject obj;
   obj.indices = indices;
   const std::size_t n = indices.size();
@@ -164,8 +163,8 @@ void growUnder(DetectedObject& lower, const UprightBox& upper, float tolerance) 
     // Only a supporter seen as a sliver (under half the upper's extent) is taken to be hidden;
     // one seen wide is seen whole, and the upper one overhangs it.
     if (2.0f * half >= 0.5f * (hi - lo)) continue;
-    const bool out_low = lo < -half - tolerance, out_high = hi > half + tolerance;
-    if (out_low == out_high) continue;      // inside, or overhanging both sides
+    const bool out_low = lo<-half - tolerance, out_high = hi> half + tolerance;
+    if (out_low == out_high) continue;  // inside, or overhanging both sides
     const float new_lo = out_low ? lo : -half, new_hi = out_high ? hi : half;
     (a == 0 ? b.sx : b.sy) = new_hi - new_lo;
     shift += axis[a] * (0.5f * (new_lo + new_hi));
@@ -176,8 +175,7 @@ void growUnder(DetectedObject& lower, const UprightBox& upper, float tolerance) 
 
 }  // namespace
 
-bool FreeSpaceUnderTest::seesUnder(const Cloud& cloud, const DetectedObject& object,
-                                   const TableModel& table) const {
+bool FreeSpaceUnderTest::seesUnder(const Cloud& cloud, const DetectedObject& object, const TableModel& table) const {
   if (!cloud.isOrganized() || object.indices.empty() || object.bottom_height <= 0.0f) return false;
   const int width = static_cast<int>(cloud.width), height = static_cast<int>(cloud.height);
   std::vector<pcl::index_t> own(object.indices.begin(), object.indices.end());
@@ -221,9 +219,8 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
   // Lowest first, so a supporter's own bottom is settled before anything rests on it.
   std::vector<std::size_t> order(objects.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return objects[a].bottom_height < objects[b].bottom_height;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return objects[a].bottom_height < objects[b].bottom_height; });
   for (const std::size_t k : order) {
     DetectedObject& upper = objects[k];
     upper.supported_by = -1;
@@ -246,8 +243,8 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
       const double smaller = std::min(area, lower.box.sx * lower.box.sy);
       const double overlap = footprintOverlap(upper.box, lower.box);
       const bool in_contact = std::fabs(lower.top_height - upper.bottom_height) <= contact_;
-      const bool under = smaller > 0 && (overlap >= min_overlap_ * smaller ||
-                                         (in_contact && overlap >= 0.05 * smaller));
+      const bool under =
+          smaller > 0 && (overlap >= min_overlap_ * smaller || (in_contact && overlap >= 0.05 * smaller));
       const bool floating = seen_under && k < seen_under->size() && (*seen_under)[k];
       const bool sliver = floating || std::min(std::min(lower.box.sx, lower.box.sy),
                                                std::min(upper.box.sx, upper.box.sy)) < kSliverWidth;
@@ -261,8 +258,7 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
     const float bottom = best >= 0 ? best_top : 0.0f;
     upper.supported_by = best;
     upper.bottom_height = bottom;
-    const double surface =
-        table.surfaceZ(static_cast<float>(upper.box.cx), static_cast<float>(upper.box.cy));
+    const double surface = table.surfaceZ(static_cast<float>(upper.box.cx), static_cast<float>(upper.box.cy));
     upper.box.cz = surface + 0.5 * (upper.top_height + bottom);
     upper.box.sz = upper.top_height - bottom;
   }

@@ -104,7 +104,8 @@ int main(int argc, char** argv) {
       if (a == "-o") domain_path = v;
       else if (a == "-f") problem_path = v;
       else if (a == "--plan-file") plan_path = v;
-      else if (a == "-t" && !parseNumber(v, time_limit)) return usageError("-t needs a number of seconds, got " + std::string(v));
+      else if (a == "-t" && !parseNumber(v, time_limit))
+        return usageError("-t needs a number of seconds, got " + std::string(v));
       else if (a == "-m" && (!parseNumber(v, memory_mb) || memory_mb < 1))
         return usageError("-m needs a number of MB (at least 1), got " + std::string(v));
     } else if (a == "-q") {
@@ -175,11 +176,11 @@ int main(int argc, char** argv) {
     }
   }
   if (!quiet)
-    std::printf("time: %.2f ms parsing, %.2f ms grounding, %.2f ms searching, %.2f ms in all; "
-                "%llu states evaluated, %llu expanded; peak memory %.1f MB\n",
-                r.parse_seconds * 1e3, r.ground_seconds * 1e3, r.search_seconds * 1e3, r.seconds * 1e3,
-                (unsigned long long)r.search.evaluated, (unsigned long long)r.search.expanded,
-                SearchLimits::peakResidentMb());
+    std::printf(
+        "time: %.2f ms parsing, %.2f ms grounding, %.2f ms searching, %.2f ms in all; "
+        "%llu states evaluated, %llu expanded; peak memory %.1f MB\n",
+        r.parse_seconds * 1e3, r.ground_seconds * 1e3, r.search_seconds * 1e3, r.seconds * 1e3,
+        (unsigned long long)r.search.evaluated, (unsigned long long)r.search.expanded, SearchLimits::peakResidentMb());
   std::fflush(stdout);
   switch (r.outcome) {
     case PlanOutcome::kPlanFound:

@@ -87,10 +87,8 @@ bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, Plann
       r.search.add(astar.statistics());
       r.search.initial_h = astar.statistics().initial_h;
       char what[160];
-      if (e.kind() == LimitExceeded::kTime)
-        std::snprintf(what, sizeof what, "its time budget of %.3g s", budget);
-      else
-        std::snprintf(what, sizeof what, "its memory budget of %zu MB", memory);
+      if (e.kind() == LimitExceeded::kTime) std::snprintf(what, sizeof what, "its time budget of %.3g s", budget);
+      else std::snprintf(what, sizeof what, "its memory budget of %zu MB", memory);
       stopped = "no shortest plan proved: " + astar.name() + " used up " + what + " after " +
                 std::to_string(astar.statistics().expanded) + " expansions (a shortest plan has at least " +
                 std::to_string(astar.lowerBound()) + " steps); the plan comes from the satisficing search " +
@@ -252,7 +250,8 @@ PlannerResult Planner::solve(std::string_view domain_text, const std::string& do
     r.outcome = e.kind() == LimitExceeded::kTime ? PlanOutcome::kTimeLimit : PlanOutcome::kMemoryLimit;
     r.steps.clear();
     char limit[64];
-    if (e.kind() == LimitExceeded::kTime) std::snprintf(limit, sizeof limit, "time limit of %g s", options_.time_limit_s);
+    if (e.kind() == LimitExceeded::kTime)
+      std::snprintf(limit, sizeof limit, "time limit of %g s", options_.time_limit_s);
     else std::snprintf(limit, sizeof limit, "memory limit of %zu MB", options_.memory_limit_mb);
     r.message = std::string(limit) + " reached during " + stage;
   } catch (const std::bad_alloc&) {

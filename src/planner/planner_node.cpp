@@ -53,8 +53,7 @@ class PlannerService {
     res.seconds = r.seconds;
     res.expanded_states = r.search.expanded;
     res.optimal = r.optimal;
-    if (r.outcome == PlanOutcome::kParseError)
-      ROS_WARN("planner: %s", r.message.c_str());
+    if (r.outcome == PlanOutcome::kParseError) ROS_WARN("planner: %s", r.message.c_str());
     else
       ROS_INFO("planner: %s (%s, %.1f ms, %llu states expanded)", outcomeName(r.outcome), r.message.c_str(),
                r.seconds * 1e3, (unsigned long long)r.search.expanded);

@@ -13,8 +13,7 @@ StateRegistry::StateRegistry(int num_facts) : words_(std::max(1, stateWords(num_
 
 StateWord* StateRegistry::slotFor(uint32_t id) {
   const size_t block = id >> kBlockShift;
-  if (block >= blocks_.size())
-    blocks_.emplace_back(new StateWord[size_t(kBlockMask + 1) * size_t(words_)]);
+  if (block >= blocks_.size()) blocks_.emplace_back(new StateWord[size_t(kBlockMask + 1) * size_t(words_)]);
   return blocks_[block].get() + size_t(id & kBlockMask) * size_t(words_);
 }
 

@@ -28,9 +28,7 @@ SegmentationOutput run(Cloud cloud, const TabletopParams& params = TabletopParam
   return TabletopSegmenter(params).segment(cloud, PinholeCamera().opticalToBase());
 }
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 std::string writeTemp(const std::string& text) {
   char name[] = "/tmp/iropro-perception-test-XXXXXX";
@@ -235,8 +233,7 @@ TEST(Params, ShippedFilesLoad) {
   for (const char* name : {"perception_mosd.yaml", "perception_sparse_zup.yaml"}) {
     TabletopParams p;
     std::string error;
-    EXPECT_TRUE(loadTabletopParamsFile(std::string(IROPRO_CONFIG_DIR) + "/" + name, p, &error))
-        << error;
+    EXPECT_TRUE(loadTabletopParamsFile(std::string(IROPRO_CONFIG_DIR) + "/" + name, p, &error)) << error;
   }
 }
 

@@ -25,9 +25,9 @@ std::string describe(const SegmentationOutput& out) {
   std::ostringstream os;
   os << statusName(out.status) << ": " << out.message << "\n";
   for (const auto& o : out.objects)
-    os << "  centre (" << o.box.cx << ", " << o.box.cy << ", " << o.box.cz << ") size " << o.box.sx
-       << " x " << o.box.sy << " x " << o.box.sz << " yaw " << o.box.yaw << ", "
-       << o.indices.size() << " points, on " << o.supported_by << "\n";
+    os << "  centre (" << o.box.cx << ", " << o.box.cy << ", " << o.box.cz << ") size " << o.box.sx << " x " << o.box.sy
+       << " x " << o.box.sz << " yaw " << o.box.yaw << ", " << o.indices.size() << " points, on " << o.supported_by
+       << "\n";
   return os.str();
 }
 
@@ -100,8 +100,7 @@ TEST(SyntheticScenes, QuarterResolutionCamera) {
 TEST(SyntheticScenes, QuarterResolutionHouse) {
   const PinholeCamera cam = PinholeCamera::scaled(320, 240);
   const float x = 0.70f, y = 0.05f;
-  const std::vector<SceneBox> truth = {baseBlock(x, y, 0.0f), cube(x, y, 0.0f, -0.14f),
-                                       roof(x, y, 0.0f, -0.09f)};
+  const std::vector<SceneBox> truth = {baseBlock(x, y, 0.0f), cube(x, y, 0.0f, -0.14f), roof(x, y, 0.0f, -0.09f)};
   Cloud cloud = renderScene(truth, SceneTable(), cam);
   const SegmentationOutput out = TabletopSegmenter().segment(cloud, cam.opticalToBase());
   ASSERT_EQ(out.objects.size(), 3u) << describe(out);
@@ -115,8 +114,7 @@ TEST(SyntheticScenes, HouseStackedOnPositionB) {
   // top but for a strip in front, so the cube's depth is only known to reach under the roof.
   const PinholeCamera cam;
   const float x = 0.70f, y = 0.05f;
-  const std::vector<SceneBox> truth = {baseBlock(x, y, 0.0f), cube(x, y, 0.0f, -0.14f),
-                                       roof(x, y, 0.0f, -0.09f)};
+  const std::vector<SceneBox> truth = {baseBlock(x, y, 0.0f), cube(x, y, 0.0f, -0.14f), roof(x, y, 0.0f, -0.09f)};
   Cloud cloud = renderScene(truth, SceneTable(), cam);
   const SegmentationOutput out = TabletopSegmenter().segment(cloud, cam.opticalToBase());
   ASSERT_EQ(out.objects.size(), 3u) << describe(out);

@@ -172,9 +172,10 @@ std::string gripper(int n) {
 
 TEST(AdmissibleHeuristics, ValuesCheckedByHand) {
   // Corridor l0 - l1 - l2 - l3: three walks, and both heuristics see all three.
-  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3) (:init (at l0) "
-                               "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l3 l2)) "
-                               "(:goal (and (at l3))))";
+  const std::string corridor =
+      "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3) (:init (at l0) "
+      "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l3 l2)) "
+      "(:goal (and (at l3))))";
   Grounded c = groundTexts(kCorridor, corridor);
   std::vector<StateWord> s = initialState(*c.task);
   EXPECT_EQ(HMaxHeuristic(*c.task).evaluate(s.data()), 3);
@@ -221,8 +222,8 @@ TEST(OptimalSearch, MatchesBreadthFirstOnGeneratedTabletopTasks) {
           spec.cubes_on_cubes = towers;
           spec.seed = seed * 1000u + uint32_t(objects * 10 + positions) + (towers ? 7u : 0u);
           const std::string problem = TabletopTask(spec).problem();
-          const int shortest =
-              expectOptimal(domain, problem, std::to_string(objects) + " objects, " + std::to_string(positions) +
+          const int shortest = expectOptimal(domain, problem,
+                                             std::to_string(objects) + " objects, " + std::to_string(positions) +
                                                  " positions" + (towers ? ", cubes on cubes" : "") + ", seed " +
                                                  std::to_string(spec.seed) + ":\n" + problem);
           longest = std::max(longest, shortest);
@@ -242,8 +243,8 @@ TEST(OptimalSearch, MatchesBreadthFirstOnSmallIpcTasks) {
                       {"hanoi/domain.pddl", "hanoi/pfile1.pddl"},
                       {"logistics00/domain.pddl", "logistics00/probLOGISTICS-4-0.pddl"},
                       {"miconic/domain.pddl", "miconic/s1-0.pddl"}})
-    EXPECT_GE(expectOptimal(readFile(dataPath(std::string("ipc/") + d)), readFile(dataPath(std::string("ipc/") + p)), p),
-              1);
+    EXPECT_GE(
+        expectOptimal(readFile(dataPath(std::string("ipc/") + d)), readFile(dataPath(std::string("ipc/") + p)), p), 1);
 }
 
 TEST(OptimalSearch, SameTaskTextSamePlan) {
@@ -305,8 +306,9 @@ TEST(OptimalSearch, FallsBackToTheSatisficingSearchWhenItsBudgetRunsOut) {
 }
 
 TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
-  const std::string done = "(define (problem c) (:domain corridor) (:objects l0 l1) (:init (at l0) (next l0 l1)) "
-                           "(:goal (and (at l0))))";
+  const std::string done =
+      "(define (problem c) (:domain corridor) (:objects l0 l1) (:init (at l0) (next l0 l1)) "
+      "(:goal (and (at l0))))";
   PlannerResult r = solveChecked(kCorridor, done, optimalOptions());
   EXPECT_EQ(r.outcome, PlanOutcome::kEmptyPlan);
   EXPECT_TRUE(r.optimal);

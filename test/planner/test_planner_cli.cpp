@@ -95,7 +95,8 @@ TEST_F(CliTest, EmptyPlanExitsZeroWithAnEmptyPlanFile) {
 }
 
 TEST_F(CliTest, InputErrorsExitOne) {
-  const std::string bad = write("bad.pddl", "(define (problem b) (:domain iRoPro)\n  (:objects x - sphere) (:goal (clear x)))");
+  const std::string bad =
+      write("bad.pddl", "(define (problem b) (:domain iRoPro)\n  (:objects x - sphere) (:goal (clear x)))");
   CliRun r = ff("-o " + thesis("domain") + " -f " + bad);
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find(bad + ":2:17: error: unknown type 'sphere'"), std::string::npos) << r.out;

@@ -50,8 +50,8 @@ struct TabletopParams {
   bool smoothness_check = false;
   double smoothness_threshold = 0.1;
   bool sanity_check = false;
-  int k_factor = 0;                // PCL LCCP only
-  bool use_pcl_lccp = false;       // PCL's LCCPSegmentation instead of the same criteria inline
+  int k_factor = 0;           // PCL LCCP only
+  bool use_pcl_lccp = false;  // PCL's LCCPSegmentation instead of the same criteria inline
   int min_segment_patches = 2;
   // Chromaticity difference that separates touching patches (0 = colour unused): the work
   // cell's blocks are plain red, blue and green; printed boxes would fall apart with it.
@@ -95,8 +95,7 @@ struct ParamInfo {
 const std::vector<ParamInfo>& tabletopParamList();
 // Sets one parameter from text ("0.02", "true", "convex"). False with a message saying what is
 // wrong with which name on bad input.
-bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value,
-                      std::string* error);
+bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value, std::string* error);
 // Checks ranges and relations (min < max, known clustering); the message names the parameter.
 bool validateTabletopParams(const TabletopParams& params, std::string* error);
 
@@ -109,8 +108,7 @@ class TabletopSegmenter {
 
   // Moves `cloud` into the base frame in place (its only copy is the caller's: a 640x480 frame
   // is not duplicated), then segments it. cloud.sensor_origin_ (cloud frame) is the viewpoint.
-  SegmentationOutput segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
-                             bool has_color = true) const;
+  SegmentationOutput segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base, bool has_color = true) const;
 
  private:
   TabletopParams params_;

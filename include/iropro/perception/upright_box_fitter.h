@@ -62,7 +62,7 @@ class SupportResolver {
 // lets the camera see into it (a cube on a base block, under its 1.3 cm overhang).
 class FreeSpaceUnderTest {
  public:
-  void setSearchPixels(int n) { pixels_ = n; }   // how far from the foot to look (default 4)
+  void setSearchPixels(int n) { pixels_ = n; }  // how far from the foot to look (default 4)
   bool seesUnder(const Cloud& cloud, const DetectedObject& object, const TableModel& table) const;
 
  private:

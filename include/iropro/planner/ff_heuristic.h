@@ -36,9 +36,9 @@ class FFHeuristic : public Heuristic {
   // The hot per-evaluation data of an operator or fact in one place (one cache line holds four
   // of either): the graph construction touches each of them a few times.
   struct OpNode {
-    uint32_t stamp;     // == stamp_: counter and level are valid for this evaluation
-    int32_t level;      // layer at which all preconditions are reached
-    int16_t counter;    // preconditions not yet reached
+    uint32_t stamp;   // == stamp_: counter and level are valid for this evaluation
+    int32_t level;    // layer at which all preconditions are reached
+    int16_t counter;  // preconditions not yet reached
     int16_t num_pre;
     int32_t add_begin;  // adds: add_data_[add_begin .. next operator's add_begin)
   };
