@@ -60,13 +60,14 @@ def run_planner(args, domain, problem, time_limit, memory_mb):
     """One run: wall seconds, peak RSS (MB), exit code, plan text (or None), last output line."""
     with tempfile.TemporaryDirectory(prefix="iropro-bench-") as tmp:
         plan_file = os.path.join(tmp, "plan")
-        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(time_limit), "-m", str(memory_mb),
-               "--plan-file", plan_file]
+        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(time_limit),
+               "-m", str(memory_mb), "--plan-file", plan_file]
         out_path = os.path.join(tmp, "out")
         with open(out_path, "wb") as out:
             t0 = time.perf_counter()
             p = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
-            killer = threading.Timer(time_limit + 15, p.kill)  # the planner stops itself; this is a backstop
+            # the planner stops itself; this is a backstop
+            killer = threading.Timer(time_limit + 15, p.kill)
             killer.start()
             _, status, ru = os.wait4(p.pid, 0)
             wall = time.perf_counter() - t0
@@ -77,8 +78,8 @@ def run_planner(args, domain, problem, time_limit, memory_mb):
         # Peak memory as the planner reports it (its VmHWM). ru_maxrss of a child forked from this
         # Python would include Python's own pages, which Linux carries over exec.
         rss = ru.ru_maxrss / 1024.0
-        for l in lines:
-            m = re.match(r"peak memory: (\d+) kB", l)
+        for line in lines:
+            m = re.match(r"peak memory: (\d+) kB", line)
             if m:
                 rss = int(m.group(1)) / 1024.0
         plan = None
@@ -100,9 +101,11 @@ def run_comparator(args, name, domain, problem, time_limit, memory_mb):
         shutil.copyfile(problem, p)
         plan_file = os.path.join(tmp, "plan")
         if name == "fd":
-            driver = os.path.join(venv, "lib", f"python{sys.version_info.major}.{sys.version_info.minor}",
-                                  "site-packages", "up_fast_downward", "downward", "fast-downward.py")
-            cmd = [os.path.join(venv, "bin", "python"), driver, "--alias", "lama-first", "--plan-file", plan_file, d, p]
+            python = f"python{sys.version_info.major}.{sys.version_info.minor}"
+            driver = os.path.join(venv, "lib", python, "site-packages", "up_fast_downward",
+                                  "downward", "fast-downward.py")
+            cmd = [os.path.join(venv, "bin", "python"), driver, "--alias", "lama-first",
+                   "--plan-file", plan_file, d, p]
         else:
             cmd = [os.path.join(venv, "bin", "pyperplan"), "-H", "hff", "-s", "gbf", d, p]
             plan_file = p + ".soln"
@@ -113,7 +116,8 @@ def run_comparator(args, name, domain, problem, time_limit, memory_mb):
         def limit():
             resource.setrlimit(resource.RLIMIT_AS, (memory_mb << 20, memory_mb << 20))
         t0 = time.perf_counter()
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp, preexec_fn=limit)
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp,
+                                preexec_fn=limit)
         try:
             proc.wait(timeout=time_limit)
         except subprocess.TimeoutExpired:
@@ -129,7 +133,8 @@ def run_comparator(args, name, domain, problem, time_limit, memory_mb):
         plan = None
         if wall < time_limit and os.path.exists(plan_file):
             with open(plan_file) as f:
-                plan = "\n".join(l for l in f.read().splitlines() if l.strip().startswith("("))
+                plan = "\n".join(line for line in f.read().splitlines()
+                                 if line.strip().startswith("("))
         return wall, rss, plan
 
 
@@ -138,7 +143,8 @@ def validate(args, domain, problem, plan):
         f.write(plan)
         path = f.name
     try:
-        r = subprocess.run([args.validator, domain, problem, path], capture_output=True, text=True, timeout=120)
+        r = subprocess.run([args.validator, domain, problem, path], capture_output=True, text=True,
+                           timeout=120)
         return r.returncode == 0, r.stdout.strip()
     finally:
         os.unlink(path)
@@ -147,7 +153,8 @@ def validate(args, domain, problem, plan):
 def bench_domain(args, pool, name):
     folder = os.path.join(args.pddl_dir, name)
     domain = os.path.join(folder, "domain.pddl")
-    problems = sorted((f for f in os.listdir(folder) if f.endswith(".pddl") and f != "domain.pddl"), key=natural_key)
+    problems = sorted((f for f in os.listdir(folder) if f.endswith(".pddl") and f != "domain.pddl"),
+                      key=natural_key)
     first = args.first
     results = {}
     if args.baseline_set:
@@ -160,16 +167,18 @@ def bench_domain(args, pool, name):
         r = run_planner(args, domain, os.path.join(folder, p), args.time, args.memory)
         wall, rss, rc, plan, line = r
         if wall < 1.0 and args.repeat_fast > 1:
-            # Sub-second times are at the mercy of the shared machine: take the median of a few runs.
-            walls = [wall] + [run_planner(args, domain, os.path.join(folder, p), args.time, args.memory)[0]
+            # Sub-second times are at the mercy of the shared machine: the median of a few runs.
+            walls = [wall] + [run_planner(args, domain, os.path.join(folder, p), args.time,
+                                          args.memory)[0]
                               for _ in range(args.repeat_fast - 1)]
             wall = median(walls)
         valid, why = (None, "")
         if plan is not None:
             valid, why = validate(args, domain, os.path.join(folder, p), plan)
-        return dict(problem=p, wall=wall, rss=rss, rc=rc, solved=rc == 0 and valid is True, valid=valid,
-                    why=why, length=(len([l for l in plan.splitlines() if l.strip().startswith("(")]) if plan else None),
-                    line=line)
+        length = (len([s for s in plan.splitlines() if s.strip().startswith("(")])
+                  if plan else None)
+        return dict(problem=p, wall=wall, rss=rss, rc=rc, solved=rc == 0 and valid is True,
+                    valid=valid, why=why, length=length, line=line)
 
     # The first ten in parallel, then in pairs, applying the stop rule in order.
     for p, fut in [(p, pool.submit(job, p)) for p in problems[:first]]:
@@ -193,15 +202,17 @@ def bench_domain(args, pool, name):
     rows = [results[p] for p in order]
     for name in args.comparators:
         def cjob(p, name=name):
-            wall, rss, plan = run_comparator(args, name, domain, os.path.join(folder, p), args.time, args.memory)
+            wall, rss, plan = run_comparator(args, name, domain, os.path.join(folder, p), args.time,
+                                             args.memory)
             ok = plan is not None and validate(args, domain, os.path.join(folder, p), plan)[0]
             return p, dict(wall=wall, rss=rss, solved=ok, planned=plan is not None)
         for p, res in [f.result() for f in [pool.submit(cjob, r["problem"]) for r in rows]]:
             results[p][name] = res
     for r in rows:
         mark = "ok " if r["solved"] else ("BAD" if r["valid"] is False else "-- ")
-        print(f"  {mark} {name:24s} {r['problem']:28s} rc={r['rc']} {r['wall']:8.3f}s {r['rss']:7.1f} MB "
-              f"{r['line'][:70]}{'  ' + r['why'] if r['valid'] is False else ''}", flush=True)
+        print(f"  {mark} {name:24s} {r['problem']:28s} rc={r['rc']} {r['wall']:8.3f}s "
+              f"{r['rss']:7.1f} MB {r['line'][:70]}"
+              f"{'  ' + r['why'] if r['valid'] is False else ''}", flush=True)
     return rows
 
 
@@ -239,22 +250,27 @@ def thesis_times(args):
         valid = None
         if plan is not None:
             valid, _ = validate(args, domain, problem, plan)
-        outcome = {0: "plan", 2: "unsolvable (proved)", 1: "input error", 3: "limit"}.get(rc, f"rc {rc}")
-        steps = len([l for l in plan.splitlines() if l.strip()]) if plan is not None else None
+        outcome = {0: "plan", 2: "unsolvable (proved)", 1: "input error",
+                   3: "limit"}.get(rc, f"rc {rc}")
+        steps = len([s for s in plan.splitlines() if s.strip()]) if plan is not None else None
         rows.append((name, outcome, steps, valid, median(walls) * 1000, max(walls) * 1000, rss))
     return rows
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--pddl-dir", default=default_pddl_dir())
-    ap.add_argument("--planner", default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_ff"))
-    ap.add_argument("--validator", default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_validate_plan"))
+    devel_bin = os.path.join(ROOT, "ws", "devel", "lib", "iropro")
+    ap.add_argument("--planner", default=os.path.join(devel_bin, "iropro_ff"))
+    ap.add_argument("--validator", default=os.path.join(devel_bin, "iropro_validate_plan"))
     ap.add_argument("--time", type=float, default=60.0, help="seconds per problem")
     ap.add_argument("--memory", type=int, default=4096, help="MB per problem")
-    ap.add_argument("--jobs", type=int, default=2, help="problems run in parallel (at most 2 on this machine)")
+    ap.add_argument("--jobs", type=int, default=2,
+                    help="problems run in parallel (at most 2 on this machine)")
     ap.add_argument("--first", type=int, default=10, help="problems always run per domain")
-    ap.add_argument("--quick", action="store_true", help="3 problems per domain, 10 s each, no larger ones")
+    ap.add_argument("--quick", action="store_true",
+                    help="3 problems per domain, 10 s each, no larger ones")
     ap.add_argument("--domains", nargs="*", help="only these domains")
     ap.add_argument("--baseline-set", action="store_true",
                     help="run exactly the 199 problems of baseline.csv instead of the sample rule")
@@ -263,25 +279,30 @@ def main():
                     help="runs of each problem solved in under 1 s; the median wall time counts")
     ap.add_argument("--comparators", nargs="*", default=[], choices=["fd", "pyperplan"],
                     help="also run these on every task (venv from bench/setup_comparators.sh)")
-    ap.add_argument("--comparator-venv", default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
-    ap.add_argument("--csv", help="write per-problem rows here (default bench/out/planner-<time>.csv)")
+    ap.add_argument("--comparator-venv",
+                    default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
+    ap.add_argument("--csv",
+                    help="write per-problem rows here (default bench/out/planner-<time>.csv)")
     args = ap.parse_args()
     if args.quick:
         args.first, args.time = 3, min(args.time, 10.0)
     if args.comparators and not os.path.isdir(args.comparator_venv):
-        sys.exit(f"bench/planner.py: no comparator venv at {args.comparator_venv}; run bench/setup_comparators.sh")
+        sys.exit(f"bench/planner.py: no comparator venv at {args.comparator_venv}; "
+                 "run bench/setup_comparators.sh")
     for tool in (args.planner, args.validator):
         if not os.access(tool, os.X_OK):
             sys.exit(f"bench/planner.py: {tool} is missing; build first (tools/build.sh)")
     if not os.path.isdir(args.pddl_dir):
         sys.exit(f"bench/planner.py: no benchmark folder {args.pddl_dir} (use --pddl-dir)")
-    domains = sorted(d for d in os.listdir(args.pddl_dir) if os.path.isfile(os.path.join(args.pddl_dir, d, "domain.pddl")))
+    domains = sorted(d for d in os.listdir(args.pddl_dir)
+                     if os.path.isfile(os.path.join(args.pddl_dir, d, "domain.pddl")))
     if args.domains:
         domains = [d for d in domains if d in args.domains]
     load0 = os.getloadavg()
     started = datetime.datetime.now()
-    print(f"iropro_ff benchmark, {started:%Y-%m-%d %H:%M}: {args.time:g} s and {args.memory} MB per problem, "
-          f"{args.jobs} in parallel, load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}", flush=True)
+    print(f"iropro_ff benchmark, {started:%Y-%m-%d %H:%M}: {args.time:g} s and {args.memory} MB "
+          f"per problem, {args.jobs} in parallel, load average at start "
+          f"{load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}", flush=True)
     base = load_baseline(args.pddl_dir)
     ff = base.get("ff", {})
     args.baseline_ff = ff
@@ -293,12 +314,14 @@ def main():
 
     # Per-domain table.
     sample = "the 199 tasks of baseline.csv" if args.baseline_set else (
-        "first 3 per domain (--quick)" if args.quick else "first ten per domain, then larger until 3 failures in a row")
-    lines = ["", f"Sample: {sample}. FF (issue): FF 2.3's solved/tasks on the issue's sample. baseline.csv: of the "
-             "tasks run here that baseline.csv also has, how many we / FF solved. Time and memory ratios: ours / FF per "
-             "task, over the tasks both solved (median; the memory column also gives the largest ratio).", "",
-             "| domain | solved / tasks | FF (issue) | baseline.csv: ours / FF / tasks | invalid | median time ratio | "
-             "median s ours / FF | median memory ratio | max memory ratio |",
+        "first 3 per domain (--quick)" if args.quick
+        else "first ten per domain, then larger until 3 failures in a row")
+    lines = ["", f"Sample: {sample}. FF (issue): FF 2.3's solved/tasks on the issue's sample. "
+             "baseline.csv: of the tasks run here that baseline.csv also has, how many we / FF "
+             "solved. Time and memory ratios: ours / FF per task, over the tasks both solved "
+             "(median; the memory column also gives the largest ratio).", "",
+             "| domain | solved / tasks | FF (issue) | baseline.csv: ours / FF / tasks | invalid | "
+             "median time ratio | median s ours / FF | median memory ratio | max memory ratio |",
              "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     tot_s = tot_t = tot_ff_s = tot_ff_t = tot_bad = 0
     tot_bo = tot_bf = tot_bt = 0
@@ -312,8 +335,8 @@ def main():
         b_ours = b_ff = b_tasks = 0
         for r in rows:
             b = ff.get((d, r["problem"]))
-            csv_rows.append([d, r["problem"], int(r["solved"]), r["valid"], r["length"], f"{r['wall']:.4f}",
-                             f"{r['rss']:.1f}", r["rc"]])
+            csv_rows.append([d, r["problem"], int(r["solved"]), r["valid"], r["length"],
+                             f"{r['wall']:.4f}", f"{r['rss']:.1f}", r["rc"]])
             if b:
                 b_tasks += 1
                 b_ours += int(r["solved"])
@@ -334,26 +357,33 @@ def main():
             tot_ff_s += fs
             tot_ff_t += ft
         ff_txt = f"{fs}/{ft}" if fs is not None else "-"
-        verdict = "" if fs is None or solved >= fs or args.baseline_set or args.quick else " (fewer)"
+        verdict = ("" if fs is None or solved >= fs or args.baseline_set or args.quick
+                   else " (fewer)")
         tot_bo += b_ours
         tot_bf += b_ff
         tot_bt += b_tasks
-        lines.append(f"| {d} | {solved}/{len(rows)}{verdict} | {ff_txt} | {b_ours} / {b_ff} / {b_tasks} | {bad} | "
+        lines.append(f"| {d} | {solved}/{len(rows)}{verdict} | {ff_txt} | "
+                     f"{b_ours} / {b_ff} / {b_tasks} | {bad} | "
                      f"{fmt(median(ratios))} | "
-                     f"{fmt(median(ours_t), '{:.3f}')} / {fmt(median(ff_t), '{:.3f}')} | {fmt(median(mem))} | "
+                     f"{fmt(median(ours_t), '{:.3f}')} / {fmt(median(ff_t), '{:.3f}')} | "
+                     f"{fmt(median(mem))} | "
                      f"{fmt(max(mem) if mem else None)} |")
-    lines.append(f"| **all** | **{tot_s}/{tot_t}** | **{tot_ff_s}/{tot_ff_t}** | **{tot_bo} / {tot_bf} / {tot_bt}** | "
-                 f"{tot_bad} | **{fmt(median(all_ratios))}** ({len(all_ratios)} tasks) | | **{fmt(median(all_mem))}** | "
+    lines.append(f"| **all** | **{tot_s}/{tot_t}** | **{tot_ff_s}/{tot_ff_t}** | "
+                 f"**{tot_bo} / {tot_bf} / {tot_bt}** | "
+                 f"{tot_bad} | **{fmt(median(all_ratios))}** ({len(all_ratios)} tasks) | | "
+                 f"**{fmt(median(all_mem))}** | "
                  f"{fmt(max(all_mem) if all_mem else None)} |")
     print("\n".join(lines))
 
     if args.comparators:
         lines.append("")
-        lines.append("Comparators, side by side on the same tasks and limits (fd = Fast Downward lama-first from "
-                     "up-fast-downward, times include its Python driver and translator; pyperplan = gbf with hff). "
+        lines.append("Comparators, side by side on the same tasks and limits (fd = Fast Downward "
+                     "lama-first from up-fast-downward, times include its Python driver and "
+                     "translator; pyperplan = gbf with hff). "
                      "Time ratio: ours / theirs per task both solved, median.")
         lines.append("")
-        head = "| domain | ours |" + "".join(f" {c} solved | ours / {c} time |" for c in args.comparators)
+        head = "| domain | ours |" + "".join(f" {c} solved | ours / {c} time |"
+                                             for c in args.comparators)
         lines.append(head)
         lines.append("| --- | ---: |" + " ---: | ---: |" * len(args.comparators))
         agg = {c: [] for c in args.comparators}
@@ -364,32 +394,38 @@ def main():
             for c in args.comparators:
                 solved = sum(1 for r in rows if r.get(c, {}).get("solved"))
                 tot[c] += solved
-                ratios = [r["wall"] / r[c]["wall"] for r in rows if r["solved"] and r.get(c, {}).get("solved")]
+                ratios = [r["wall"] / r[c]["wall"] for r in rows
+                          if r["solved"] and r.get(c, {}).get("solved")]
                 agg[c] += ratios
                 cells += f" {solved}/{len(rows)} | {fmt(median(ratios), '{:.3f}')} |"
             lines.append(cells)
         cells = f"| **all** | **{tot_s}/{tot_t}** |"
         for c in args.comparators:
-            cells += f" **{tot[c]}/{tot_t}** | **{fmt(median(agg[c]), '{:.3f}')}** ({len(agg[c])} tasks) |"
+            cells += (f" **{tot[c]}/{tot_t}** | **{fmt(median(agg[c]), '{:.3f}')}** "
+                      f"({len(agg[c])} tasks) |")
         lines.append(cells)
         print("\n".join(lines[-(len(domains) + 5):]))
 
     th = thesis_times(args)
-    tl = ["", f"Thesis problems through the CLI (test/data/thesis, {args.thesis_runs} runs each, wall time of the "
-          "whole process):", "",
-          "| problem | outcome | steps | valid | median ms | max ms | peak MB |", "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
+    tl = ["", f"Thesis problems through the CLI (test/data/thesis, {args.thesis_runs} runs each, "
+          "wall time of the whole process):", "",
+          "| problem | outcome | steps | valid | median ms | max ms | peak MB |",
+          "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
     for name, outcome, steps, valid, med, mx, rss in th:
-        tl.append(f"| {name} | {outcome} | {fmt(steps, '{}')} | {'-' if valid is None else ('yes' if valid else 'NO')} | "
+        said = "-" if valid is None else ("yes" if valid else "NO")
+        tl.append(f"| {name} | {outcome} | {fmt(steps, '{}')} | {said} | "
                   f"{med:.1f} | {mx:.1f} | {rss:.1f} |")
     tl.append("")
-    tl.append(f"Load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at the end {load1[0]:.2f} "
-              f"{load1[1]:.2f} {load1[2]:.2f} (2 cores); {datetime.datetime.now() - started} in all.")
+    tl.append(f"Load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at the end "
+              f"{load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} (2 cores); "
+              f"{datetime.datetime.now() - started} in all.")
     print("\n".join(tl))
     out = args.csv or os.path.join(ROOT, "bench", "out", f"planner-{started:%Y%m%d-%H%M}.csv")
     os.makedirs(os.path.dirname(out), exist_ok=True)
     with open(out, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["domain", "problem", "solved", "valid", "plan_length", "wall_seconds", "peak_rss_mb", "exit_code"])
+        w.writerow(["domain", "problem", "solved", "valid", "plan_length", "wall_seconds",
+                    "peak_rss_mb", "exit_code"])
         w.writerows(csv_rows)
     with open(out[:-4] + ".md", "w") as f:
         f.write("\n".join(lines + tl) + "\n")
