@@ -7,4 +7,4 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${1:-$ROOT/bench/out/comparators-venv}"
 [ -x "$VENV/bin/python" ] || /usr/bin/python3 -m venv "$VENV"
 "$VENV/bin/pip" install -q --disable-pip-version-check pyperplan==2.1 up-fast-downward==1.0.0
-"$VENV/bin/python" -c "import pyperplan, up_fast_downward; print('comparators ready in $VENV')"
+"$VENV/bin/python" -c "import glob, pyperplan; assert glob.glob(\"$VENV/lib/python3*/site-packages/up_fast_downward/downward/fast-downward.py\"); print(\"comparators ready in $VENV\")"

@@ -5,22 +5,6 @@
 namespace iropro {
 namespace planner {
 
-void GreedyBestFirstSearch::BucketQueue::push(int key, Entry e) {
-  const size_t k = size_t(key);
-  if (k >= buckets_.size()) buckets_.resize(k + 1);
-  buckets_[k].push_back(e);
-  if (size_ == 0 || k < min_) min_ = k;
-  ++size_;
-}
-
-GreedyBestFirstSearch::Entry GreedyBestFirstSearch::BucketQueue::pop() {
-  while (buckets_[min_].empty()) ++min_;
-  Entry e = buckets_[min_].front();
-  buckets_[min_].pop_front();
-  --size_;
-  return e;
-}
-
 GreedyBestFirstSearch::GreedyBestFirstSearch(const GroundTask& task, Heuristic& heuristic, SearchLimits& limits)
     : SearchEngine(task, heuristic, limits), registry_(task.numFacts()), successors_(task) {
   helpful_mark_.assign(size_t(task.numOperators()), 0);
@@ -64,6 +48,7 @@ SearchStatus GreedyBestFirstSearch::search() {
   std::vector<StateWord> init = initialState(task_);
   scratch_.assign(init.size(), 0);
   registry_.insert(init.data());
+  heuristic_.reachedInitialState(0, init.data());
   parent_.assign(1, 0);
   via_.assign(1, -1);
   if (satisfiesGoal(task_, init.data())) return SearchStatus::kSolved;
@@ -76,7 +61,7 @@ SearchStatus GreedyBestFirstSearch::search() {
   expand(0, h, best_h);
   while (!open_all_.empty() || !open_helpful_.empty()) {
     // Alternate: take from the list with the fewer turns (the helpful one gets boosts).
-    BucketQueue* q;
+    BucketQueue<Entry>* q;
     if (open_helpful_.empty()) q = &open_all_;
     else if (open_all_.empty()) q = &open_helpful_;
     else q = priority_helpful_ <= priority_all_ ? &open_helpful_ : &open_all_;
@@ -88,6 +73,7 @@ SearchStatus GreedyBestFirstSearch::search() {
     if (!fresh) continue;
     parent_.push_back(e.parent);
     via_.push_back(e.op);
+    heuristic_.reachedState(e.parent, e.op, id, scratch_.data());
     if (satisfiesGoal(task_, scratch_.data())) {
       extractPlan(id);
       return SearchStatus::kSolved;

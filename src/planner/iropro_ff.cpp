@@ -37,6 +37,8 @@ const char* kUsage =
     "  --optimal-heuristic lmcut|hmax   admissible heuristic of the optimal search (default lmcut)\n"
     "search variants (for experiments; the defaults are FF's):\n"
     "  --no-ehc           skip enforced hill-climbing, run the complete search only\n"
+    "  --complete gbfs|lama  the complete search: greedy best-first on h_FF (gbfs), or lazy\n"
+    "                     greedy search on h_FF + landmark count with preferred operators (lama)\n"
     "  --ehc-all          enforced hill-climbing over all operators, not only helpful ones\n"
     "  --no-agd           no added-goal-deletion pruning in enforced hill-climbing\n"
     "  --no-agenda        no goal agenda: enforced hill-climbing on the whole goal at once\n"
@@ -109,6 +111,11 @@ int main(int argc, char** argv) {
         return usageError("-m needs a number of MB (at least 1), got " + std::string(v));
     } else if (a == "-q") {
       quiet = true;
+    } else if (a == "--complete") {
+      const std::string v = i + 1 < argc ? argv[++i] : "";
+      if (v == "gbfs") variants.complete_search = PlannerOptions::CompleteSearch::kGreedyFF;
+      else if (v == "lama") variants.complete_search = PlannerOptions::CompleteSearch::kLandmarks;
+      else return usageError("--complete needs gbfs or lama, got '" + v + "'");
     } else if (a == "--no-ehc") {
       variants.enforced_hill_climbing = false;
     } else if (a == "--ehc-all") {

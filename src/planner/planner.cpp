@@ -14,6 +14,9 @@
 #include "iropro/planner/ff_heuristic.h"
 #include "iropro/planner/goal_agenda.h"
 #include "iropro/planner/greedy_best_first_search.h"
+#include "iropro/planner/landmark_count_heuristic.h"
+#include "iropro/planner/landmark_graph.h"
+#include "iropro/planner/lazy_multi_queue_search.h"
 #include "iropro/planner/pddl_parser.h"
 
 namespace iropro {
@@ -151,19 +154,30 @@ void Planner::search(const std::shared_ptr<const GroundTask>& task, SearchLimits
     }
     report("switching to the complete search");
   }
-  GreedyBestFirstSearch gbfs(*task, h, limits);
-  gbfs.setProgressCallback(progress_);
+  std::unique_ptr<SearchEngine> complete;
+  std::shared_ptr<LandmarkGraph> landmarks;
+  std::unique_ptr<LandmarkCountHeuristic> lm_count;
+  if (options_.complete_search == PlannerOptions::CompleteSearch::kLandmarks) {
+    landmarks = std::make_shared<LandmarkGraph>(*task, &limits);
+    report("landmarks: " + std::to_string(landmarks->size()) + " facts, " + std::to_string(landmarks->orderings()) +
+           " orderings");
+    lm_count = std::make_unique<LandmarkCountHeuristic>(*task, landmarks);
+    complete = std::make_unique<LazyMultiQueueSearch>(*task, std::vector<Heuristic*>{&h, lm_count.get()}, limits);
+  } else {
+    complete = std::make_unique<GreedyBestFirstSearch>(*task, h, limits);
+  }
+  complete->setProgressCallback(progress_);
   SearchStatus st;
   try {
-    st = gbfs.search();
+    st = complete->search();
   } catch (...) {
-    finish(gbfs);
+    finish(*complete);
     throw;
   }
-  finish(gbfs);
-  r.solved_by = gbfs.name();
+  finish(*complete);
+  r.solved_by = complete->name();
   if (st == SearchStatus::kSolved) {
-    adopt(gbfs.plan());
+    adopt(complete->plan());
     return;
   }
   r.outcome = PlanOutcome::kUnsolvable;

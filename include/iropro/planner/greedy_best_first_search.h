@@ -6,9 +6,9 @@
 // one with every successor and one with those reached by a helpful operator; the helpful list gets
 // `preferred_boost` extra turns whenever the best h so far improves.
 #include <cstdint>
-#include <deque>
 #include <vector>
 
+#include "iropro/planner/bucket_queue.h"
 #include "iropro/planner/search_engine.h"
 #include "iropro/planner/state_registry.h"
 #include "iropro/planner/successor_generator.h"
@@ -31,21 +31,6 @@ class GreedyBestFirstSearch : public SearchEngine {
     uint32_t parent;
     int op;
   };
-  /// FIFO buckets by h. Deques, not vectors: an open list can hold hundreds of millions of
-  /// entries, and a vector doubling at that size needs twice the memory for a moment.
-  class BucketQueue {
-   public:
-    void push(int key, Entry e);
-    bool empty() const { return size_ == 0; }
-    Entry pop();
-    size_t size() const { return size_; }
-
-   private:
-    std::vector<std::deque<Entry>> buckets_;
-    size_t min_ = 0;
-    size_t size_ = 0;
-  };
-
   void expand(uint32_t id, int h, int& best_h);
   void extractPlan(uint32_t goal_id);
 
@@ -55,7 +40,7 @@ class GreedyBestFirstSearch : public SearchEngine {
   SuccessorGenerator successors_;
   std::vector<uint32_t> parent_;
   std::vector<int> via_;
-  BucketQueue open_all_, open_helpful_;
+  BucketQueue<Entry> open_all_, open_helpful_;
   int priority_all_ = 0, priority_helpful_ = 0;
   std::vector<int> applicable_;
   std::vector<uint32_t> helpful_mark_;

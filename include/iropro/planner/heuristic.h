@@ -2,6 +2,7 @@
 // What a search asks of a state evaluator: an estimate of the distance to the goal, or "dead end"
 // when the goal cannot be reached from the state at all, plus (optionally) the operators it
 // considers helpful there. Searches hold a Heuristic&, so evaluators are swappable.
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -24,6 +25,12 @@ class Heuristic {
   /// task's own goal until called.
   virtual void setGoal(const std::vector<int>& goal_facts) = 0;
   virtual std::string name() const = 0;
+
+  /// Path-dependent heuristics (the landmark count) keep data per search state: a search tells
+  /// them, before evaluating a state, how it was reached. State ids are the search's own (dense,
+  /// from 0 for the initial state). Path-independent heuristics ignore both calls.
+  virtual void reachedInitialState(uint32_t /*id*/, const StateWord* /*state*/) {}
+  virtual void reachedState(uint32_t /*parent*/, int /*op*/, uint32_t /*id*/, const StateWord* /*state*/) {}
 
  private:
   std::vector<int> none_;

@@ -43,6 +43,10 @@ struct PlannerOptions {
   bool goal_agenda = true;           ///< EHC reaches ordered groups of goals one after another
   uint64_t plateau_limit = 20000;    ///< EHC hands over after a plateau this large (0 = never)
   bool best_first_fallback = true;   ///< the complete search after EHC gives up
+  /// The complete search: greedy best-first on h_FF (FF's), or LAMA's lazy greedy search on h_FF
+  /// and the landmark count with preferred operators.
+  enum class CompleteSearch { kGreedyFF, kLandmarks };
+  CompleteSearch complete_search = CompleteSearch::kGreedyFF;
   /// A shortest plan: A* with an admissible heuristic first; when it runs out of its budget the
   /// satisficing search above takes over (PlannerResult::optimal says which one answered).
   bool optimal = false;
