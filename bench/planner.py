@@ -1,52 +1,71 @@
 #!/usr/bin/env python3
-"""Benchmark of iropro_ff against FF 2.3's figures: coverage, time and memory per domain.
+"""The planner's benchmark: every iropro_ff configuration side by side with FF 2.3 and Fast
+Downward, on the shared IPC sample and on generated tabletop families, in one run.
 
-Sample rule (the issue's): per domain, the problems in natural name order; the first ten are
-always run, then larger ones until the planner fails three times in a row. Each run gets a time
-and memory limit (60 s, 4096 MB by default); at most --jobs runs go in parallel. Every plan is
-checked with our own validator (iropro_validate_plan). The thesis problems (test/data/thesis) are
-run through the CLI too, several times each, to report their wall time.
+    bench/planner.py                          # both sets, every configuration, 60 s / 4096 MB
+    bench/planner.py --sets tabletop --configs default lama --comparators fd
+    bench/planner.py --quick                  # 2 tasks per IPC domain, 10 s: a smoke run
 
-Comparisons with FF use the issue's coverage figures, and FF's per-problem times and peak memory
-from BASELINE.md's baseline.csv (a 199-task subset: only the overlap is compared, and the table
-says how many problems that was).
+Run it with the venv's python ($IROPRO_VENV/bin/python, which has matplotlib for the plot).
 
-    bench/planner.py                    # the full sample, 60 s / 4096 MB per problem
-    bench/planner.py --quick            # 3 problems per domain, 10 s each: a smoke run
-    bench/planner.py --domains blocks gripper --time 10
+Sets. `ipc`: the 199 tasks of ../shared/pddl/baseline.csv (per domain the first ten problems
+plus the three largest FF solves), the set whose FF 2.3, LAMA and BFWS figures BASELINE.md
+gives. `tabletop`: bench/tabletop_families.py (towers of 4..12 cubes on the thesis's four
+positions, several towers at once, Hanoi-style stack moves, blocks worlds of four stacks), 32
+tasks of growing size. Both sets are split into what took part in choosing the default
+configuration ("tuning") and what did not ("held out"); every table gives both.
+
+Comparators. `fd`: Fast Downward's lama-first, run here (bench/setup_comparators.sh installs
+up-fast-downward into its own venv). FF 2.3 cannot be run on this machine: no Debian package
+exists and PyPI's only build (up-ff 0.0.0) is a macOS arm64 binary; its figures come from
+baseline.csv (measured on this kind of machine, 60 s and 4 GiB, two runs in parallel) and are
+labelled "ff-2.3 (stored)", as are the stored LAMA figures, "lama (stored)". Tabletop tasks have
+no stored figures: there FD is the live comparator.
+
+Every plan of every planner is checked by tools/validate_plan.py (its own PDDL reader, nothing
+shared with the planner); an invalid plan counts as unsolved and is listed. Times are wall
+seconds of the whole process; memory is the peak resident set (iropro_ff reports its own VmHWM,
+the others are measured by GNU time). Results go to OUT/results.csv (re-runs skip what is there
+with --resume), the tables to stdout and OUT/tables.md, the plot of cost against objects to
+docs/img/planner_tabletop.png.
 """
+from __future__ import annotations
+
 import argparse
 import csv
-import datetime
+import glob
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import tabletop_families  # noqa: E402
+import validate_plan  # noqa: E402
 
-# FF 2.3 on this machine, from the issue: solved / tasks of the same sample rule.
-FF_FIGURES = {
-    "miconic": (140, 140), "freecell": (67, 70), "logistics98": (25, 25), "logistics00": (18, 18),
-    "rovers": (27, 30), "satellite": (24, 26), "mprime": (24, 25), "blocks": (21, 25),
-    "depot": (12, 12), "gripper": (10, 10), "zenotravel": (10, 10), "tidybot-sat11-strips": (6, 10),
-    "driverlog": (5, 8), "barman-sat14-strips": (0, 3), "childsnack-sat14-strips": (0, 3),
-    "hanoi": (0, 3),
+# iropro_ff configurations: name -> extra command-line switches. "default" is what the core
+# and a bare `iropro_ff` run.
+CONFIGS = {
+    "default": [],
+    "ff": ["--search", "ff"],              # FF's strategy: EHC, then greedy best-first on h_FF
+    "gbfs": ["--search", "gbfs"],          # greedy best-first on h_FF alone
+    "lama": ["--search", "lama"],          # lazy greedy search on h_FF + landmark count
+    "ehc-lama": ["--search", "ehc-lama"],  # EHC, then the lazy landmark search
 }
-THESIS = ["swap", "blocks-world-task2", "blocks-world-task34", "house"]
-
-
-def natural_key(name):
-    return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", name)]
+# IPC domains that took part in choosing the default; the rest are held out.
+TUNING_DOMAINS = {"barman-sat14-strips", "blocks", "childsnack-sat14-strips", "depot", "driverlog",
+                  "freecell", "gripper", "hanoi"}
+STORED = {"ff-2.3 (stored)": "ff", "lama (stored)": "fd-lama-first"}
 
 
 def default_pddl_dir():
-    """../shared/pddl from the repository, or from one of its parents (a worktree sits deeper)."""
     d = ROOT
     for _ in range(4):
         cand = os.path.join(os.path.dirname(d), "shared", "pddl")
@@ -56,166 +75,159 @@ def default_pddl_dir():
     return os.path.join(os.path.dirname(ROOT), "shared", "pddl")
 
 
-def run_planner(args, domain, problem, time_limit, memory_mb):
-    """One run: wall seconds, peak RSS (MB), exit code, plan text (or None), last output line."""
+def natural_key(name):
+    return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", name)]
+
+
+# --------------------------------------------------------------------------------------------
+# Tasks
+# --------------------------------------------------------------------------------------------
+def ipc_tasks(pddl_dir, domains=None, quick=False):
+    """(set, group, task, objects, domain path, problem path, tuning?) from baseline.csv."""
+    rows = []
+    with open(os.path.join(pddl_dir, "baseline.csv")) as f:
+        seen = set()
+        for r in csv.DictReader(f):
+            key = (r["domain"], r["problem"])
+            if key in seen or (domains and r["domain"] not in domains):
+                continue
+            seen.add(key)
+            rows.append(key)
+    rows.sort(key=lambda k: (k[0], natural_key(k[1])))
+    if quick:
+        per = {}
+        rows = [k for k in rows if per.setdefault(k[0], []).append(k) or len(per[k[0]]) <= 2]
+    return [("ipc", d, p, None, os.path.join(pddl_dir, d, "domain.pddl"), os.path.join(pddl_dir, d, p),
+             d in TUNING_DOMAINS) for d, p in rows]
+
+
+def tabletop_tasks(out_dir, families=None):
+    folder = os.path.join(out_dir, "tabletop")
+    rows = tabletop_families.write(folder)
+    domain = os.path.join(folder, "domain.pddl")
+    return [("tabletop", fam, name, n, domain, path, fam in tabletop_families.TUNING)
+            for fam, name, n, path in rows if not families or fam in families]
+
+
+def stored_figures(pddl_dir):
+    out = {}
+    with open(os.path.join(pddl_dir, "baseline.csv")) as f:
+        for r in csv.DictReader(f):
+            out[(r["planner"], r["domain"], r["problem"])] = r
+    return out
+
+
+# --------------------------------------------------------------------------------------------
+# Running
+# --------------------------------------------------------------------------------------------
+def plan_steps(text):
+    return [l for l in text.splitlines() if l.strip().startswith("(")]
+
+
+def check(domain, problem, plan):
+    with open(domain) as f:
+        d = f.read()
+    with open(problem) as f:
+        p = f.read()
+    try:
+        r = validate_plan.validate(d, p, plan)
+    except validate_plan.InputError as exc:
+        return False, f"validator: {exc}"
+    return r.valid, r.message
+
+
+def timed(cmd, cwd, time_limit, memory_mb):
+    """Runs cmd under GNU time: wall seconds, peak RSS in MB (None if unknown), exit code, output."""
+    import resource
+    rss_file = os.path.join(cwd, "rss")
+    if os.access("/usr/bin/time", os.X_OK):
+        cmd = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, ((memory_mb + 512) << 20, (memory_mb + 512) << 20))
+    out_path = os.path.join(cwd, "out")
+    t0 = time.perf_counter()
+    with open(out_path, "wb") as out:
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=cwd, preexec_fn=limit,
+                                start_new_session=True)
+        try:
+            proc.wait(timeout=time_limit + 5)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, 9)
+            proc.wait()
+    wall = time.perf_counter() - t0
+    rss = None
+    try:
+        with open(rss_file) as f:
+            rss = int(f.read().strip().splitlines()[-1]) / 1024.0
+    except (OSError, ValueError, IndexError):
+        pass
+    with open(out_path, errors="replace") as f:
+        output = f.read()
+    return wall, rss, proc.returncode, output
+
+
+def run_iropro(args, config, domain, problem):
     with tempfile.TemporaryDirectory(prefix="iropro-bench-") as tmp:
         plan_file = os.path.join(tmp, "plan")
-        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(time_limit), "-m", str(memory_mb),
-               "--plan-file", plan_file]
-        out_path = os.path.join(tmp, "out")
-        with open(out_path, "wb") as out:
-            t0 = time.perf_counter()
-            p = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
-            killer = threading.Timer(time_limit + 15, p.kill)  # the planner stops itself; this is a backstop
-            killer.start()
-            _, status, ru = os.wait4(p.pid, 0)
-            wall = time.perf_counter() - t0
-            killer.cancel()
-            p.returncode = os.waitstatus_to_exitcode(status)
-        with open(out_path, errors="replace") as f:
-            lines = f.read().strip().splitlines()
-        # Peak memory as the planner reports it (its VmHWM). ru_maxrss of a child forked from this
-        # Python would include Python's own pages, which Linux carries over exec.
-        rss = ru.ru_maxrss / 1024.0
-        for l in lines:
-            m = re.match(r"peak memory: (\d+) kB", l)
-            if m:
-                rss = int(m.group(1)) / 1024.0
+        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(args.time), "-m", str(args.memory),
+               "--plan-file", plan_file] + CONFIGS[config]
+        wall, rss, rc, out = timed(cmd, tmp, args.time, args.memory)
+        m = re.search(r"peak memory: (\d+) kB", out)
+        if m:  # its own VmHWM: GNU time would add the pages of the fork before exec
+            rss = int(m.group(1)) / 1024.0
         plan = None
-        if p.returncode == 0 and os.path.exists(plan_file):
+        if rc == 0 and os.path.exists(plan_file):
             with open(plan_file) as f:
                 plan = f.read()
-        return wall, rss, p.returncode, plan, (lines[0] if lines else "")
+        return wall, rss, plan, (out.strip().splitlines() or [""])[0]
 
 
-def run_comparator(args, name, domain, problem, time_limit, memory_mb):
-    """A comparator planner on a private copy of the task (pyperplan writes its plan beside the
-    problem): wall seconds, peak RSS (MB, via GNU time when present), solved, plan text."""
-    import resource
-    import shutil
-    venv = args.comparator_venv
-    with tempfile.TemporaryDirectory(prefix=f"iropro-bench-{name}-") as tmp:
+def fd_driver(venv):
+    found = glob.glob(os.path.join(venv, "lib", "python3*", "site-packages", "up_fast_downward", "downward",
+                                   "fast-downward.py"))
+    return found[0] if found else None
+
+
+def run_fd(args, domain, problem):
+    with tempfile.TemporaryDirectory(prefix="iropro-bench-fd-") as tmp:
         d, p = os.path.join(tmp, "domain.pddl"), os.path.join(tmp, "problem.pddl")
         shutil.copyfile(domain, d)
         shutil.copyfile(problem, p)
         plan_file = os.path.join(tmp, "plan")
-        if name == "fd":
-            driver = os.path.join(venv, "lib", f"python{sys.version_info.major}.{sys.version_info.minor}",
-                                  "site-packages", "up_fast_downward", "downward", "fast-downward.py")
-            cmd = [os.path.join(venv, "bin", "python"), driver, "--alias", "lama-first", "--plan-file", plan_file, d, p]
-        else:
-            cmd = [os.path.join(venv, "bin", "pyperplan"), "-H", "hff", "-s", "gbf", d, p]
-            plan_file = p + ".soln"
-        rss_file = os.path.join(tmp, "rss")
-        if os.access("/usr/bin/time", os.X_OK):
-            cmd = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
-
-        def limit():
-            resource.setrlimit(resource.RLIMIT_AS, (memory_mb << 20, memory_mb << 20))
-        t0 = time.perf_counter()
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, cwd=tmp, preexec_fn=limit)
-        try:
-            proc.wait(timeout=time_limit)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        wall = time.perf_counter() - t0
-        rss = None
-        try:
-            with open(rss_file) as f:
-                rss = int(f.read().strip().splitlines()[-1]) / 1024.0
-        except (OSError, ValueError, IndexError):
-            pass
+        cmd = [os.path.join(args.comparator_venv, "bin", "python"), fd_driver(args.comparator_venv),
+               "--overall-time-limit", f"{int(args.time)}s", "--overall-memory-limit", f"{args.memory}M",
+               "--alias", "lama-first", "--plan-file", plan_file, d, p]
+        wall, rss, rc, out = timed(cmd, tmp, args.time, args.memory)
         plan = None
-        if wall < time_limit and os.path.exists(plan_file):
+        if os.path.exists(plan_file) and wall <= args.time:
             with open(plan_file) as f:
-                plan = "\n".join(l for l in f.read().splitlines() if l.strip().startswith("("))
-        return wall, rss, plan
+                plan = f.read()
+        return wall, rss, plan, f"exit {rc}"
 
 
-def validate(args, domain, problem, plan):
-    with tempfile.NamedTemporaryFile("w", suffix=".plan", delete=False) as f:
-        f.write(plan)
-        path = f.name
-    try:
-        r = subprocess.run([args.validator, domain, problem, path], capture_output=True, text=True, timeout=120)
-        return r.returncode == 0, r.stdout.strip()
-    finally:
-        os.unlink(path)
+def run_one(args, planner, task):
+    _, group, name, n, domain, problem, _ = task
+    if planner == "fd":
+        wall, rss, plan, line = run_fd(args, domain, problem)
+    else:
+        wall, rss, plan, line = run_iropro(args, planner, domain, problem)
+    valid, why = (None, "")
+    if plan is not None:
+        valid, why = check(domain, problem, plan)
+    return dict(set=task[0], group=group, task=name, objects="" if n is None else n, planner=planner,
+                solved=int(bool(valid)), valid="" if valid is None else int(valid),
+                length=len(plan_steps(plan)) if plan else "", wall=f"{wall:.3f}",
+                rss="" if rss is None else f"{rss:.1f}", time_limit=args.time, note=why if valid is False else line)
 
 
-def bench_domain(args, pool, name):
-    folder = os.path.join(args.pddl_dir, name)
-    domain = os.path.join(folder, "domain.pddl")
-    problems = sorted((f for f in os.listdir(folder) if f.endswith(".pddl") and f != "domain.pddl"), key=natural_key)
-    first = args.first
-    results = {}
-    if args.baseline_set:
-        # Exactly the problems of baseline.csv, no stop rule: a like-for-like comparison.
-        listed = {prob for (dom, prob) in args.baseline_ff if dom == name}
-        problems = [p for p in problems if p in listed]
-        first = len(problems)
-
-    def job(p):
-        r = run_planner(args, domain, os.path.join(folder, p), args.time, args.memory)
-        wall, rss, rc, plan, line = r
-        if wall < 1.0 and args.repeat_fast > 1:
-            # Sub-second times are at the mercy of the shared machine: take the median of a few runs.
-            walls = [wall] + [run_planner(args, domain, os.path.join(folder, p), args.time, args.memory)[0]
-                              for _ in range(args.repeat_fast - 1)]
-            wall = median(walls)
-        valid, why = (None, "")
-        if plan is not None:
-            valid, why = validate(args, domain, os.path.join(folder, p), plan)
-        return dict(problem=p, wall=wall, rss=rss, rc=rc, solved=rc == 0 and valid is True, valid=valid,
-                    why=why, length=(len([l for l in plan.splitlines() if l.strip().startswith("(")]) if plan else None),
-                    line=line)
-
-    # The first ten in parallel, then in pairs, applying the stop rule in order.
-    for p, fut in [(p, pool.submit(job, p)) for p in problems[:first]]:
-        results[p] = fut.result()
-    order = problems[:first]
-    fails = 0
-    for p in order:
-        fails = 0 if results[p]["solved"] else fails + 1
-    i = first
-    while i < len(problems) and fails < 3 and not args.quick and not args.baseline_set:
-        batch = problems[i:i + args.jobs]
-        futs = [(p, pool.submit(job, p)) for p in batch]
-        for p, fut in futs:
-            r = fut.result()
-            if fails >= 3:
-                continue  # ran in parallel beyond the stopping point: not part of the sample
-            results[p] = r
-            order.append(p)
-            fails = 0 if r["solved"] else fails + 1
-        i += len(batch)
-    rows = [results[p] for p in order]
-    for name in args.comparators:
-        def cjob(p, name=name):
-            wall, rss, plan = run_comparator(args, name, domain, os.path.join(folder, p), args.time, args.memory)
-            ok = plan is not None and validate(args, domain, os.path.join(folder, p), plan)[0]
-            return p, dict(wall=wall, rss=rss, solved=ok, planned=plan is not None)
-        for p, res in [f.result() for f in [pool.submit(cjob, r["problem"]) for r in rows]]:
-            results[p][name] = res
-    for r in rows:
-        mark = "ok " if r["solved"] else ("BAD" if r["valid"] is False else "-- ")
-        print(f"  {mark} {name:24s} {r['problem']:28s} rc={r['rc']} {r['wall']:8.3f}s {r['rss']:7.1f} MB "
-              f"{r['line'][:70]}{'  ' + r['why'] if r['valid'] is False else ''}", flush=True)
-    return rows
+FIELDS = ["set", "group", "task", "objects", "planner", "solved", "valid", "length", "wall", "rss", "time_limit",
+          "note"]
 
 
-def load_baseline(pddl_dir):
-    path = os.path.join(pddl_dir, "baseline.csv")
-    base = {}
-    if not os.path.exists(path):
-        return base
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            base.setdefault(row["planner"], {})[(row["domain"], row["problem"])] = row
-    return base
-
-
+# --------------------------------------------------------------------------------------------
+# Tables and plot
+# --------------------------------------------------------------------------------------------
 def median(xs):
     return statistics.median(xs) if xs else None
 
@@ -224,178 +236,186 @@ def fmt(x, spec="{:.2f}"):
     return "-" if x is None else spec.format(x)
 
 
-def thesis_times(args):
-    folder = os.path.join(ROOT, "test", "data", "thesis")
-    domain = os.path.join(folder, "domain.pddl")
-    rows = []
-    for name in THESIS:
-        problem = os.path.join(folder, name + ".pddl")
-        walls = []
-        last = None
-        for _ in range(args.thesis_runs):
-            last = run_planner(args, domain, problem, 10, 512)
-            walls.append(last[0])
-        wall, rss, rc, plan, line = last
-        valid = None
-        if plan is not None:
-            valid, _ = validate(args, domain, problem, plan)
-        outcome = {0: "plan", 2: "unsolvable (proved)", 1: "input error", 3: "limit"}.get(rc, f"rc {rc}")
-        steps = len([l for l in plan.splitlines() if l.strip()]) if plan is not None else None
-        rows.append((name, outcome, steps, valid, median(walls) * 1000, max(walls) * 1000, rss))
-    return rows
+def result_table(rows, tasks, planners, stored, title):
+    """Coverage per group with tuning / held-out subtotals; then time and memory against the
+    reference (FF 2.3 where stored, else FD) on the tasks both solve."""
+    by = {(r["planner"], r["group"], r["task"]): r for r in rows}
+    for label, key in stored.items():
+        for t in tasks:
+            s = STORED_DATA.get((key, t[1], t[2]))
+            if s:
+                by[(label, t[1], t[2])] = dict(planner=label, group=t[1], task=t[2], solved=int(s["solved"] == "1"),
+                                               wall=s["wall_seconds"], rss=s["peak_rss_mb"], length=s["plan_length"])
+    cols = planners + list(stored)
+    groups = sorted({t[1] for t in tasks}, key=lambda g: (g not in {t[1] for t in tasks if t[6]}, g))
+    out = [f"### {title}: coverage (solved with a valid plan / tasks)", "",
+           "| " + " | ".join(["group", "tuning", "tasks"] + cols) + " |",
+           "| " + " | ".join(["---", "---", "---:"] + ["---:"] * len(cols)) + " |"]
+
+    def solved(p, ts):
+        return sum(1 for t in ts if by.get((p, t[1], t[2]), {}).get("solved") in (1, "1"))
+    for g in groups:
+        ts = [t for t in tasks if t[1] == g]
+        out.append("| " + " | ".join([g, "yes" if ts[0][6] else "held out", str(len(ts))] +
+                                     [str(solved(p, ts)) for p in cols]) + " |")
+    for label, sel in (("tuning", [t for t in tasks if t[6]]), ("held out", [t for t in tasks if not t[6]]),
+                       ("**all**", tasks)):
+        out.append("| " + " | ".join([label, "", str(len(sel))] + [f"**{solved(p, sel)}**" for p in cols]) + " |")
+    ref = "ff-2.3 (stored)" if "ff-2.3 (stored)" in stored else ("fd" if "fd" in planners else None)
+    if ref:
+        out += ["", f"### {title}: median wall seconds and peak MB on the tasks each solves together with {ref}",
+                "", "| planner | part | common | median s | median s " + ref + " | median MB | median MB " + ref + " |",
+                "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
+        for p in cols:
+            if p == ref:
+                continue
+            for label, sel in (("tuning", [t for t in tasks if t[6]]), ("held out", [t for t in tasks if not t[6]]),
+                               ("all", tasks)):
+                common = [t for t in sel if by.get((p, t[1], t[2]), {}).get("solved") in (1, "1")
+                          and by.get((ref, t[1], t[2]), {}).get("solved") in (1, "1")]
+
+                def col(q, k):
+                    vals = [float(by[(q, t[1], t[2])][k]) for t in common if by[(q, t[1], t[2])].get(k) not in ("", None, "NA")]
+                    return median(vals)
+                out.append(f"| {p} | {label} | {len(common)} | {fmt(col(p, 'wall'), '{:.3f}')} | "
+                           f"{fmt(col(ref, 'wall'), '{:.3f}')} | {fmt(col(p, 'rss'), '{:.1f}')} | "
+                           f"{fmt(col(ref, 'rss'), '{:.1f}')} |")
+    bad = [r for r in rows if r.get("valid") in (0, "0")]
+    if bad:
+        out += ["", "Invalid plans (counted as unsolved):"] + [f"- {r['planner']} {r['group']}/{r['task']}: {r['note']}"
+                                                               for r in bad]
+    return "\n".join(out)
 
 
+STORED_DATA = {}
+
+
+def plot(rows, tasks, planners, path, time_limit):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fams = []
+    for t in tasks:
+        if t[1] not in fams:
+            fams.append(t[1])
+    fig, axes = plt.subplots(1, len(fams), figsize=(4.2 * len(fams), 3.8), sharey=True)
+    by = {(r["planner"], r["task"]): r for r in rows}
+    for ax, fam in zip(axes, fams):
+        ts = sorted((t for t in tasks if t[1] == fam), key=lambda t: t[3])
+        for p in planners:
+            xs, ys, fx = [], [], []
+            for t in ts:
+                r = by.get((p, t[2]))
+                if not r:
+                    continue
+                if r["solved"] in (1, "1"):
+                    xs.append(t[3])
+                    ys.append(max(float(r["wall"]), 1e-3))
+                else:
+                    fx.append(t[3])
+            line, = ax.plot(xs, ys, marker="o", ms=4, label=p)
+            if fx:
+                ax.plot(fx, [time_limit * 1.4] * len(fx), ls="none", marker="x", ms=7, color=line.get_color())
+        ax.set_yscale("log")
+        ax.axhline(time_limit, color="grey", lw=0.8, ls=":")
+        ax.set_title(fam + ("" if ts and ts[0][6] else " (held out)"))
+        ax.set_xlabel("objects")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("wall seconds (x = unsolved in %g s)" % time_limit)
+    axes[-1].legend(fontsize=8, loc="lower right")
+    fig.suptitle("Planning time against the number of objects, generated tabletop families")
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=90)
+
+
+# --------------------------------------------------------------------------------------------
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--pddl-dir", default=default_pddl_dir())
     ap.add_argument("--planner", default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_ff"))
-    ap.add_argument("--validator", default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_validate_plan"))
-    ap.add_argument("--time", type=float, default=60.0, help="seconds per problem")
-    ap.add_argument("--memory", type=int, default=4096, help="MB per problem")
-    ap.add_argument("--jobs", type=int, default=2, help="problems run in parallel (at most 2 on this machine)")
-    ap.add_argument("--first", type=int, default=10, help="problems always run per domain")
-    ap.add_argument("--quick", action="store_true", help="3 problems per domain, 10 s each, no larger ones")
-    ap.add_argument("--domains", nargs="*", help="only these domains")
-    ap.add_argument("--baseline-set", action="store_true",
-                    help="run exactly the 199 problems of baseline.csv instead of the sample rule")
-    ap.add_argument("--thesis-runs", type=int, default=20)
-    ap.add_argument("--repeat-fast", type=int, default=3,
-                    help="runs of each problem solved in under 1 s; the median wall time counts")
-    ap.add_argument("--comparators", nargs="*", default=[], choices=["fd", "pyperplan"],
-                    help="also run these on every task (venv from bench/setup_comparators.sh)")
+    ap.add_argument("--sets", nargs="+", default=["ipc", "tabletop"], choices=["ipc", "tabletop"])
+    ap.add_argument("--configs", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
+    ap.add_argument("--comparators", nargs="*", default=["fd"], choices=["fd"])
+    ap.add_argument("--fd-on-ipc", action="store_true",
+                    help="run FD on the IPC sample too (otherwise its stored figures stand there)")
     ap.add_argument("--comparator-venv", default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
-    ap.add_argument("--csv", help="write per-problem rows here (default bench/out/planner-<time>.csv)")
+    ap.add_argument("--domains", nargs="*", help="only these IPC domains / tabletop families")
+    ap.add_argument("--time", type=float, default=60.0, help="seconds per task")
+    ap.add_argument("--memory", type=int, default=4096, help="MB per task")
+    ap.add_argument("--jobs", type=int, default=2, help="runs in parallel (at most 2 on this machine)")
+    ap.add_argument("--quick", action="store_true", help="2 tasks per IPC domain, 10 s each")
+    ap.add_argument("--out", default=os.path.join(ROOT, "bench", "out", "planner"))
+    ap.add_argument("--resume", action="store_true", help="keep results.csv rows of the same time limit")
+    ap.add_argument("--plot", default=os.path.join(ROOT, "docs", "img", "planner_tabletop.png"))
     args = ap.parse_args()
+    args.planner = os.path.abspath(args.planner)
     if args.quick:
-        args.first, args.time = 3, min(args.time, 10.0)
-    if args.comparators and not os.path.isdir(args.comparator_venv):
-        sys.exit(f"bench/planner.py: no comparator venv at {args.comparator_venv}; run bench/setup_comparators.sh")
-    for tool in (args.planner, args.validator):
-        if not os.access(tool, os.X_OK):
-            sys.exit(f"bench/planner.py: {tool} is missing; build first (tools/build.sh)")
-    if not os.path.isdir(args.pddl_dir):
-        sys.exit(f"bench/planner.py: no benchmark folder {args.pddl_dir} (use --pddl-dir)")
-    domains = sorted(d for d in os.listdir(args.pddl_dir) if os.path.isfile(os.path.join(args.pddl_dir, d, "domain.pddl")))
-    if args.domains:
-        domains = [d for d in domains if d in args.domains]
-    load0 = os.getloadavg()
-    started = datetime.datetime.now()
-    print(f"iropro_ff benchmark, {started:%Y-%m-%d %H:%M}: {args.time:g} s and {args.memory} MB per problem, "
-          f"{args.jobs} in parallel, load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}", flush=True)
-    base = load_baseline(args.pddl_dir)
-    ff = base.get("ff", {})
-    args.baseline_ff = ff
-    all_rows = {}
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        for d in domains:
-            all_rows[d] = bench_domain(args, pool, d)
-    load1 = os.getloadavg()
-
-    # Per-domain table.
-    sample = "the 199 tasks of baseline.csv" if args.baseline_set else (
-        "first 3 per domain (--quick)" if args.quick else "first ten per domain, then larger until 3 failures in a row")
-    lines = ["", f"Sample: {sample}. FF (issue): FF 2.3's solved/tasks on the issue's sample. baseline.csv: of the "
-             "tasks run here that baseline.csv also has, how many we / FF solved. Time and memory ratios: ours / FF per "
-             "task, over the tasks both solved (median; the memory column also gives the largest ratio).", "",
-             "| domain | solved / tasks | FF (issue) | baseline.csv: ours / FF / tasks | invalid | median time ratio | "
-             "median s ours / FF | median memory ratio | max memory ratio |",
-             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    tot_s = tot_t = tot_ff_s = tot_ff_t = tot_bad = 0
-    tot_bo = tot_bf = tot_bt = 0
-    all_ratios, all_mem = [], []
-    csv_rows = []
-    for d in domains:
-        rows = all_rows[d]
-        solved = sum(r["solved"] for r in rows)
-        bad = sum(r["valid"] is False for r in rows)
-        ratios, mem, ours_t, ff_t = [], [], [], []
-        b_ours = b_ff = b_tasks = 0
+        args.time = min(args.time, 10.0)
+    if "fd" in args.comparators and not fd_driver(args.comparator_venv):
+        print(f"Fast Downward is not installed in {args.comparator_venv}: run bench/setup_comparators.sh; "
+              "going on without it", file=sys.stderr)
+        args.comparators = []
+    os.makedirs(args.out, exist_ok=True)
+    STORED_DATA.update(stored_figures(args.pddl_dir))
+    tasks = []
+    if "ipc" in args.sets:
+        tasks += ipc_tasks(args.pddl_dir, args.domains, args.quick)
+    if "tabletop" in args.sets:
+        tasks += tabletop_tasks(args.out, args.domains)
+    csv_path = os.path.join(args.out, "results.csv")
+    done = {}
+    if args.resume and os.path.exists(csv_path):
+        with open(csv_path) as f:
+            for r in csv.DictReader(f):
+                if float(r["time_limit"]) == args.time:
+                    done[(r["planner"], r["group"], r["task"])] = r
+    jobs = []
+    for t in tasks:
+        planners = list(args.configs)
+        if "fd" in args.comparators and (t[0] == "tabletop" or args.fd_on_ipc):
+            planners.append("fd")
+        jobs += [(p, t) for p in planners if (p, t[1], t[2]) not in done]
+    started = time.time()
+    print(f"planner bench: {len(tasks)} tasks, {len(jobs)} runs to do ({len(done)} kept), "
+          f"{args.time:g} s and {args.memory} MB each, {args.jobs} in parallel", flush=True)
+    rows = list(done.values())
+    with open(csv_path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=FIELDS)
+        w.writeheader()
         for r in rows:
-            b = ff.get((d, r["problem"]))
-            csv_rows.append([d, r["problem"], int(r["solved"]), r["valid"], r["length"], f"{r['wall']:.4f}",
-                             f"{r['rss']:.1f}", r["rc"]])
-            if b:
-                b_tasks += 1
-                b_ours += int(r["solved"])
-                b_ff += int(b["solved"] == "1")
-            if b and b["solved"] == "1" and r["solved"]:
-                fw, fm = float(b["wall_seconds"]), float(b["peak_rss_mb"])
-                ratios.append(r["wall"] / fw)
-                mem.append(r["rss"] / fm)
-                ours_t.append(r["wall"])
-                ff_t.append(fw)
-        all_ratios += ratios
-        all_mem += mem
-        fs, ft = FF_FIGURES.get(d, (None, None))
-        tot_s += solved
-        tot_t += len(rows)
-        tot_bad += bad
-        if fs is not None:
-            tot_ff_s += fs
-            tot_ff_t += ft
-        ff_txt = f"{fs}/{ft}" if fs is not None else "-"
-        verdict = "" if fs is None or solved >= fs or args.baseline_set or args.quick else " (fewer)"
-        tot_bo += b_ours
-        tot_bf += b_ff
-        tot_bt += b_tasks
-        lines.append(f"| {d} | {solved}/{len(rows)}{verdict} | {ff_txt} | {b_ours} / {b_ff} / {b_tasks} | {bad} | "
-                     f"{fmt(median(ratios))} | "
-                     f"{fmt(median(ours_t), '{:.3f}')} / {fmt(median(ff_t), '{:.3f}')} | {fmt(median(mem))} | "
-                     f"{fmt(max(mem) if mem else None)} |")
-    lines.append(f"| **all** | **{tot_s}/{tot_t}** | **{tot_ff_s}/{tot_ff_t}** | **{tot_bo} / {tot_bf} / {tot_bt}** | "
-                 f"{tot_bad} | **{fmt(median(all_ratios))}** ({len(all_ratios)} tasks) | | **{fmt(median(all_mem))}** | "
-                 f"{fmt(max(all_mem) if all_mem else None)} |")
-    print("\n".join(lines))
-
-    if args.comparators:
-        lines.append("")
-        lines.append("Comparators, side by side on the same tasks and limits (fd = Fast Downward lama-first from "
-                     "up-fast-downward, times include its Python driver and translator; pyperplan = gbf with hff). "
-                     "Time ratio: ours / theirs per task both solved, median.")
-        lines.append("")
-        head = "| domain | ours |" + "".join(f" {c} solved | ours / {c} time |" for c in args.comparators)
-        lines.append(head)
-        lines.append("| --- | ---: |" + " ---: | ---: |" * len(args.comparators))
-        agg = {c: [] for c in args.comparators}
-        tot = {c: 0 for c in args.comparators}
-        for d in domains:
-            rows = all_rows[d]
-            cells = f"| {d} | {sum(r['solved'] for r in rows)}/{len(rows)} |"
-            for c in args.comparators:
-                solved = sum(1 for r in rows if r.get(c, {}).get("solved"))
-                tot[c] += solved
-                ratios = [r["wall"] / r[c]["wall"] for r in rows if r["solved"] and r.get(c, {}).get("solved")]
-                agg[c] += ratios
-                cells += f" {solved}/{len(rows)} | {fmt(median(ratios), '{:.3f}')} |"
-            lines.append(cells)
-        cells = f"| **all** | **{tot_s}/{tot_t}** |"
-        for c in args.comparators:
-            cells += f" **{tot[c]}/{tot_t}** | **{fmt(median(agg[c]), '{:.3f}')}** ({len(agg[c])} tasks) |"
-        lines.append(cells)
-        print("\n".join(lines[-(len(domains) + 5):]))
-
-    th = thesis_times(args)
-    tl = ["", f"Thesis problems through the CLI (test/data/thesis, {args.thesis_runs} runs each, wall time of the "
-          "whole process):", "",
-          "| problem | outcome | steps | valid | median ms | max ms | peak MB |", "| --- | --- | ---: | --- | ---: | ---: | ---: |"]
-    for name, outcome, steps, valid, med, mx, rss in th:
-        tl.append(f"| {name} | {outcome} | {fmt(steps, '{}')} | {'-' if valid is None else ('yes' if valid else 'NO')} | "
-                  f"{med:.1f} | {mx:.1f} | {rss:.1f} |")
-    tl.append("")
-    tl.append(f"Load average at start {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, at the end {load1[0]:.2f} "
-              f"{load1[1]:.2f} {load1[2]:.2f} (2 cores); {datetime.datetime.now() - started} in all.")
-    print("\n".join(tl))
-    out = args.csv or os.path.join(ROOT, "bench", "out", f"planner-{started:%Y%m%d-%H%M}.csv")
-    os.makedirs(os.path.dirname(out), exist_ok=True)
-    with open(out, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["domain", "problem", "solved", "valid", "plan_length", "wall_seconds", "peak_rss_mb", "exit_code"])
-        w.writerows(csv_rows)
-    with open(out[:-4] + ".md", "w") as f:
-        f.write("\n".join(lines + tl) + "\n")
-    print(f"\nper-problem rows: {out}")
-    return 0 if tot_bad == 0 else 1
+            w.writerow({k: r.get(k, "") for k in FIELDS})
+        f.flush()
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            for i, r in enumerate(pool.map(lambda j: run_one(args, *j), jobs)):
+                rows.append(r)
+                w.writerow(r)
+                f.flush()
+                mark = "ok " if r["solved"] else ("BAD" if r["valid"] == 0 else "-- ")
+                print(f"[{i + 1}/{len(jobs)} {time.time() - started:6.0f}s] {mark} {r['planner']:9s} "
+                      f"{r['group']:24s} {r['task']:30s} {float(r['wall']):7.2f}s {r['rss'] or '?':>7s} MB "
+                      f"{r['length'] or '':>4} {r['note'][:60]}", flush=True)
+    planners = list(args.configs) + (["fd"] if args.comparators else [])
+    parts = []
+    ipc = [t for t in tasks if t[0] == "ipc"]
+    if ipc:
+        parts.append(result_table(rows, ipc, list(args.configs) + (["fd"] if args.fd_on_ipc and args.comparators else []),
+                                  STORED, "IPC sample (baseline.csv)"))
+    tab = [t for t in tasks if t[0] == "tabletop"]
+    if tab:
+        parts.append(result_table(rows, tab, planners, {}, "Generated tabletop families"))
+        if args.plot:
+            try:
+                plot([r for r in rows if r["set"] == "tabletop"], tab, planners, args.plot, args.time)
+                parts.append(f"plot: {os.path.relpath(args.plot, ROOT)}")
+            except ImportError:
+                parts.append("no plot: matplotlib is missing (run the bench with the venv's python, "
+                             "$IROPRO_VENV/bin/python)")
+    text = "\n\n".join(parts)
+    with open(os.path.join(args.out, "tables.md"), "w") as f:
+        f.write(text + "\n")
+    print("\n" + text)
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    main()

@@ -3,6 +3,7 @@
   <arg name="time_limit" default="10.0"/>
   <arg name="memory_limit_mb" default="2048"/>
   <arg name="optimal_time_limit" default="3.0"/>
+  <arg name="improve_time_limit" default="1.0"/>
   <node pkg="iropro" type="planner_node" name="planner" output="screen">
     <!-- seconds per request when the request's own time_limit is 0 -->
     <param name="time_limit" value="$(arg time_limit)"/>
@@ -11,5 +12,8 @@
     <!-- seconds for the optimal search (A* with LM-cut) of a request that asks for a shortest
          plan with optimal_time_limit 0; after that the satisficing search answers, with a warning -->
     <param name="optimal_time_limit" value="$(arg optimal_time_limit)"/>
+    <!-- seconds to shorten a satisficing plan (weighted A*, then A* with LM-cut); stops early
+         once the plan is proved shortest; 0 = the first plan found -->
+    <param name="improve_time_limit" value="$(arg improve_time_limit)"/>
   </node>
 </launch>

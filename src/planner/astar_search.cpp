@@ -8,6 +8,11 @@ namespace planner {
 AStarSearch::AStarSearch(const GroundTask& task, Heuristic& heuristic, SearchLimits& limits)
     : SearchEngine(task, heuristic, limits), registry_(task.numFacts()), successors_(task) {}
 
+std::string AStarSearch::name() const {
+  return (weight_ == 1 ? std::string("A*") : "weighted A* (w = " + std::to_string(weight_) + ")") + " with " +
+         heuristic_.name();
+}
+
 void AStarSearch::extractPlan(uint32_t goal_id) {
   plan_.clear();
   for (uint32_t n = goal_id; n != 0; n = parent_[n]) plan_.push_back(via_[n]);
@@ -21,15 +26,15 @@ SearchStatus AStarSearch::search() {
   registry_.insert(init.data());
   const int h0 = evaluate(init.data());
   stats_.initial_h = h0;
-  report("A* with " + heuristic_.name() + ", h(init) = " +
+  report(name() + ", h(init) = " +
          (h0 == Heuristic::kDeadEnd ? std::string("dead end") : std::to_string(h0)));
   parent_.assign(1, 0);
   via_.assign(1, -1);
   g_.assign(1, 0);
   h_.assign(1, h0);
   closed_.assign(1, 0);
-  if (h0 == Heuristic::kDeadEnd) return SearchStatus::kExhausted;
-  open_.push(OpenEntry{h0, h0, seq_++, 0, 0});
+  if (h0 == Heuristic::kDeadEnd || pruned(0, h0)) return SearchStatus::kExhausted;
+  open_.push(OpenEntry{weight_ * h0, h0, seq_++, 0, 0});
   while (!open_.empty()) {
     const OpenEntry e = open_.top();
     open_.pop();
@@ -61,17 +66,18 @@ SearchStatus AStarSearch::search() {
         closed_.push_back(0);
         const int h = evaluate(scratch_.data());
         h_.push_back(h);
-        if (h == Heuristic::kDeadEnd) continue;
-        open_.push(OpenEntry{g + h, h, seq_++, id, g});
-      } else if (g < g_[id] && h_[id] != Heuristic::kDeadEnd) {
+        if (h == Heuristic::kDeadEnd || pruned(g, h)) continue;
+        open_.push(OpenEntry{g + weight_ * h, h, seq_++, id, g});
+      } else if (g < g_[id] && h_[id] != Heuristic::kDeadEnd && !pruned(g, h_[id])) {
         parent_[id] = e.id;
         via_[id] = op;
         g_[id] = g;
-        open_.push(OpenEntry{g + h_[id], h_[id], seq_++, id, g});
+        open_.push(OpenEntry{g + weight_ * h_[id], h_[id], seq_++, id, g});
       }
     }
   }
-  report("A*: all " + std::to_string(registry_.size()) + " reachable states visited");
+  report(name() + ": all " + std::to_string(registry_.size()) + " reachable states" +
+         (bound_ == std::numeric_limits<int>::max() ? "" : " within the bound") + " visited");
   return SearchStatus::kExhausted;
 }
 

@@ -35,7 +35,13 @@ const char* kUsage =
     "  --optimal-time S   seconds for the optimal search (default and at most: half of -t;\n"
     "                     without -t, none: A* runs until it is done)\n"
     "  --optimal-heuristic lmcut|hmax   admissible heuristic of the optimal search (default lmcut)\n"
-    "search variants (for experiments; the defaults are FF's):\n"
+    "  --improve S        spend up to S seconds shortening the plan found (weighted A*, then A*\n"
+    "                     with LM-cut; stops when the plan is proved shortest)\n"
+    "  --search NAME      the satisficing search: ff (enforced hill-climbing, then greedy\n"
+    "                     best-first on h_FF), gbfs (greedy best-first on h_FF only), lama\n"
+    "                     (lazy greedy search on h_FF + landmark count), ehc-lama (enforced\n"
+    "                     hill-climbing, then lama)\n"
+    "search variants (for experiments):\n"
     "  --no-ehc           skip enforced hill-climbing, run the complete search only\n"
     "  --complete gbfs|lama  the complete search: greedy best-first on h_FF (gbfs), or lazy\n"
     "                     greedy search on h_FF + landmark count with preferred operators (lama)\n"
@@ -111,6 +117,18 @@ int main(int argc, char** argv) {
         return usageError("-m needs a number of MB (at least 1), got " + std::string(v));
     } else if (a == "-q") {
       quiet = true;
+    } else if (a == "--improve") {
+      double s = 0;
+      if (i + 1 >= argc || !parseNumber(argv[++i], s)) return usageError("--improve needs a number of seconds");
+      variants.improve_time_s = s;
+    } else if (a == "--search") {
+      const std::string v = i + 1 < argc ? argv[++i] : "";
+      using CS = PlannerOptions::CompleteSearch;
+      if (v == "ff") variants.enforced_hill_climbing = true, variants.complete_search = CS::kGreedyFF;
+      else if (v == "gbfs") variants.enforced_hill_climbing = false, variants.complete_search = CS::kGreedyFF;
+      else if (v == "lama") variants.enforced_hill_climbing = false, variants.complete_search = CS::kLandmarks;
+      else if (v == "ehc-lama") variants.enforced_hill_climbing = true, variants.complete_search = CS::kLandmarks;
+      else return usageError("--search needs ff, gbfs, lama or ehc-lama, got '" + v + "'");
     } else if (a == "--complete") {
       const std::string v = i + 1 < argc ? argv[++i] : "";
       if (v == "gbfs") variants.complete_search = PlannerOptions::CompleteSearch::kGreedyFF;
@@ -162,7 +180,8 @@ int main(int argc, char** argv) {
   }
   if (quiet) {
     std::printf("%s\n", r.message.c_str());
-    for (const std::string& w : r.warnings) std::printf("warning: %s\n", w.c_str());
+    for (const std::string& w : r.warnings)
+      std::printf("%s%s\n", w.find("warning:") == std::string::npos ? "warning: " : "", w.c_str());
     std::printf("peak memory: %.0f kB\n", SearchLimits::peakResidentMb() * 1024.0);
     for (const std::string& u : r.unreachable_goals) std::printf("unreachable goal: %s\n", u.c_str());
   }

@@ -107,15 +107,101 @@ bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, Plann
   return false;
 }
 
+std::vector<int> eliminateRedundantSteps(const GroundTask& task, std::vector<int> plan) {
+  // Greedy action elimination: drop step i and every later step that no longer applies; keep the
+  // shorter plan when it still reaches the goal. One pass costs |plan|^2 operator applications,
+  // so very long plans (Hanoi's thousands of moves, none of them redundant) are left alone.
+  if (plan.size() > 1500) return plan;
+  const std::vector<StateWord> init = initialState(task);
+  std::vector<StateWord> s(init.size()), next(init.size());
+  const int words = int(init.size());
+  std::vector<int> kept;
+  for (size_t i = 0; i < plan.size();) {
+    s = init;
+    kept.clear();
+    for (size_t k = 0; k < plan.size(); ++k) {
+      if (k == i || !isApplicable(task, plan[k], s.data())) continue;
+      applyOperator(task, plan[k], s.data(), next.data(), words);
+      s.swap(next);
+      kept.push_back(plan[k]);
+    }
+    if (satisfiesGoal(task, s.data())) plan.swap(kept);  // step i (and what depended on it) went
+    else ++i;
+  }
+  return plan;
+}
+
 void Planner::search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const {
   if (options_.optimal && searchOptimal(task, r)) return;
+  std::vector<int> plan;
+  searchSatisficing(task, limits, r, plan);
+  if (r.outcome != PlanOutcome::kPlanFound) return;
+  std::vector<int> shorter = eliminateRedundantSteps(*task, plan);
+  if (shorter.size() < plan.size())
+    report("plan of " + std::to_string(plan.size()) + " steps shortened to " + std::to_string(shorter.size()) +
+           " by leaving out steps that are not needed");
+  plan.swap(shorter);
+  if (options_.improve_time_s > 0) {
+    improve(task, limits, r, plan);
+    if (r.optimal && options_.optimal)  // A* gave up, the improvement did not: say it plainly
+      for (std::string& w : r.warnings)
+        if (w.rfind("no shortest plan proved", 0) == 0)
+          w = "the optimal search ran out of its budget; the plan improvement then proved the plan shortest";
+  }
+  r.steps.clear();
+  for (int op : plan) r.steps.push_back(PlanStep{task->operatorName(op), task->operatorArguments(op)});
+}
+
+void Planner::improve(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r,
+                      std::vector<int>& plan) const {
+  // Weighted A* on h_FF with falling weights, each bounded by the best plan so far (only shorter
+  // plans count), then A* on LM-cut: its first plan is a shortest one, and running out of states
+  // under the bound proves the plan in hand shortest.
+  double budget = options_.improve_time_s;
+  if (options_.time_limit_s > 0) budget = std::min(budget, options_.time_limit_s - limits.elapsedSeconds());
+  if (budget <= 0.001) return;
+  const std::size_t before = plan.size();
+  SearchLimits improve_limits(budget, options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0);
+  try {
+    for (int weight : {5, 3, 2, 1, 0}) {
+      std::unique_ptr<Heuristic> h;
+      if (weight > 0) h = std::make_unique<FFHeuristic>(*task);
+      else h = std::make_unique<LmCutHeuristic>(*task);
+      AStarSearch astar(*task, *h, improve_limits);
+      astar.setWeight(std::max(weight, 1));
+      astar.setBound(int(plan.size()), weight == 0);
+      const SearchStatus st = astar.search();
+      if (st == SearchStatus::kSolved) {
+        std::vector<int> better = eliminateRedundantSteps(*task, astar.plan());
+        report("  " + astar.name() + ": a plan of " + std::to_string(better.size()) + " steps");
+        plan.swap(better);
+        if (weight == 0) r.optimal = true;
+      }
+      if (st == SearchStatus::kExhausted) {
+        report("  " + astar.name() + ": no plan shorter than " + std::to_string(plan.size()) + " steps exists");
+        r.optimal = true;
+      }
+      if (r.optimal) break;
+    }
+  } catch (const LimitExceeded&) {
+    char what[64];
+    std::snprintf(what, sizeof what, "  plan improvement stopped after %g s", budget);
+    report(what);
+  }
+  malloc_trim(0);
+  if (plan.size() < before)
+    r.solved_by += ", improved from " + std::to_string(before) + " steps";
+}
+
+void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits,
+                                PlannerResult& r, std::vector<int>& plan) const {
   FFHeuristic h(*task);
   auto finish = [&](const SearchEngine& engine) {
     r.search.add(engine.statistics());
     if (r.search.initial_h < 0) r.search.initial_h = engine.statistics().initial_h;
   };
-  auto adopt = [&](const std::vector<int>& plan) {
-    for (int op : plan) r.steps.push_back(PlanStep{task->operatorName(op), task->operatorArguments(op)});
+  auto adopt = [&](const std::vector<int>& found) {
+    plan = found;
     r.outcome = PlanOutcome::kPlanFound;
   };
   if (options_.enforced_hill_climbing) {

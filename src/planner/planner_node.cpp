@@ -7,6 +7,8 @@
 //   ~memory_limit_mb  resident-memory budget of this process while planning
 //   ~optimal_time_limit  seconds for the optimal search of a request that asks for a shortest
 //                        plan and says 0 (then the satisficing search answers, with a warning)
+//   ~improve_time_limit  seconds to shorten a satisficing plan (stops early once it is proved
+//                        shortest; 0 = answer with the first plan)
 #include <ros/ros.h>
 
 #include "iropro/Plan.h"
@@ -22,6 +24,7 @@ class PlannerService {
     pnh.param("memory_limit_mb", mem, 2048);
     memory_limit_mb_ = mem > 0 ? std::size_t(mem) : 0;
     pnh.param("optimal_time_limit", optimal_time_limit_, 3.0);
+    pnh.param("improve_time_limit", improve_time_limit_, 1.0);
     server_ = pnh.advertiseService("plan", &PlannerService::plan, this);
     ROS_INFO("planner: serving %s (time limit %.1f s, optimal search %.1f s, memory limit %zu MB)",
              server_.getService().c_str(), time_limit_, optimal_time_limit_, memory_limit_mb_);
@@ -34,6 +37,7 @@ class PlannerService {
     opt.time_limit_s = req.time_limit > 0 ? req.time_limit : time_limit_;
     opt.memory_limit_mb = memory_limit_mb_;
     opt.optimal = req.optimal;
+    opt.improve_time_s = improve_time_limit_;
     opt.optimal_time_limit_s = req.optimal_time_limit > 0 ? req.optimal_time_limit : optimal_time_limit_;
     Planner planner(opt);
     planner.setProgressCallback([](const std::string& line) { ROS_DEBUG("planner: %s", line.c_str()); });
@@ -63,6 +67,7 @@ class PlannerService {
 
   double time_limit_ = 10.0;
   double optimal_time_limit_ = 3.0;
+  double improve_time_limit_ = 1.0;
   std::size_t memory_limit_mb_ = 2048;
   ros::ServiceServer server_;
 };

@@ -315,6 +315,68 @@ TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
   EXPECT_FALSE(r.optimal);  // not asked for: the satisficing search does not claim it
 }
 
+TEST(PlanImprovement, RedundantStepsAreLeftOut) {
+  // There and back again before walking on: the detour goes, the rest stays.
+  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
+                               "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
+  Grounded g = groundTexts(kCorridor, corridor);
+  auto op = [&](const std::string& text) {
+    for (int o = 0; o < g.task->numOperators(); ++o)
+      if (g.task->operatorText(o) == text) return o;
+    return -1;
+  };
+  const std::vector<int> detour{op("(walk l0 l1)"), op("(walk l1 l0)"), op("(walk l0 l1)"), op("(walk l1 l2)")};
+  const std::vector<int> shorter = eliminateRedundantSteps(*g.task, detour);
+  EXPECT_EQ(steps(*g.task, shorter).size(), 2u);
+  EXPECT_EQ(g.task->operatorText(shorter[0]), "(walk l0 l1)");
+  EXPECT_EQ(g.task->operatorText(shorter[1]), "(walk l1 l2)");
+  // Nothing to leave out of a shortest plan.
+  EXPECT_EQ(eliminateRedundantSteps(*g.task, shorter), shorter);
+}
+
+TEST(PlanImprovement, ImprovedPlansOfGeneratedTabletopTasksAreProvedShortest) {
+  // With time to spare, the improvement ends by proving the plan shortest: the satisficing plan
+  // shrinks to the breadth-first length and is marked optimal.
+  const std::string domain = readFile(dataPath("thesis/domain.pddl"));
+  for (int objects : {4, 5, 6})
+    for (uint32_t seed : {11u, 12u, 13u}) {
+      TabletopSpec spec;
+      spec.objects = objects;
+      spec.positions = 4;
+      spec.cubes_on_cubes = true;
+      spec.seed = seed * 100u + uint32_t(objects);
+      const std::string problem = TabletopTask(spec).problem();
+      SCOPED_TRACE(problem);
+      Grounded g = groundTexts(domain, problem);
+      ASSERT_TRUE(g.task);
+      const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
+      PlannerOptions plain;
+      PlannerResult first = solveChecked(domain, problem, plain);
+      PlannerOptions opt;
+      opt.improve_time_s = 60;  // ends early, when the plan is proved shortest
+      PlannerResult r = solveChecked(domain, problem, opt);
+      if (shortest == 0) continue;
+      ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
+      EXPECT_TRUE(r.optimal) << r.message;
+      EXPECT_EQ(int(r.steps.size()), shortest);
+      EXPECT_LE(r.steps.size(), first.steps.size());
+      EXPECT_FALSE(first.optimal);
+    }
+  // Blocks with six blocks: FF's strategy finds 18 steps, the shortest plan has 12.
+  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")), bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
+  Grounded g = groundTexts(bd, bp);
+  const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
+  PlannerResult first = solveChecked(bd, bp);
+  PlannerOptions opt;
+  opt.improve_time_s = 60;
+  PlannerResult r = solveChecked(bd, bp, opt);
+  EXPECT_GT(int(first.steps.size()), shortest);
+  EXPECT_EQ(int(r.steps.size()), shortest);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_NE(r.message.find("improved from"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(proved shortest)"), std::string::npos) << r.message;
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();

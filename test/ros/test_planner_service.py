@@ -126,7 +126,8 @@ class PlannerServiceTest(unittest.TestCase):
     def test_optimal_plan_is_proved_shortest(self):
         domain, problem = read("domain.pddl"), read("house.pddl")
         sat = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem))
-        self.assertFalse(sat.optimal)      # not asked for
+        # Not asked for, but the node's ~improve_time_limit proves such a small plan shortest.
+        self.assertTrue(sat.optimal, sat.message)
         resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True,
                                      optimal_time_limit=5.0))
         self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)

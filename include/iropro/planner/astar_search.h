@@ -2,12 +2,14 @@
 // A*: expands states in order of f = g + h (g = steps from the initial state), so with an
 // admissible h the first goal state taken out of the open list ends a shortest plan. States
 // reached again by a shorter path are reopened (LM-cut is admissible but not consistent).
+// Weighted (f = g + w h) and bounded (only plans shorter than a bound) for plan improvement.
 //
 // Ties are broken without anything that varies between runs: lower h first (the state closer to
 // the goal by the estimate), then the state generated last (depth first among equals, which
 // reaches the goal layer of f quickly), and successors are generated in operator order. The same
 // task text therefore always gives the same plan.
 #include <cstdint>
+#include <limits>
 #include <queue>
 #include <vector>
 
@@ -23,7 +25,17 @@ class AStarSearch : public SearchEngine {
   AStarSearch(const GroundTask& task, Heuristic& heuristic, SearchLimits& limits);
 
   SearchStatus search() override;
-  std::string name() const override { return "A* with " + heuristic_.name(); }
+  std::string name() const override;
+
+  /// f = g + weight * h (1: A*; more: weighted A*, quicker and at most `weight` times too long
+  /// with an admissible h).
+  void setWeight(int weight) { weight_ = weight; }
+  /// Only plans shorter than `bound` steps: states with g + (admissible ? h : min(h, 1)) >= bound
+  /// are pruned, so running out of states proves that no shorter plan exists.
+  void setBound(int bound, bool admissible) {
+    bound_ = bound;
+    bound_admissible_ = admissible;
+  }
 
   /// Every plan has at least this many steps: the highest f expanded so far (valid also after a
   /// limit interrupted the search; after kSolved it is the plan's length).
@@ -46,6 +58,10 @@ class AStarSearch : public SearchEngine {
   };
 
   void extractPlan(uint32_t goal_id);
+  bool pruned(int g, int h) const {
+    if (bound_ == std::numeric_limits<int>::max()) return false;
+    return g + (bound_admissible_ ? h : (h > 0 ? 1 : 0)) >= bound_;
+  }
 
   StateRegistry registry_;
   SuccessorGenerator successors_;
@@ -57,6 +73,9 @@ class AStarSearch : public SearchEngine {
   std::vector<StateWord> scratch_;
   uint64_t seq_ = 0, reopened_ = 0;
   int lower_bound_ = 0;
+  int weight_ = 1;
+  int bound_ = std::numeric_limits<int>::max();
+  bool bound_admissible_ = false;
 };
 
 }  // namespace planner

@@ -53,6 +53,10 @@ struct PlannerOptions {
   /// Seconds for the optimal search (<= 0: no budget of its own). With a time limit it never
   /// gets more than half of it, so the satisficing fallback always has time.
   double optimal_time_limit_s = 0;
+  /// Seconds to spend shortening a satisficing plan (weighted A* with falling weights, bounded by
+  /// the best plan so far, then A* on LM-cut; stops early once the plan is proved shortest).
+  /// Never more than what is left of the time limit. 0 = keep the first plan.
+  double improve_time_s = 0;
   enum class OptimalHeuristic { kLmCut, kHMax };
   OptimalHeuristic optimal_heuristic = OptimalHeuristic::kLmCut;
 };
@@ -86,6 +90,11 @@ class Planner {
     if (progress_) progress_(line);
   }
   void search(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r) const;
+  void searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r,
+                         std::vector<int>& plan) const;
+  /// Anytime improvement of a found plan within options_.improve_time_s.
+  void improve(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r,
+               std::vector<int>& plan) const;
   /// True when the optimal search settled the outcome; false (with a warning) when it ran out of
   /// its budget and the satisficing search must answer.
   bool searchOptimal(const std::shared_ptr<const GroundTask>& task, PlannerResult& r) const;
@@ -93,6 +102,9 @@ class Planner {
   PlannerOptions options_;
   ProgressCallback progress_;
 };
+
+/// `plan` without the steps that are not needed (greedy action elimination).
+std::vector<int> eliminateRedundantSteps(const GroundTask& task, std::vector<int> plan);
 
 /// The plan in IPC format: one "(action args...)" per line.
 std::string formatPlan(const std::vector<PlanStep>& steps);
