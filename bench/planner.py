@@ -58,6 +58,12 @@ CONFIGS = {
     "gbfs": ["--search", "gbfs"],          # greedy best-first on h_FF alone
     "lama": ["--search", "lama"],          # lazy greedy search on h_FF + landmark count
     "ehc-lama": ["--search", "ehc-lama"],  # EHC, then the lazy landmark search
+    "bfws": ["--search", "bfws"],          # best-first width search alone, BFWS(f5), complete
+    # as in the portfolio: states of novelty above 2 dropped, progress by the landmark count
+    "k2-bfws": ["--search", "bfws", "--width-prune", "2", "--width-landmarks"],
+    "lama+bfws": ["--search", "lama+bfws"],  # the lazy landmark search and k2-bfws in turns
+    "ehc-lama+bfws": ["--search", "ehc-lama+bfws"],  # EHC, then lama+bfws
+    "ehc-lama+bfws-1": ["--search", "ehc-lama+bfws", "--width-share", "1"],  # an even split
 }
 # IPC domains that took part in choosing the default; the rest are held out.
 TUNING_DOMAINS = {"barman-sat14-strips", "blocks", "childsnack-sat14-strips", "depot", "driverlog",
@@ -97,8 +103,8 @@ def ipc_tasks(pddl_dir, domains=None, quick=False):
     if quick:
         per = {}
         rows = [k for k in rows if per.setdefault(k[0], []).append(k) or len(per[k[0]]) <= 2]
-    return [("ipc", d, p, None, os.path.join(pddl_dir, d, "domain.pddl"), os.path.join(pddl_dir, d, p),
-             d in TUNING_DOMAINS) for d, p in rows]
+    return [("ipc", d, p, None, os.path.join(pddl_dir, d, "domain.pddl"),
+             os.path.join(pddl_dir, d, p), d in TUNING_DOMAINS) for d, p in rows]
 
 
 def tabletop_tasks(out_dir, families=None):
@@ -121,7 +127,7 @@ def stored_figures(pddl_dir):
 # Running
 # --------------------------------------------------------------------------------------------
 def plan_steps(text):
-    return [l for l in text.splitlines() if l.strip().startswith("(")]
+    return [line for line in text.splitlines() if line.strip().startswith("(")]
 
 
 def check(domain, problem, plan):
@@ -137,42 +143,44 @@ def check(domain, problem, plan):
 
 
 def timed(cmd, cwd, time_limit, memory_mb):
-    """Runs cmd under GNU time: wall seconds, peak RSS in MB (None if unknown), exit code, output."""
+    """Runs cmd under GNU time: wall seconds, peak RSS in MB and CPU seconds (user + system; None
+    if unknown), exit code, output."""
     import resource
     rss_file = os.path.join(cwd, "rss")
     if os.access("/usr/bin/time", os.X_OK):
-        cmd = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
+        cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", rss_file] + cmd
 
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, ((memory_mb + 512) << 20, (memory_mb + 512) << 20))
     out_path = os.path.join(cwd, "out")
     t0 = time.perf_counter()
     with open(out_path, "wb") as out:
-        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=cwd, preexec_fn=limit,
-                                start_new_session=True)
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=cwd,
+                                preexec_fn=limit, start_new_session=True)
         try:
             proc.wait(timeout=time_limit + 5)
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, 9)
             proc.wait()
     wall = time.perf_counter() - t0
-    rss = None
+    rss = cpu = None
     try:
         with open(rss_file) as f:
-            rss = int(f.read().strip().splitlines()[-1]) / 1024.0
+            kb, user, system = f.read().strip().splitlines()[-1].split()
+        rss, cpu = int(kb) / 1024.0, float(user) + float(system)
     except (OSError, ValueError, IndexError):
         pass
     with open(out_path, errors="replace") as f:
         output = f.read()
-    return wall, rss, proc.returncode, output
+    return wall, rss, cpu, proc.returncode, output
 
 
 def run_iropro(args, config, domain, problem):
     with tempfile.TemporaryDirectory(prefix="iropro-bench-") as tmp:
         plan_file = os.path.join(tmp, "plan")
-        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(args.time), "-m", str(args.memory),
-               "--plan-file", plan_file] + CONFIGS[config]
-        wall, rss, rc, out = timed(cmd, tmp, args.time, args.memory)
+        cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(args.time),
+               "-m", str(args.memory), "--plan-file", plan_file] + CONFIGS[config]
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory)
         m = re.search(r"peak memory: (\d+) kB", out)
         if m:  # its own VmHWM: GNU time would add the pages of the fork before exec
             rss = int(m.group(1)) / 1024.0
@@ -180,12 +188,12 @@ def run_iropro(args, config, domain, problem):
         if rc == 0 and os.path.exists(plan_file):
             with open(plan_file) as f:
                 plan = f.read()
-        return wall, rss, plan, (out.strip().splitlines() or [""])[0]
+        return wall, rss, cpu, plan, (out.strip().splitlines() or [""])[0]
 
 
 def fd_driver(venv):
-    found = glob.glob(os.path.join(venv, "lib", "python3*", "site-packages", "up_fast_downward", "downward",
-                                   "fast-downward.py"))
+    found = glob.glob(os.path.join(venv, "lib", "python3*", "site-packages", "up_fast_downward",
+                                   "downward", "fast-downward.py"))
     return found[0] if found else None
 
 
@@ -196,33 +204,37 @@ def run_fd(args, domain, problem):
         shutil.copyfile(problem, p)
         plan_file = os.path.join(tmp, "plan")
         cmd = [os.path.join(args.comparator_venv, "bin", "python"), fd_driver(args.comparator_venv),
-               "--overall-time-limit", f"{int(args.time)}s", "--overall-memory-limit", f"{args.memory}M",
+               "--overall-time-limit", f"{int(args.time)}s",
+               "--overall-memory-limit", f"{args.memory}M",
                "--alias", "lama-first", "--plan-file", plan_file, d, p]
-        wall, rss, rc, out = timed(cmd, tmp, args.time, args.memory)
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory)
         plan = None
         if os.path.exists(plan_file) and wall <= args.time:
             with open(plan_file) as f:
                 plan = f.read()
-        return wall, rss, plan, f"exit {rc}"
+        return wall, rss, cpu, plan, f"exit {rc}"
 
 
 def run_one(args, planner, task):
     _, group, name, n, domain, problem, _ = task
     if planner == "fd":
-        wall, rss, plan, line = run_fd(args, domain, problem)
+        wall, rss, cpu, plan, line = run_fd(args, domain, problem)
     else:
-        wall, rss, plan, line = run_iropro(args, planner, domain, problem)
+        wall, rss, cpu, plan, line = run_iropro(args, planner, domain, problem)
     valid, why = (None, "")
     if plan is not None:
         valid, why = check(domain, problem, plan)
-    return dict(set=task[0], group=group, task=name, objects="" if n is None else n, planner=planner,
+    return dict(set=task[0], group=group, task=name, objects="" if n is None else n,
+                planner=planner,
                 solved=int(bool(valid)), valid="" if valid is None else int(valid),
                 length=len(plan_steps(plan)) if plan else "", wall=f"{wall:.3f}",
-                rss="" if rss is None else f"{rss:.1f}", time_limit=args.time, note=why if valid is False else line)
+                cpu="" if cpu is None else f"{cpu:.2f}",
+                rss="" if rss is None else f"{rss:.1f}", time_limit=args.time,
+                note=why if valid is False else line)
 
 
-FIELDS = ["set", "group", "task", "objects", "planner", "solved", "valid", "length", "wall", "rss", "time_limit",
-          "note"]
+FIELDS = ["set", "group", "task", "objects", "planner", "solved", "valid", "length", "wall", "cpu",
+          "rss", "time_limit", "note"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -244,10 +256,12 @@ def result_table(rows, tasks, planners, stored, title):
         for t in tasks:
             s = STORED_DATA.get((key, t[1], t[2]))
             if s:
-                by[(label, t[1], t[2])] = dict(planner=label, group=t[1], task=t[2], solved=int(s["solved"] == "1"),
-                                               wall=s["wall_seconds"], rss=s["peak_rss_mb"], length=s["plan_length"])
+                by[(label, t[1], t[2])] = dict(
+                    planner=label, group=t[1], task=t[2], solved=int(s["solved"] == "1"),
+                    wall=s["wall_seconds"], rss=s["peak_rss_mb"], length=s["plan_length"])
     cols = planners + list(stored)
-    groups = sorted({t[1] for t in tasks}, key=lambda g: (g not in {t[1] for t in tasks if t[6]}, g))
+    tuning_groups = {t[1] for t in tasks if t[6]}
+    groups = sorted({t[1] for t in tasks}, key=lambda g: (g not in tuning_groups, g))
     out = [f"### {title}: coverage (solved with a valid plan / tasks)", "",
            "| " + " | ".join(["group", "tuning", "tasks"] + cols) + " |",
            "| " + " | ".join(["---", "---", "---:"] + ["---:"] * len(cols)) + " |"]
@@ -258,32 +272,64 @@ def result_table(rows, tasks, planners, stored, title):
         ts = [t for t in tasks if t[1] == g]
         out.append("| " + " | ".join([g, "yes" if ts[0][6] else "held out", str(len(ts))] +
                                      [str(solved(p, ts)) for p in cols]) + " |")
-    for label, sel in (("tuning", [t for t in tasks if t[6]]), ("held out", [t for t in tasks if not t[6]]),
-                       ("**all**", tasks)):
-        out.append("| " + " | ".join([label, "", str(len(sel))] + [f"**{solved(p, sel)}**" for p in cols]) + " |")
+    parts = (("tuning", [t for t in tasks if t[6]]), ("held out", [t for t in tasks if not t[6]]),
+             ("all", tasks))
+    for label, sel in parts:
+        label = "**all**" if label == "all" else label
+        out.append("| " + " | ".join([label, "", str(len(sel))] +
+                                     [f"**{solved(p, sel)}**" for p in cols]) + " |")
+
+    def ok(q, t):
+        return by.get((q, t[1], t[2]), {}).get("solved") in (1, "1")
+
+    def values(q, common, k):
+        return [float(by[(q, t[1], t[2])][k]) for t in common
+                if by[(q, t[1], t[2])].get(k) not in ("", None, "NA")]
     ref = "ff-2.3 (stored)" if "ff-2.3 (stored)" in stored else ("fd" if "fd" in planners else None)
     if ref:
-        out += ["", f"### {title}: median wall seconds and peak MB on the tasks each solves together with {ref}",
-                "", "| planner | part | common | median s | median s " + ref + " | median MB | median MB " + ref + " |",
-                "| --- | --- | ---: | ---: | ---: | ---: | ---: |"]
+        stored_note = (" (stored figures, measured on this kind of machine at another time: "
+                       "compare them with iropro_ff's CPU seconds, which the load of the machine "
+                       "changes least)") if ref in stored else ""
+        out += ["", f"### {title}: medians on the tasks each solves together with {ref}"
+                f"{stored_note}",
+                "", f"| planner | part | common | wall s | CPU s | wall s {ref} | MB | MB {ref} |",
+                "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |"]
         for p in cols:
             if p == ref:
                 continue
-            for label, sel in (("tuning", [t for t in tasks if t[6]]), ("held out", [t for t in tasks if not t[6]]),
-                               ("all", tasks)):
-                common = [t for t in sel if by.get((p, t[1], t[2]), {}).get("solved") in (1, "1")
-                          and by.get((ref, t[1], t[2]), {}).get("solved") in (1, "1")]
+            for label, sel in parts:
+                common = [t for t in sel if ok(p, t) and ok(ref, t)]
+                out.append(f"| {p} | {label} | {len(common)} | "
+                           f"{fmt(median(values(p, common, 'wall')), '{:.3f}')} | "
+                           f"{fmt(median(values(p, common, 'cpu')), '{:.2f}')} | "
+                           f"{fmt(median(values(ref, common, 'wall')), '{:.3f}')} | "
+                           f"{fmt(median(values(p, common, 'rss')), '{:.1f}')} | "
+                           f"{fmt(median(values(ref, common, 'rss')), '{:.1f}')} |")
+    if "fd" in planners:
+        # Measured side by side in this run: the ratios hold whatever the load was.
+        out += ["", f"### {title}: against Fast Downward lama-first run side by side (median of "
+                "per-task ratios on the tasks both solve; below 1 = iropro_ff needs less)", "",
+                "| planner | part | common | wall ratio | CPU ratio | memory ratio |",
+                "| --- | --- | ---: | ---: | ---: | ---: |"]
+        for p in planners:
+            if p == "fd":
+                continue
+            for label, sel in parts:
+                common = [t for t in sel if ok(p, t) and ok("fd", t)]
 
-                def col(q, k):
-                    vals = [float(by[(q, t[1], t[2])][k]) for t in common if by[(q, t[1], t[2])].get(k) not in ("", None, "NA")]
-                    return median(vals)
-                out.append(f"| {p} | {label} | {len(common)} | {fmt(col(p, 'wall'), '{:.3f}')} | "
-                           f"{fmt(col(ref, 'wall'), '{:.3f}')} | {fmt(col(p, 'rss'), '{:.1f}')} | "
-                           f"{fmt(col(ref, 'rss'), '{:.1f}')} |")
+                def ratio(k):
+                    rs = []
+                    for t in common:
+                        a, b = by[(p, t[1], t[2])].get(k), by[("fd", t[1], t[2])].get(k)
+                        if a not in ("", None) and b not in ("", None):
+                            rs.append(max(float(a), 0.005) / max(float(b), 0.005))
+                    return median(rs)
+                out.append(f"| {p} | {label} | {len(common)} | {fmt(ratio('wall'), '{:.3f}')} | "
+                           f"{fmt(ratio('cpu'), '{:.3f}')} | {fmt(ratio('rss'), '{:.3f}')} |")
     bad = [r for r in rows if r.get("valid") in (0, "0")]
     if bad:
-        out += ["", "Invalid plans (counted as unsolved):"] + [f"- {r['planner']} {r['group']}/{r['task']}: {r['note']}"
-                                                               for r in bad]
+        out += ["", "Invalid plans (counted as unsolved):"]
+        out += [f"- {r['planner']} {r['group']}/{r['task']}: {r['note']}" for r in bad]
     return "\n".join(out)
 
 
@@ -310,18 +356,20 @@ def plot(rows, tasks, planners, path, time_limit):
                     continue
                 if r["solved"] in (1, "1"):
                     xs.append(t[3])
-                    ys.append(max(float(r["wall"]), 1e-3))
+                    # GNU time counts in 0.01 s
+                    ys.append(max(float(r.get("cpu") or r["wall"]), 1e-2))
                 else:
                     fx.append(t[3])
             line, = ax.plot(xs, ys, marker="o", ms=4, label=p)
             if fx:
-                ax.plot(fx, [time_limit * 1.4] * len(fx), ls="none", marker="x", ms=7, color=line.get_color())
+                ax.plot(fx, [time_limit * 1.4] * len(fx), ls="none", marker="x", ms=7,
+                        color=line.get_color())
         ax.set_yscale("log")
         ax.axhline(time_limit, color="grey", lw=0.8, ls=":")
         ax.set_title(fam + ("" if ts and ts[0][6] else " (held out)"))
         ax.set_xlabel("objects")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("wall seconds (x = unsolved in %g s)" % time_limit)
+    axes[0].set_ylabel("CPU seconds (x = unsolved in %g s)" % time_limit)
     axes[-1].legend(fontsize=8, loc="lower right")
     fig.suptitle("Planning time against the number of objects, generated tabletop families")
     fig.tight_layout()
@@ -331,30 +379,35 @@ def plot(rows, tasks, planners, path, time_limit):
 
 # --------------------------------------------------------------------------------------------
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--pddl-dir", default=default_pddl_dir())
-    ap.add_argument("--planner", default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_ff"))
+    ap.add_argument("--planner",
+                    default=os.path.join(ROOT, "ws", "devel", "lib", "iropro", "iropro_ff"))
     ap.add_argument("--sets", nargs="+", default=["ipc", "tabletop"], choices=["ipc", "tabletop"])
     ap.add_argument("--configs", nargs="+", default=list(CONFIGS), choices=list(CONFIGS))
     ap.add_argument("--comparators", nargs="*", default=["fd"], choices=["fd"])
     ap.add_argument("--fd-on-ipc", action="store_true",
                     help="run FD on the IPC sample too (otherwise its stored figures stand there)")
-    ap.add_argument("--comparator-venv", default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
+    ap.add_argument("--comparator-venv",
+                    default=os.path.join(ROOT, "bench", "out", "comparators-venv"))
     ap.add_argument("--domains", nargs="*", help="only these IPC domains / tabletop families")
     ap.add_argument("--time", type=float, default=60.0, help="seconds per task")
     ap.add_argument("--memory", type=int, default=4096, help="MB per task")
-    ap.add_argument("--jobs", type=int, default=2, help="runs in parallel (at most 2 on this machine)")
+    ap.add_argument("--jobs", type=int, default=2,
+                    help="runs in parallel (at most 2 on this machine)")
     ap.add_argument("--quick", action="store_true", help="2 tasks per IPC domain, 10 s each")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "out", "planner"))
-    ap.add_argument("--resume", action="store_true", help="keep results.csv rows of the same time limit")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep results.csv rows of the same time limit")
     ap.add_argument("--plot", default=os.path.join(ROOT, "docs", "img", "planner_tabletop.png"))
     args = ap.parse_args()
     args.planner = os.path.abspath(args.planner)
     if args.quick:
         args.time = min(args.time, 10.0)
     if "fd" in args.comparators and not fd_driver(args.comparator_venv):
-        print(f"Fast Downward is not installed in {args.comparator_venv}: run bench/setup_comparators.sh; "
-              "going on without it", file=sys.stderr)
+        print(f"Fast Downward is not installed in {args.comparator_venv}: run "
+              "bench/setup_comparators.sh; going on without it", file=sys.stderr)
         args.comparators = []
     os.makedirs(args.out, exist_ok=True)
     STORED_DATA.update(stored_figures(args.pddl_dir))
@@ -377,6 +430,7 @@ def main():
             planners.append("fd")
         jobs += [(p, t) for p in planners if (p, t[1], t[2]) not in done]
     started = time.time()
+    load_start = os.getloadavg()[0]
     print(f"planner bench: {len(tasks)} tasks, {len(jobs)} runs to do ({len(done)} kept), "
           f"{args.time:g} s and {args.memory} MB each, {args.jobs} in parallel", flush=True)
     rows = list(done.values())
@@ -392,25 +446,34 @@ def main():
                 w.writerow(r)
                 f.flush()
                 mark = "ok " if r["solved"] else ("BAD" if r["valid"] == 0 else "-- ")
-                print(f"[{i + 1}/{len(jobs)} {time.time() - started:6.0f}s] {mark} {r['planner']:9s} "
-                      f"{r['group']:24s} {r['task']:30s} {float(r['wall']):7.2f}s {r['rss'] or '?':>7s} MB "
-                      f"{r['length'] or '':>4} {r['note'][:60]}", flush=True)
+                print(f"[{i + 1}/{len(jobs)} {time.time() - started:6.0f}s] {mark} "
+                      f"{r['planner']:9s} {r['group']:24s} {r['task']:30s} "
+                      f"{float(r['wall']):7.2f}s {r['cpu'] or '?':>6s}s CPU "
+                      f"{r['rss'] or '?':>7s} MB {r['length'] or '':>4} {r['note'][:60]}",
+                      flush=True)
     planners = list(args.configs) + (["fd"] if args.comparators else [])
     parts = []
     ipc = [t for t in tasks if t[0] == "ipc"]
     if ipc:
-        parts.append(result_table(rows, ipc, list(args.configs) + (["fd"] if args.fd_on_ipc and args.comparators else []),
-                                  STORED, "IPC sample (baseline.csv)"))
+        live = ["fd"] if args.fd_on_ipc and args.comparators else []
+        parts.append(result_table(rows, ipc, list(args.configs) + live, STORED,
+                                  "IPC sample (baseline.csv)"))
     tab = [t for t in tasks if t[0] == "tabletop"]
     if tab:
         parts.append(result_table(rows, tab, planners, {}, "Generated tabletop families"))
         if args.plot:
             try:
-                plot([r for r in rows if r["set"] == "tabletop"], tab, planners, args.plot, args.time)
+                plot([r for r in rows if r["set"] == "tabletop"], tab, planners, args.plot,
+                     args.time)
                 parts.append(f"plot: {os.path.relpath(args.plot, ROOT)}")
             except ImportError:
-                parts.append("no plot: matplotlib is missing (run the bench with the venv's python, "
-                             "$IROPRO_VENV/bin/python)")
+                parts.append("no plot: matplotlib is missing (run the bench with the venv's "
+                             "python, $IROPRO_VENV/bin/python)")
+    load = os.getloadavg()
+    parts.insert(0, f"Run of {time.strftime('%Y-%m-%d %H:%M')}: {len(jobs)} runs in "
+                 f"{time.time() - started:.0f} s, {args.time:g} s and {args.memory} MB per task, "
+                 f"{args.jobs} in parallel; machine load at the start {load_start:.1f}, at the end "
+                 f"{load[0]:.1f} (1-minute averages, {os.cpu_count()} cores).")
     text = "\n\n".join(parts)
     with open(os.path.join(args.out, "tables.md"), "w") as f:
         f.write(text + "\n")

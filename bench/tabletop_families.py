@@ -5,7 +5,8 @@ The domain is the one the teaching core produces for the thesis's two arms (appe
 claw's move-grip for thin objects, the suction cup's move-vacuum for flat ones; on / clear /
 stackable), on the thesis's four table positions posA, posB, posC, posM. Four families:
 
-    towers        one tower of n cubes on posB, n = 4..12, from cubes scattered and stacked at random
+    towers        one tower of n cubes on posB, n = 4..12, from cubes scattered and stacked at
+                  random
     multi-towers  two to four towers at once (6..16 cubes)
     hanoi         a stack of n discs moved from posA to posC keeping its order, a disc only on a
                   larger one (Hanoi with four pegs), n = 3..10
@@ -48,8 +49,8 @@ DOMAIN = """(define (domain tabletop)
 TUNING = {"towers", "blocks"}
 
 
-def _problem(name: str, objects: List[Tuple[str, str]], on: Dict[str, str], goal: List[Tuple[str, str]],
-             stackable) -> str:
+def _problem(name: str, objects: List[Tuple[str, str]], on: Dict[str, str],
+             goal: List[Tuple[str, str]], stackable) -> str:
     """objects: (name, type); on: object -> support; goal: (object, support) facts."""
     elements = POSITIONS + [o for o, _ in objects]
     init = [f"(on {o} {s})" for o, s in on.items()]

@@ -4,6 +4,7 @@
   <arg name="memory_limit_mb" default="2048"/>
   <arg name="optimal_time_limit" default="3.0"/>
   <arg name="improve_time_limit" default="1.0"/>
+  <arg name="search" default="ehc-lama+bfws"/>
   <node pkg="iropro" type="planner_node" name="planner" output="screen">
     <!-- seconds per request when the request's own time_limit is 0 -->
     <param name="time_limit" value="$(arg time_limit)"/>
@@ -15,5 +16,8 @@
     <!-- seconds to shorten a satisficing plan (weighted A*, then A* with LM-cut); stops early
          once the plan is proved shortest; 0 = the first plan found -->
     <param name="improve_time_limit" value="$(arg improve_time_limit)"/>
+    <!-- the satisficing search (as the search option of iropro_ff): enforced hill-climbing, then
+         the landmark search and best-first width search in turns; chosen by bench/planner.py -->
+    <param name="search" value="$(arg search)"/>
   </node>
 </launch>

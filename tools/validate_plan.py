@@ -48,7 +48,9 @@ def read_sexprs(text: str, source: str) -> List:
     stack: List[SList] = []
     for ln, raw in enumerate(text.splitlines(), 1):
         line = raw.split(";", 1)[0]
-        for m in re.finditer(r"[()]|[^\s()]+", line):
+        # A '?' starts a variable even with no space before it: zenotravel writes "(aircraft?a)"
+        # for "(aircraft ?a)", and names cannot contain '?' (Fast Downward and FF read it so).
+        for m in re.finditer(r"[()]|\??[^\s()?]+|\?", line):
             t = m.group(0)
             if t == "(":
                 lst = SList()
@@ -210,7 +212,8 @@ def holds(formula, state: Set[Tuple[str, ...]], binding: Dict[str, str], task: T
     if head == "not":
         return not holds(formula[1], state, binding, task)
     if head == "imply":
-        return (not holds(formula[1], state, binding, task)) or holds(formula[2], state, binding, task)
+        return (not holds(formula[1], state, binding, task)
+                or holds(formula[2], state, binding, task))
     if head in ("exists", "forall"):
         choices = list(bindings(typed_list(formula[1], "formula"), task))
         test = any if head == "exists" else all

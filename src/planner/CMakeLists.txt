@@ -5,7 +5,7 @@ add_library(iropro_planner STATIC
   state_registry.cpp successor_generator.cpp
   ff_heuristic.cpp pair_reachability.cpp goal_agenda.cpp
   max_cost_exploration.cpp admissible_heuristics.cpp landmark_graph.cpp landmark_count_heuristic.cpp
-  lazy_multi_queue_search.cpp
+  lazy_multi_queue_search.cpp novelty_table.cpp best_first_width_search.cpp interleaved_search.cpp
   enforced_hill_climbing.cpp greedy_best_first_search.cpp astar_search.cpp
   search_limits.cpp planner.cpp)
 target_compile_options(iropro_planner PRIVATE -Wall -Wextra)

@@ -111,6 +111,7 @@ int FFHeuristic::evaluate(const StateWord* state) {
   for (;;) {
     for (int f : layer_) {
       const FactNode& fn = facts[f];
+      work_ += uint64_t(fn.user_end - fn.user_begin) + 1;
       for (const int* u = users + fn.user_begin, *e = users + fn.user_end; u != e; ++u) {
         OpNode& op = ops[*u];
         if (op.stamp != stamp) {

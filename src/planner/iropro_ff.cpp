@@ -37,14 +37,20 @@ const char* kUsage =
     "  --optimal-heuristic lmcut|hmax   admissible heuristic of the optimal search (default lmcut)\n"
     "  --improve S        spend up to S seconds shortening the plan found (weighted A*, then A*\n"
     "                     with LM-cut; stops when the plan is proved shortest)\n"
-    "  --search NAME      the satisficing search: ff (enforced hill-climbing, then greedy\n"
-    "                     best-first on h_FF), gbfs (greedy best-first on h_FF only), lama\n"
-    "                     (lazy greedy search on h_FF + landmark count), ehc-lama (enforced\n"
-    "                     hill-climbing, then lama)\n"
+    "  --search NAME      the satisficing search: gbfs (greedy best-first on h_FF), lama (lazy\n"
+    "                     greedy search on h_FF + landmark count), bfws (best-first width\n"
+    "                     search: novelty, then open goals), lama+bfws (lama and bfws in turns);\n"
+    "                     ehc-NAME: enforced hill-climbing first, NAME if it gives up; ff is\n"
+    "                     ehc-gbfs, FF's own strategy\n"
     "search variants (for experiments):\n"
     "  --no-ehc           skip enforced hill-climbing, run the complete search only\n"
-    "  --complete gbfs|lama  the complete search: greedy best-first on h_FF (gbfs), or lazy\n"
-    "                     greedy search on h_FF + landmark count with preferred operators (lama)\n"
+    "  --complete NAME    the complete search alone: gbfs, lama, bfws or lama+bfws\n"
+    "  --width-share X    lama+bfws: bfws gets X of the work for every 1 of lama (default 0.5)\n"
+    "  --width-prune K    bfws drops states of novelty above K (1 or 2; 0 keeps all; default:\n"
+    "                     2 in lama+bfws, 0 alone)\n"
+    "  --width-landmarks, --width-goals  bfws measures progress by the landmark count or by\n"
+    "                     the open goals (default: landmarks in lama+bfws, goals alone)\n"
+    "  --width-dead-ends  bfws checks every state it keeps for a dead end, not only anchors\n"
     "  --ehc-all          enforced hill-climbing over all operators, not only helpful ones\n"
     "  --no-agd           no added-goal-deletion pruning in enforced hill-climbing\n"
     "  --no-agenda        no goal agenda: enforced hill-climbing on the whole goal at once\n"
@@ -123,17 +129,27 @@ int main(int argc, char** argv) {
       variants.improve_time_s = s;
     } else if (a == "--search") {
       const std::string v = i + 1 < argc ? argv[++i] : "";
-      using CS = PlannerOptions::CompleteSearch;
-      if (v == "ff") variants.enforced_hill_climbing = true, variants.complete_search = CS::kGreedyFF;
-      else if (v == "gbfs") variants.enforced_hill_climbing = false, variants.complete_search = CS::kGreedyFF;
-      else if (v == "lama") variants.enforced_hill_climbing = false, variants.complete_search = CS::kLandmarks;
-      else if (v == "ehc-lama") variants.enforced_hill_climbing = true, variants.complete_search = CS::kLandmarks;
-      else return usageError("--search needs ff, gbfs, lama or ehc-lama, got '" + v + "'");
+      if (!setSearchByName(v, variants)) return usageError("--search needs " + std::string(kSearchNames) + ", got '" + v + "'");
     } else if (a == "--complete") {
       const std::string v = i + 1 < argc ? argv[++i] : "";
-      if (v == "gbfs") variants.complete_search = PlannerOptions::CompleteSearch::kGreedyFF;
-      else if (v == "lama") variants.complete_search = PlannerOptions::CompleteSearch::kLandmarks;
-      else return usageError("--complete needs gbfs or lama, got '" + v + "'");
+      const bool ehc = variants.enforced_hill_climbing;
+      if (v == "ff" || v.rfind("ehc-", 0) == 0 || !setSearchByName(v, variants))
+        return usageError("--complete needs gbfs, lama, bfws or lama+bfws, got '" + v + "'");
+      variants.enforced_hill_climbing = ehc;
+    } else if (a == "--width-prune") {
+      double k = 0;
+      if (i + 1 >= argc || !parseNumber(argv[++i], k) || (k != 0 && k != 1 && k != 2))
+        return usageError("--width-prune needs 0, 1 or 2");
+      variants.width_prune_above = int(k);
+    } else if (a == "--width-dead-ends") {
+      variants.width_dead_ends = true;
+    } else if (a == "--width-landmarks" || a == "--width-goals") {
+      variants.width_landmarks = a == "--width-landmarks" ? 1 : 0;
+    } else if (a == "--width-share") {
+      double w = 0;
+      if (i + 1 >= argc || !parseNumber(argv[++i], w) || w <= 0)
+        return usageError("--width-share needs a positive number (the landmark search has 1)");
+      variants.width_share = w;
     } else if (a == "--no-ehc") {
       variants.enforced_hill_climbing = false;
     } else if (a == "--ehc-all") {

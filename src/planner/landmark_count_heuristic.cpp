@@ -49,6 +49,7 @@ void LandmarkCountHeuristic::reachedState(uint32_t parent, int op, uint32_t id, 
 }
 
 int LandmarkCountHeuristic::evaluate(const StateWord* state) {
+  work_ += uint64_t(graph_->size()) + 1;
   const uint64_t* a;
   if (current_ == UINT32_MAX) {
     std::fill(scratch_.begin(), scratch_.end(), 0);
@@ -82,8 +83,9 @@ int LandmarkCountHeuristic::evaluate(const StateWord* state) {
     }
   }
   preferred_.clear();
-  if (any_wanted) {
+  if (any_wanted && compute_preferred_) {
     successors_.applicableOperators(state, applicable_);
+    work_ += applicable_.size();
     for (int o : applicable_)
       for (int lm : graph_->addedBy(o))
         if (wanted[size_t(lm)]) {

@@ -7,7 +7,7 @@ namespace planner {
 
 LazyMultiQueueSearch::LazyMultiQueueSearch(const GroundTask& task, std::vector<Heuristic*> heuristics,
                                            SearchLimits& limits)
-    : SearchEngine(task, *heuristics.at(0), limits),
+    : SteppableSearch(task, *heuristics.at(0), limits),
       heuristics_(std::move(heuristics)),
       registry_(task.numFacts()),
       successors_(task) {
@@ -18,6 +18,12 @@ std::string LazyMultiQueueSearch::name() const {
   std::string n = "lazy greedy search on ";
   for (size_t i = 0; i < heuristics_.size(); ++i) n += (i ? " + " : "") + heuristics_[i]->name();
   return n;
+}
+
+uint64_t LazyMultiQueueSearch::work() const {
+  uint64_t w = stats_.generated;
+  for (const Heuristic* h : heuristics_) w += h->work();
+  return w;
 }
 
 void LazyMultiQueueSearch::extractPlan(uint32_t goal_id) {
@@ -61,7 +67,8 @@ void LazyMultiQueueSearch::expand(uint32_t id, const std::vector<int>& h) {
     }
 }
 
-SearchStatus LazyMultiQueueSearch::search() {
+void LazyMultiQueueSearch::begin() {
+  done_ = false;
   plan_.clear();
   std::vector<StateWord> init = initialState(task_);
   scratch_.assign(init.size(), 0);
@@ -78,30 +85,44 @@ SearchStatus LazyMultiQueueSearch::search() {
       queues_.back().preferred = true;
     }
   }
-  if (satisfiesGoal(task_, init.data())) return SearchStatus::kSolved;
-  std::vector<int> h(heuristics_.size());
+  if (satisfiesGoal(task_, init.data())) {
+    finish(SearchStatus::kSolved);
+    return;
+  }
+  h_.assign(heuristics_.size(), 0);
   for (Heuristic* he : heuristics_) he->reachedInitialState(0, init.data());
-  auto evaluateAll = [&](const StateWord* s) {
-    for (size_t i = 0; i < heuristics_.size(); ++i) {
-      h[i] = i == 0 ? evaluate(s) : heuristics_[i]->evaluate(s);
-      if (h[i] == Heuristic::kDeadEnd) return false;
-    }
-    return true;
-  };
   const bool alive = evaluateAll(init.data());
-  stats_.initial_h = h[0];
+  stats_.initial_h = h_[0];
   std::string line = name() + ", h(init) =";
-  for (size_t i = 0; i < h.size(); ++i)
-    line += (i ? " / " : " ") + (h[i] == Heuristic::kDeadEnd ? std::string("dead end") : std::to_string(h[i]));
+  for (size_t i = 0; i < h_.size(); ++i)
+    line += (i ? " / " : " ") + (h_[i] == Heuristic::kDeadEnd ? std::string("dead end") : std::to_string(h_[i]));
   report(line);
-  if (!alive) return SearchStatus::kExhausted;
-  best_h_.assign(h.size(), Heuristic::kDeadEnd);
-  expand(0, h);
-  for (;;) {
+  if (!alive) {
+    finish(SearchStatus::kExhausted);
+    return;
+  }
+  best_h_.assign(h_.size(), Heuristic::kDeadEnd);
+  expand(0, h_);
+}
+
+bool LazyMultiQueueSearch::evaluateAll(const StateWord* s) {
+  for (size_t i = 0; i < heuristics_.size(); ++i) {
+    h_[i] = i == 0 ? evaluate(s) : heuristics_[i]->evaluate(s);
+    if (h_[i] == Heuristic::kDeadEnd) return false;
+  }
+  return true;
+}
+
+bool LazyMultiQueueSearch::step(uint64_t expansions) {
+  if (done_) return true;
+  for (uint64_t n = 0; n < expansions; ++n) {
     Queue* q = nullptr;
     for (Queue& c : queues_)
       if (!c.open.empty() && (!q || c.priority < q->priority)) q = &c;
-    if (!q) break;
+    if (!q) {
+      report(name() + ": all " + std::to_string(registry_.size()) + " reachable states visited");
+      return finish(SearchStatus::kExhausted);
+    }
     ++q->priority;
     const Entry e = q->open.pop();
     applyOperator(task_, e.op, registry_.get(e.parent), scratch_.data(), registry_.words());
@@ -113,13 +134,12 @@ SearchStatus LazyMultiQueueSearch::search() {
     for (Heuristic* he : heuristics_) he->reachedState(e.parent, e.op, id, scratch_.data());
     if (satisfiesGoal(task_, scratch_.data())) {
       extractPlan(id);
-      return SearchStatus::kSolved;
+      return finish(SearchStatus::kSolved);
     }
     if (!evaluateAll(scratch_.data())) continue;
-    expand(id, h);
+    expand(id, h_);
   }
-  report(name() + ": all " + std::to_string(registry_.size()) + " reachable states visited");
-  return SearchStatus::kExhausted;
+  return false;
 }
 
 }  // namespace planner

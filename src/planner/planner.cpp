@@ -10,10 +10,12 @@
 
 #include "iropro/planner/admissible_heuristics.h"
 #include "iropro/planner/astar_search.h"
+#include "iropro/planner/best_first_width_search.h"
 #include "iropro/planner/enforced_hill_climbing.h"
 #include "iropro/planner/ff_heuristic.h"
 #include "iropro/planner/goal_agenda.h"
 #include "iropro/planner/greedy_best_first_search.h"
+#include "iropro/planner/interleaved_search.h"
 #include "iropro/planner/landmark_count_heuristic.h"
 #include "iropro/planner/landmark_graph.h"
 #include "iropro/planner/lazy_multi_queue_search.h"
@@ -105,6 +107,31 @@ bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, Plann
   r.warnings.push_back(stopped);
   report(stopped);
   return false;
+}
+
+const char* const kSearchNames = "ff, gbfs, lama, bfws, lama+bfws, or ehc- before one of the last three";
+
+bool setSearchByName(const std::string& name, PlannerOptions& o) {
+  using CS = PlannerOptions::CompleteSearch;
+  std::string v = name == "ff" ? "ehc-gbfs" : name;
+  const bool ehc = v.rfind("ehc-", 0) == 0;
+  if (ehc) v = v.substr(4);
+  if (v == "gbfs") o.complete_search = CS::kGreedyFF;
+  else if (v == "lama") o.complete_search = CS::kLandmarks;
+  else if (v == "bfws") o.complete_search = CS::kWidth;
+  else if (v == "lama+bfws") o.complete_search = CS::kLandmarksAndWidth;
+  else return false;
+  o.enforced_hill_climbing = ehc;
+  return true;
+}
+
+std::string searchName(const PlannerOptions& o) {
+  using CS = PlannerOptions::CompleteSearch;
+  const char* complete = o.complete_search == CS::kGreedyFF ? "gbfs"
+                         : o.complete_search == CS::kLandmarks ? "lama"
+                         : o.complete_search == CS::kWidth ? "bfws" : "lama+bfws";
+  if (o.enforced_hill_climbing && o.complete_search == CS::kGreedyFF) return "ff";
+  return std::string(o.enforced_hill_climbing ? "ehc-" : "") + complete;
 }
 
 std::vector<int> eliminateRedundantSteps(const GroundTask& task, std::vector<int> plan) {
@@ -240,15 +267,50 @@ void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, S
     }
     report("switching to the complete search");
   }
+  using CS = PlannerOptions::CompleteSearch;
+  const CS kind = options_.complete_search;
   std::unique_ptr<SearchEngine> complete;
+  std::unique_ptr<LazyMultiQueueSearch> lazy;
+  std::unique_ptr<BestFirstWidthSearch> width;
   std::shared_ptr<LandmarkGraph> landmarks;
   std::unique_ptr<LandmarkCountHeuristic> lm_count;
-  if (options_.complete_search == PlannerOptions::CompleteSearch::kLandmarks) {
+  std::unique_ptr<FFHeuristic> width_h;
+  std::unique_ptr<LandmarkCountHeuristic> width_lm;
+  const bool width_on = kind == CS::kWidth || kind == CS::kLandmarksAndWidth;
+  const bool in_portfolio = kind == CS::kLandmarksAndWidth;
+  const int width_prune = options_.width_prune_above >= 0 ? options_.width_prune_above : (in_portfolio ? 2 : 0);
+  const bool width_landmarks = options_.width_landmarks >= 0 ? options_.width_landmarks > 0 : in_portfolio;
+  if (kind == CS::kLandmarks || in_portfolio || (width_on && width_landmarks)) {
     landmarks = std::make_shared<LandmarkGraph>(*task, &limits);
     report("landmarks: " + std::to_string(landmarks->size()) + " facts, " + std::to_string(landmarks->orderings()) +
            " orderings");
+  }
+  if (kind == CS::kLandmarks || kind == CS::kLandmarksAndWidth) {
     lm_count = std::make_unique<LandmarkCountHeuristic>(*task, landmarks);
-    complete = std::make_unique<LazyMultiQueueSearch>(*task, std::vector<Heuristic*>{&h, lm_count.get()}, limits);
+    lazy = std::make_unique<LazyMultiQueueSearch>(*task, std::vector<Heuristic*>{&h, lm_count.get()}, limits);
+    lazy->setProgressCallback(progress_);
+  }
+  if (width_on) {
+    width_h = std::make_unique<FFHeuristic>(*task);  // its own: the lazy search reads h's helpful operators
+    width = std::make_unique<BestFirstWidthSearch>(*task, *width_h, limits);
+    width->setProgressCallback(progress_);
+    width->setPruneAbove(width_prune);
+    width->setCheckDeadEnds(options_.width_dead_ends);
+    if (width_landmarks) {
+      width_lm = std::make_unique<LandmarkCountHeuristic>(*task, landmarks);
+      width_lm->setComputePreferred(false);
+      width->setProgressMeasure(width_lm.get());
+    }
+  }
+  if (kind == CS::kLandmarksAndWidth) {
+    auto portfolio = std::make_unique<InterleavedSearch>(*task, h, limits);
+    portfolio->add(lazy.get(), 1.0);
+    portfolio->add(width.get(), options_.width_share);
+    complete = std::move(portfolio);
+  } else if (kind == CS::kLandmarks) {
+    complete = std::move(lazy);
+  } else if (kind == CS::kWidth) {
+    complete = std::move(width);
   } else {
     complete = std::make_unique<GreedyBestFirstSearch>(*task, h, limits);
   }
@@ -262,11 +324,18 @@ void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, S
   }
   finish(*complete);
   r.solved_by = complete->name();
+  if (auto* portfolio = dynamic_cast<const InterleavedSearch*>(complete.get()); portfolio && portfolio->winner())
+    r.solved_by = portfolio->winner()->name() + " (in turns with " +
+                  (portfolio->winner() == lazy.get() ? width->name() : lazy->name()) + ")";
   if (st == SearchStatus::kSolved) {
     adopt(complete->plan());
     return;
   }
   r.outcome = PlanOutcome::kUnsolvable;
+  if (st == SearchStatus::kFailed) {  // only a pruning width search alone gives up
+    r.message = complete->name() + " gave up (it drops states that are not novel): no plan found";
+    return;
+  }
   r.message = "no plan exists: the complete search visited all " + std::to_string(r.search.expanded) +
               " reachable states that are not dead ends";
 }

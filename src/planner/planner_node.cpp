@@ -9,6 +9,8 @@
 //                        plan and says 0 (then the satisficing search answers, with a warning)
 //   ~improve_time_limit  seconds to shorten a satisficing plan (stops early once it is proved
 //                        shortest; 0 = answer with the first plan)
+//   ~search           the satisficing search by name (iropro_ff --search): the library's default
+//                     unless set; an unknown name is logged as an error and the default used
 #include <ros/ros.h>
 
 #include "iropro/Plan.h"
@@ -25,15 +27,22 @@ class PlannerService {
     memory_limit_mb_ = mem > 0 ? std::size_t(mem) : 0;
     pnh.param("optimal_time_limit", optimal_time_limit_, 3.0);
     pnh.param("improve_time_limit", improve_time_limit_, 1.0);
+    const std::string fallback = iropro::planner::searchName(search_);
+    std::string search;
+    pnh.param("search", search, fallback);
+    if (!iropro::planner::setSearchByName(search, search_))
+      ROS_ERROR("planner: ~search '%s' is not a search (%s): using %s", search.c_str(), iropro::planner::kSearchNames,
+                fallback.c_str());
     server_ = pnh.advertiseService("plan", &PlannerService::plan, this);
-    ROS_INFO("planner: serving %s (time limit %.1f s, optimal search %.1f s, memory limit %zu MB)",
-             server_.getService().c_str(), time_limit_, optimal_time_limit_, memory_limit_mb_);
+    ROS_INFO("planner: serving %s (search %s, time limit %.1f s, optimal search %.1f s, memory limit %zu MB)",
+             server_.getService().c_str(), iropro::planner::searchName(search_).c_str(), time_limit_,
+             optimal_time_limit_, memory_limit_mb_);
   }
 
  private:
   bool plan(iropro::Plan::Request& req, iropro::Plan::Response& res) {
     using namespace iropro::planner;
-    PlannerOptions opt;
+    PlannerOptions opt = search_;
     opt.time_limit_s = req.time_limit > 0 ? req.time_limit : time_limit_;
     opt.memory_limit_mb = memory_limit_mb_;
     opt.optimal = req.optimal;
@@ -65,6 +74,7 @@ class PlannerService {
     return true;
   }
 
+  iropro::planner::PlannerOptions search_;  // the search configuration; limits are per request
   double time_limit_ = 10.0;
   double optimal_time_limit_ = 3.0;
   double improve_time_limit_ = 1.0;

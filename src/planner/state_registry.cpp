@@ -36,6 +36,17 @@ std::pair<uint32_t, bool> StateRegistry::insert(const StateWord* state) {
   return {id, true};
 }
 
+bool StateRegistry::contains(const StateWord* state) const {
+  const uint32_t h = hashState(state, words_);
+  const size_t mask = table_.size() - 1;
+  for (size_t i = h & mask;; i = (i + 1) & mask) {
+    const uint32_t e = table_[i];
+    if (e == 0) return false;
+    const uint32_t id = e - 1;
+    if (hashes_[id] == h && std::memcmp(get(id), state, sizeof(StateWord) * size_t(words_)) == 0) return true;
+  }
+}
+
 void StateRegistry::grow() {
   std::vector<uint32_t> bigger(table_.size() * 2, 0);
   const size_t mask = bigger.size() - 1;

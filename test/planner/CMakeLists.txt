@@ -8,7 +8,7 @@ target_link_libraries(iropro_plan_validator iropro_planner)
 add_executable(iropro_validate_plan validate_plan_main.cpp)
 target_link_libraries(iropro_validate_plan iropro_plan_validator)
 
-foreach(t test_pddl_parser test_grounder test_search test_optimal test_landmarks test_planner_cli)
+foreach(t test_pddl_parser test_grounder test_search test_optimal test_landmarks test_width test_planner_cli)
   catkin_add_gtest(${t} ${t}.cpp)
   if(TARGET ${t})
     target_link_libraries(${t} iropro_plan_validator iropro_planner)

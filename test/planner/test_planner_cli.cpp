@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 
 #include "iropro/planner/pddl_parser.h"
 #include "test_util.h"
@@ -108,6 +109,52 @@ TEST_F(CliTest, InputErrorsExitOne) {
   r = ff("-o " + thesis("domain") + " -f " + thesis("swap") + " -t soon");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.out.find("-t needs a number of seconds, got soon"), std::string::npos);
+}
+
+TEST_F(CliTest, SearchesByName) {
+  // Every named configuration solves the house (validated); the outcome line names the search.
+  const std::string domain = thesis("domain"), problem = thesis("house");
+  LiftedTask task = parseTask(readFile(domain), domain, readFile(problem), problem);
+  const std::pair<const char*, const char*> cases[] = {
+      {"ff", "by enforced hill-climbing"},
+      {"gbfs", "by greedy best-first search"},
+      {"lama", "by lazy greedy search on h_FF + landmark count"},
+      {"bfws", "by best-first width search"},
+      {"lama+bfws", "(in turns with "},
+      {"ehc-lama+bfws", "by enforced hill-climbing"},
+      {"ehc-bfws", "by enforced hill-climbing"}};
+  for (const auto& [name, by] : cases) {
+    SCOPED_TRACE(name);
+    CliRun r = ff("-q -o " + domain + " -f " + problem + " --search " + name + " --plan-file " + path("p"));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find(by), std::string::npos) << r.out;
+    std::vector<PlanStep> steps;
+    std::ifstream in(path("p"));
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line.substr(1, line.size() - 2));
+      PlanStep s;
+      words >> s.action;
+      for (std::string a; words >> a;) s.args.push_back(a);
+      steps.push_back(s);
+    }
+    EXPECT_FALSE(steps.empty());
+    EXPECT_TRUE(PlanValidator(task).validate(steps).valid);
+  }
+  CliRun r = ff("-q -o " + domain + " -f " + problem + " --search fastest");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--search needs ff, gbfs, lama, bfws, lama+bfws, or ehc- before one of the last three, got "
+                       "'fastest'"),
+            std::string::npos)
+      << r.out;
+  r = ff("-q -o " + domain + " -f " + problem + " --complete ehc-lama");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--complete needs gbfs, lama, bfws or lama+bfws, got 'ehc-lama'"), std::string::npos) << r.out;
+  r = ff("-q -o " + domain + " -f " + problem + " --width-share 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--width-share needs a positive number"), std::string::npos) << r.out;
+  r = ff("-q -o " + domain + " -f " + problem + " --width-prune 3");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("--width-prune needs 0, 1 or 2"), std::string::npos) << r.out;
 }
 
 TEST_F(CliTest, OptimalModeAndItsFallback) {

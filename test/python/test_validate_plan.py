@@ -56,8 +56,18 @@ def test_what_is_wrong_and_at_which_step():
     assert r.message == "step 1 (walk l0 l9) (plan:1): there is no object l9"
 
 
+def test_a_variable_glued_to_its_predicate_is_read_as_two_names():
+    # zenotravel's refuel has "(aircraft?a)": FF and Fast Downward read "(aircraft ?a)".
+    glued = CORRIDOR.replace("(at ?a) (next ?a ?b)", "(at?a) (next ?a?b)")
+    assert glued != CORRIDOR
+    assert vp.validate(glued, PROBLEM, "(walk l0 l1)\n(walk l1 l2)\n").valid
+    r = vp.validate(glued, PROBLEM, "(walk l1 l2)\n")
+    assert r.message == "step 1 (walk l1 l2) (plan:1): precondition (at l1) does not hold"
+
+
 def test_types_are_checked():
-    problem = PROBLEM.replace("(:objects l0 l1 l2 - place)", "(:objects l0 l1 l2 - place rock - object)")
+    problem = PROBLEM.replace("(:objects l0 l1 l2 - place)",
+                              "(:objects l0 l1 l2 - place rock - object)")
     problem = problem.replace("(next l1 l2)", "(next l1 l2) (next l0 rock)")
     r = vp.validate(CORRIDOR, problem, "(walk l0 rock)\n")
     assert r.message == "step 1 (walk l0 rock) (plan:1): rock is not a place"
@@ -81,7 +91,8 @@ def test_unreadable_input_says_where():
         vp.validate("(define (problem x))", PROBLEM, "")
     with pytest.raises(vp.InputError, match=r"^problem:2:.*'\(' never closed"):
         vp.validate(CORRIDOR, "\n(define (problem c)", "")
-    with pytest.raises(vp.InputError, match=r"^plan:2:1: a step \(action args...\) was expected, got 'walk l1 l2'"):
+    expected = r"^plan:2:1: a step \(action args...\) was expected, got 'walk l1 l2'"
+    with pytest.raises(vp.InputError, match=expected):
         vp.validate(CORRIDOR, PROBLEM, "(walk l0 l1)\nwalk l1 l2\n")
 
 
@@ -92,12 +103,15 @@ def test_command_line_exit_codes(tmp_path):
     good.write_text("(walk l0 l1)\n(walk l1 l2)\n")
     bad.write_text("(walk l1 l2)\n")
     tool = os.path.join(ROOT, "tools", "validate_plan.py")
-    ok = subprocess.run([sys.executable, tool, str(d), str(p), str(good)], capture_output=True, text=True)
+
+    def run(plan):
+        return subprocess.run([sys.executable, tool, str(d), str(p), str(plan)],
+                              capture_output=True, text=True)
+    ok = run(good)
     assert ok.returncode == 0 and ok.stdout.strip() == "valid: 2 steps reach the goal"
-    no = subprocess.run([sys.executable, tool, str(d), str(p), str(bad)], capture_output=True, text=True)
+    no = run(bad)
     assert no.returncode == 1 and no.stdout.startswith("invalid: step 1 (walk l1 l2)")
-    gone = subprocess.run([sys.executable, tool, str(d), str(p), str(tmp_path / "none")], capture_output=True,
-                          text=True)
+    gone = run(tmp_path / "none")
     assert gone.returncode == 2 and "cannot read" in gone.stdout
 
 
@@ -110,20 +124,25 @@ def planner_binary():
 
 
 def tasks():
-    out = [("thesis/" + p, os.path.join(DATA, "thesis", "domain.pddl"), os.path.join(DATA, "thesis", p + ".pddl"))
+    thesis = os.path.join(DATA, "thesis")
+    out = [("thesis/" + p, os.path.join(thesis, "domain.pddl"), os.path.join(thesis, p + ".pddl"))
            for p in ("swap", "house", "blocks-world-task34")]
-    for d, p in (("blocks", "probBLOCKS-6-0"), ("gripper", "prob03"), ("logistics00", "probLOGISTICS-4-0"),
-                 ("depot", "p01"), ("hanoi", "pfile4"), ("miconic", "s1-0")):
-        out.append((f"{d}/{p}", os.path.join(DATA, "ipc", d, "domain.pddl"), os.path.join(DATA, "ipc", d, p + ".pddl")))
+    for d, p in (("blocks", "probBLOCKS-6-0"), ("gripper", "prob03"),
+                 ("logistics00", "probLOGISTICS-4-0"), ("depot", "p01"), ("hanoi", "pfile4"),
+                 ("miconic", "s1-0")):
+        ipc = os.path.join(DATA, "ipc", d)
+        out.append((f"{d}/{p}", os.path.join(ipc, "domain.pddl"), os.path.join(ipc, p + ".pddl")))
     return out
 
 
-@pytest.mark.parametrize("search", ["ff", "gbfs", "lama", "ehc-lama"])
+@pytest.mark.parametrize("search", ["ff", "gbfs", "lama", "ehc-lama", "bfws", "lama+bfws",
+                                    "ehc-lama+bfws"])
 def test_every_search_gives_plans_the_validator_accepts(search, tmp_path):
     ff = planner_binary()
     folder = tmp_path / "tabletop"
     fams = [t for t in tabletop_families.write(str(folder)) if t[2] <= 8]
-    jobs = tasks() + [(f"tabletop/{name}", str(folder / "domain.pddl"), path) for _, name, _, path in fams]
+    jobs = tasks() + [(f"tabletop/{name}", str(folder / "domain.pddl"), path)
+                      for _, name, _, path in fams]
     assert len(jobs) >= 20
     for name, domain, problem in jobs:
         plan = tmp_path / "plan"

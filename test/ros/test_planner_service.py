@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The planner node answers /planner/plan: a plan (checked by the validator), an unsolvable task
 with its hint material, a parse error with its location, a request's own time limit, and the
-optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out)."""
+optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out),
+and ~search (a named search configuration; an unknown name leaves the default)."""
 import os
 import subprocess
 import tempfile
@@ -26,9 +27,11 @@ def hanoi(n):
     objs = " ".join(f"d{i}" for i in range(1, n + 1))
     init = [f"(smaller {p} d{i})" for i in range(1, n + 1) for p in ("p1", "p2", "p3")]
     init += [f"(smaller d{j} d{i})" for i in range(1, n + 1) for j in range(i + 1, n + 1)]
-    init += ["(clear p2)", "(clear p3)", "(clear d1)"] + [f"(on d{i} d{i + 1})" for i in range(1, n)]
+    init += ["(clear p2)", "(clear p3)", "(clear d1)"]
+    init += [f"(on d{i} d{i + 1})" for i in range(1, n)]
     init.append(f"(on d{n} p1)")
-    return (f"(define (problem h) (:domain hanoi) (:objects p1 p2 p3 {objs}) (:init {' '.join(init)}) "
+    return (f"(define (problem h) (:domain hanoi) (:objects p1 p2 p3 {objs}) "
+            f"(:init {' '.join(init)}) "
             f"(:goal (and (on d{n} p3))))")
 
 
@@ -65,7 +68,8 @@ class PlannerServiceTest(unittest.TestCase):
         self.assertTrue(tool, "iropro_validate_plan is not built")
         with tempfile.TemporaryDirectory() as tmp:
             paths = []
-            for name, text in (("d.pddl", domain), ("p.pddl", problem), ("plan", "\n".join(s.text for s in steps))):
+            plan = "\n".join(s.text for s in steps)
+            for name, text in (("d.pddl", domain), ("p.pddl", problem), ("plan", plan)):
                 paths.append(os.path.join(tmp, name))
                 with open(paths[-1], "w") as f:
                     f.write(text)
@@ -81,17 +85,20 @@ class PlannerServiceTest(unittest.TestCase):
             self.assertIn(s.action, ("move-vacuum", "move-grip", "side-pp"))
             self.assertEqual(s.text, "(" + " ".join([s.action] + list(s.args)) + ")")
             for a in s.args:
-                self.assertIn(a, ("obj1", "obj2", "posA", "posB", "posC", "posM"))  # not lower-cased
+                # not lower-cased
+                self.assertIn(a, ("obj1", "obj2", "posA", "posB", "posC", "posM"))
         self.validate(domain, problem, resp.steps)
         # Appendix F's habits come back as warnings, with their place in the text.
-        self.assertIn("problem:13:8: warning: the goal is a list of facts without (and ...); read as their "
-                      "conjunction", resp.warnings)
-        self.assertTrue(any("negated initial fact (not (clear posB)) ignored" in w for w in resp.warnings))
+        self.assertIn("problem:13:8: warning: the goal is a list of facts without (and ...); "
+                      "read as their conjunction", resp.warnings)
+        self.assertTrue(any("negated initial fact (not (clear posB)) ignored" in w
+                            for w in resp.warnings))
         self.assertGreater(resp.expanded_states, 0)
         self.assertGreater(resp.seconds, 0.0)
 
     def test_unsolvable_comes_with_hint_material(self):
-        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=read("blocks-world-task2.pddl")))
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"),
+                                     problem_pddl=read("blocks-world-task2.pddl")))
         self.assertEqual(resp.outcome, PlanResponse.UNSOLVABLE, resp.message)
         self.assertEqual(list(resp.unreachable_goals), ["(on obj4 obj3)", "(on obj2 obj4)"])
         self.assertEqual(len(resp.impossible_actions), 1)
@@ -116,11 +123,13 @@ class PlannerServiceTest(unittest.TestCase):
         self.assertTrue(resp.message.startswith("domain:1:1: error: unbalanced '('"), resp.message)
 
     def test_request_time_limit(self):
-        resp = self.plan(PlanRequest(domain_pddl=HANOI_DOMAIN, problem_pddl=hanoi(18), time_limit=0.3))
+        resp = self.plan(PlanRequest(domain_pddl=HANOI_DOMAIN, problem_pddl=hanoi(18),
+                                     time_limit=0.3))
         self.assertEqual(resp.outcome, PlanResponse.TIME_LIMIT, resp.message)
         self.assertLess(resp.seconds, 3.0)
         # The node is still there afterwards.
-        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"), problem_pddl=read("house.pddl")))
+        resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"),
+                                     problem_pddl=read("house.pddl")))
         self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
 
     def test_optimal_plan_is_proved_shortest(self):
@@ -150,6 +159,23 @@ class PlannerServiceTest(unittest.TestCase):
         resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True))
         self.assertFalse(resp.optimal)
         self.assertTrue(any("time budget of 0.2 s" in w for w in resp.warnings), resp.warnings)
+
+    def test_search_parameter(self):
+        domain, problem = read_ipc("gripper/domain.pddl"), gripper(4)
+        by = {}
+        for ns in ("", "/lama", "/bad"):
+            rospy.wait_for_service(ns + "/planner/plan", timeout=30)
+            resp = rospy.ServiceProxy(ns + "/planner/plan", Plan)(
+                PlanRequest(domain_pddl=domain, problem_pddl=problem))
+            self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+            self.validate(domain, problem, resp.steps)
+            by[ns] = resp.message
+        # The default (launch/planner.launch: ehc-lama+bfws) starts with enforced hill-climbing,
+        # which solves gripper; ~search lama runs the landmark search alone; "fastest" is no
+        # search, so that node keeps the default.
+        self.assertIn(" by enforced hill-climbing", by[""])
+        self.assertIn(" by lazy greedy search on h_FF + landmark count", by["/lama"])
+        self.assertIn(" by enforced hill-climbing", by["/bad"])
 
 
 if __name__ == "__main__":

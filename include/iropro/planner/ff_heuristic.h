@@ -26,6 +26,7 @@ class FFHeuristic : public Heuristic {
   const std::vector<int>& helpfulOperators() const override { return helpful_; }
   void setGoal(const std::vector<int>& goal_facts) override;
   std::string name() const override { return "h_FF"; }
+  uint64_t work() const override { return work_; }
 
   /// Operators of the relaxed plan found by the last evaluate(), from the goal backwards.
   const std::vector<int>& relaxedPlan() const { return relaxed_plan_; }
@@ -66,6 +67,7 @@ class FFHeuristic : public Heuristic {
   std::vector<int> goal_;
   std::vector<char> is_goal_;
   bool compute_helpful_ = true;
+  uint64_t work_ = 0;
 
   // Per evaluation, valid where the stamp matches.
   uint32_t stamp_ = 0;

@@ -25,6 +25,9 @@ class Heuristic {
   /// task's own goal until called.
   virtual void setGoal(const std::vector<int>& goal_facts) = 0;
   virtual std::string name() const = 0;
+  /// Elementary steps done so far (facts and operators visited): a measure of effort that, unlike
+  /// the clock, gives the same count on every run, so that searches can share time reproducibly.
+  virtual uint64_t work() const { return 0; }
 
   /// Path-dependent heuristics (the landmark count) keep data per search state: a search tells
   /// them, before evaluating a state, how it was reached. State ids are the search's own (dense,

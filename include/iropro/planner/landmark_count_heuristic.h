@@ -29,11 +29,14 @@ class LandmarkCountHeuristic : public Heuristic {
   const std::vector<int>& helpfulOperators() const override { return preferred_; }
   void setGoal(const std::vector<int>& goal_facts) override;
   std::string name() const override { return "landmark count"; }
+  uint64_t work() const override { return work_; }
 
   void reachedInitialState(uint32_t id, const StateWord* state) override;
   void reachedState(uint32_t parent, int op, uint32_t id, const StateWord* state) override;
 
   const LandmarkGraph& graph() const { return *graph_; }
+  /// Preferred operators on or off (default on; a search that does not use them saves the time).
+  void setComputePreferred(bool on) { compute_preferred_ = on; }
 
  private:
   uint64_t* accepted(uint32_t id) { return accepted_.data() + size_t(id) * size_t(words_); }
@@ -47,6 +50,8 @@ class LandmarkCountHeuristic : public Heuristic {
   int words_;
   std::vector<uint64_t> accepted_;  // per state id
   uint32_t current_ = UINT32_MAX;   // id whose accepted set evaluate() uses
+  bool compute_preferred_ = true;
+  uint64_t work_ = 0;
   std::vector<uint64_t> scratch_;
   std::vector<char> goal_lm_, wanted_;
   std::vector<int> preferred_, applicable_;

@@ -18,13 +18,15 @@
 namespace iropro {
 namespace planner {
 
-class LazyMultiQueueSearch : public SearchEngine {
+class LazyMultiQueueSearch : public SteppableSearch {
  public:
   /// heuristics[0] is the one SearchEngine::evaluate and the statistics' initial_h refer to.
   LazyMultiQueueSearch(const GroundTask& task, std::vector<Heuristic*> heuristics, SearchLimits& limits);
 
-  SearchStatus search() override;
+  void begin() override;
+  bool step(uint64_t expansions) override;
   std::string name() const override;
+  uint64_t work() const override;
 
   void setPreferredBoost(int boost) { boost_ = boost; }
   void setUsePreferred(bool on) { use_preferred_ = on; }
@@ -42,6 +44,8 @@ class LazyMultiQueueSearch : public SearchEngine {
   };
 
   void expand(uint32_t id, const std::vector<int>& h);
+  /// Every heuristic's value of `s` into h_; false at the first that calls it a dead end.
+  bool evaluateAll(const StateWord* s);
   void extractPlan(uint32_t goal_id);
 
   std::vector<Heuristic*> heuristics_;
@@ -57,6 +61,7 @@ class LazyMultiQueueSearch : public SearchEngine {
   std::vector<uint32_t> preferred_mark_;
   uint32_t mark_ = 0;
   std::vector<StateWord> scratch_;
+  std::vector<int> h_;
 };
 
 }  // namespace planner

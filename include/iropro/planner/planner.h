@@ -43,10 +43,23 @@ struct PlannerOptions {
   bool goal_agenda = true;           ///< EHC reaches ordered groups of goals one after another
   uint64_t plateau_limit = 20000;    ///< EHC hands over after a plateau this large (0 = never)
   bool best_first_fallback = true;   ///< the complete search after EHC gives up
-  /// The complete search: greedy best-first on h_FF (FF's), or LAMA's lazy greedy search on h_FF
-  /// and the landmark count with preferred operators.
-  enum class CompleteSearch { kGreedyFF, kLandmarks };
+  /// The complete search: greedy best-first on h_FF (FF's), LAMA's lazy greedy search on h_FF
+  /// and the landmark count with preferred operators, best-first width search (novelty first),
+  /// or the last two in turns (an interleaved portfolio).
+  enum class CompleteSearch { kGreedyFF, kLandmarks, kWidth, kLandmarksAndWidth };
   CompleteSearch complete_search = CompleteSearch::kGreedyFF;
+  /// The portfolio's split: the width search's share of the work, against 1 for the landmark
+  /// search (InterleavedSearch: work is counted, not seconds, so the plan does not depend on the
+  /// load of the machine).
+  double width_share = 0.5;
+  /// The width search drops states of novelty above this (1 or 2; 0 = keeps all, complete;
+  /// -1 = 2 in the portfolio, where the landmark search stays complete, and 0 alone).
+  int width_prune_above = -1;
+  /// The width search measures progress by the landmark count instead of the open goals (1), or
+  /// not (0); -1 = in the portfolio yes (its landmarks are there already), alone no.
+  int width_landmarks = -1;
+  /// The width search checks every state it keeps for a dead end (h_FF), not only its anchors.
+  bool width_dead_ends = false;
   /// A shortest plan: A* with an admissible heuristic first; when it runs out of its budget the
   /// satisficing search above takes over (PlannerResult::optimal says which one answered).
   bool optimal = false;
@@ -102,6 +115,15 @@ class Planner {
   PlannerOptions options_;
   ProgressCallback progress_;
 };
+
+/// The satisficing searches by name, as the command line and the ROS node take them:
+/// "[ehc-]gbfs|lama|bfws|lama+bfws" ("ehc-": enforced hill-climbing first), and "ff" for
+/// "ehc-gbfs". Sets enforced_hill_climbing and complete_search; false for an unknown name.
+bool setSearchByName(const std::string& name, PlannerOptions& options);
+/// The names setSearchByName takes, for messages.
+extern const char* const kSearchNames;
+/// The name of the configuration in `options` ("ehc-lama+bfws").
+std::string searchName(const PlannerOptions& options);
 
 /// `plan` without the steps that are not needed (greedy action elimination).
 std::vector<int> eliminateRedundantSteps(const GroundTask& task, std::vector<int> plan);

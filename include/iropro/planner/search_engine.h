@@ -72,5 +72,37 @@ class SearchEngine {
   ProgressCallback progress_;
 };
 
+/// A search that can run in slices, so that several can share one budget (InterleavedSearch):
+/// begin() once, then step() until it says the search has ended; status() tells how. search()
+/// runs it in one go.
+class SteppableSearch : public SearchEngine {
+ public:
+  using SearchEngine::SearchEngine;
+  SearchStatus search() final {
+    begin();
+    while (!step(UINT64_MAX)) {
+    }
+    return status_;
+  }
+  /// Sets up the initial state (its evaluation may already end the search).
+  virtual void begin() = 0;
+  /// Up to `expansions` more expansions; true when the search has ended.
+  virtual bool step(uint64_t expansions) = 0;
+  SearchStatus status() const { return status_; }
+  /// Effort so far in elementary steps (its heuristics' Heuristic::work, plus one per state
+  /// generated): what InterleavedSearch shares out.
+  virtual uint64_t work() const { return stats_.generated; }
+
+ protected:
+  /// Ends the search with `status` (step() then returns true).
+  bool finish(SearchStatus status) {
+    status_ = status;
+    done_ = true;
+    return true;
+  }
+  bool done_ = false;
+  SearchStatus status_ = SearchStatus::kFailed;
+};
+
 }  // namespace planner
 }  // namespace iropro

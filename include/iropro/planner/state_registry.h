@@ -54,6 +54,8 @@ class StateRegistry {
   }
   /// The id of `state`, inserting a copy if it is new; second = true when inserted.
   std::pair<uint32_t, bool> insert(const StateWord* state);
+  /// Whether `state` has an id already (nothing is inserted).
+  bool contains(const StateWord* state) const;
   /// Forgets every state (keeps the memory for reuse).
   void clear();
   /// Bytes held, for progress reports.
