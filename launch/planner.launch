@@ -5,7 +5,8 @@
   <arg name="optimal_time_limit" default="3.0"/>
   <arg name="improve_time_limit" default="1.0"/>
   <arg name="search" default="ehc-lama+bfws"/>
-  <node pkg="iropro" type="planner_node" name="planner" output="screen">
+  <node pkg="iropro" type="planner_node" name="planner" output="screen" respawn="true"
+        respawn_delay="1">
     <!-- seconds per request when the request's own time_limit is 0 -->
     <param name="time_limit" value="$(arg time_limit)"/>
     <!-- resident-memory budget of the node while it plans (MB, 0 = none) -->
