@@ -142,9 +142,10 @@ def check(domain, problem, plan):
     return r.valid, r.message
 
 
-def timed(cmd, cwd, time_limit, memory_mb):
+def timed(cmd, cwd, time_limit, memory_mb, cpu_limit=0.0):
     """Runs cmd under GNU time: wall seconds, peak RSS in MB and CPU seconds (user + system; None
-    if unknown), exit code, output."""
+    if unknown), exit code, output. With cpu_limit, the kernel stops it a second past that many
+    CPU seconds."""
     import resource
     rss_file = os.path.join(cwd, "rss")
     if os.access("/usr/bin/time", os.X_OK):
@@ -152,6 +153,9 @@ def timed(cmd, cwd, time_limit, memory_mb):
 
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, ((memory_mb + 512) << 20, (memory_mb + 512) << 20))
+        if cpu_limit:
+            cpu = int(cpu_limit) + 1
+            resource.setrlimit(resource.RLIMIT_CPU, (cpu, cpu + 1))
     out_path = os.path.join(cwd, "out")
     t0 = time.perf_counter()
     with open(out_path, "wb") as out:
@@ -180,7 +184,7 @@ def run_iropro(args, config, domain, problem):
         plan_file = os.path.join(tmp, "plan")
         cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(args.time),
                "-m", str(args.memory), "--plan-file", plan_file] + CONFIGS[config]
-        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory)
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory, args.cpu_limit)
         m = re.search(r"peak memory: (\d+) kB", out)
         if m:  # its own VmHWM: GNU time would add the pages of the fork before exec
             rss = int(m.group(1)) / 1024.0
@@ -207,7 +211,7 @@ def run_fd(args, domain, problem):
                "--overall-time-limit", f"{int(args.time)}s",
                "--overall-memory-limit", f"{args.memory}M",
                "--alias", "lama-first", "--plan-file", plan_file, d, p]
-        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory)
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory, args.cpu_limit)
         plan = None
         if os.path.exists(plan_file) and wall <= args.time:
             with open(plan_file) as f:
@@ -224,9 +228,12 @@ def run_one(args, planner, task):
     valid, why = (None, "")
     if plan is not None:
         valid, why = check(domain, problem, plan)
+    over = args.cpu_limit and cpu is not None and cpu > args.cpu_limit
+    if over:  # solved, but not within the CPU budget: counts as unsolved
+        line = f"over the CPU limit of {args.cpu_limit:g} s ({cpu:.1f} s): {line}"
     return dict(set=task[0], group=group, task=name, objects="" if n is None else n,
                 planner=planner,
-                solved=int(bool(valid)), valid="" if valid is None else int(valid),
+                solved=int(bool(valid) and not over), valid="" if valid is None else int(valid),
                 length=len(plan_steps(plan)) if plan else "", wall=f"{wall:.3f}",
                 cpu="" if cpu is None else f"{cpu:.2f}",
                 rss="" if rss is None else f"{rss:.1f}", time_limit=args.time,
@@ -394,6 +401,10 @@ def main():
     ap.add_argument("--domains", nargs="*", help="only these IPC domains / tabletop families")
     ap.add_argument("--time", type=float, default=60.0, help="seconds per task")
     ap.add_argument("--memory", type=int, default=4096, help="MB per task")
+    ap.add_argument("--cpu-limit", type=float, default=0.0,
+                    help="a run counts as solved only within this many CPU seconds (0 = no such "
+                    "limit): with a longer --time, measures a niced bench on a busy machine as "
+                    "if it had the cores to itself")
     ap.add_argument("--jobs", type=int, default=2,
                     help="runs in parallel (at most 2 on this machine)")
     ap.add_argument("--quick", action="store_true", help="2 tasks per IPC domain, 10 s each")
@@ -464,14 +475,16 @@ def main():
         if args.plot:
             try:
                 plot([r for r in rows if r["set"] == "tabletop"], tab, planners, args.plot,
-                     args.time)
+                     args.cpu_limit or args.time)
                 parts.append(f"plot: {os.path.relpath(args.plot, ROOT)}")
             except ImportError:
                 parts.append("no plot: matplotlib is missing (run the bench with the venv's "
                              "python, $IROPRO_VENV/bin/python)")
     load = os.getloadavg()
     parts.insert(0, f"Run of {time.strftime('%Y-%m-%d %H:%M')}: {len(jobs)} runs in "
-                 f"{time.time() - started:.0f} s, {args.time:g} s and {args.memory} MB per task, "
+                 f"{time.time() - started:.0f} s, {args.time:g} s and {args.memory} MB per task"
+                 + (f" (solved only within {args.cpu_limit:g} CPU s)" if args.cpu_limit else "")
+                 + ", "
                  f"{args.jobs} in parallel; machine load at the start {load_start:.1f}, at the end "
                  f"{load[0]:.1f} (1-minute averages, {os.cpu_count()} cores).")
     text = "\n\n".join(parts)
