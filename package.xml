@@ -44,6 +44,7 @@
   <!-- what the nodes and launch files use at run time -->
   <exec_depend>interactive_markers</exec_depend>  <!-- the GUI's marker server -->
   <exec_depend>robot_state_publisher</exec_depend>  <!-- sim.launch -->
+  <exec_depend>rosbag</exec_depend>               <!-- demonstrations saved as rosbags -->
   <exec_depend>rosgraph_msgs</exec_depend>        <!-- the simulator's /clock -->
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>rviz</exec_depend>                 <!-- iropro.launch rviz:=true -->

@@ -8,6 +8,10 @@
   <arg name="perception" default="segment"/>  <!-- segment (the camera) | ground_truth (simulator only) -->
   <arg name="workcell_file" default=""/>
   <arg name="robot_namespace" default="robot"/>  <!-- where the robot's topics are (relative, or /robot) -->
+  <!-- demonstrations are also saved as recordings (.csv + .bag) here; empty: $ROS_HOME/iropro_recordings -->
+  <arg name="recordings_dir" default=""/>
+  <!-- more folders of recordings to learn from (':'-separated): the study's, by default -->
+  <arg name="recordings_dirs" default="$(find iropro)/test/data/demos"/>
 
   <!-- ground truth: a stand-in for tabletop_segmentation that asks the simulator -->
   <node if="$(eval perception == 'ground_truth')" pkg="iropro" type="ground_truth_segmentation"
@@ -36,5 +40,8 @@
     <param name="goal_tolerance" value="0.005"/>   <!-- rad per joint: a keyframe is reached -->
     <param name="speed_fraction" value="0.7"/>  <!-- of the joint velocity limits (workcell: 0.7) -->
     <param name="grasp_distance" value="0.03"/>
+    <param name="save_recordings" value="true"/>
+    <param name="recordings_dir" value="$(arg recordings_dir)"/>
+    <param name="recordings_dirs" value="$(arg recordings_dirs)"/>
   </node>
 </launch>

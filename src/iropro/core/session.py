@@ -17,27 +17,33 @@ simulator, on hardware, or in unit tests.
 from __future__ import annotations
 
 import copy
+import math
+import os
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
-from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
-                      WorldState)
-from .. import pddl
+from ..domain import (ActionModel, Domain, Landmark, PlanStep, Predicate, Problem,
+                      UNKNOWN_TYPE, WorldState)
+from .. import pddl, recording
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
+from .from_recording import (REENACTMENT, UNREACHABLE, RecordingRefused, after_object,
+                             match_object, recorded_demonstration, renamed_objects)
 from .editing import ActionEditor
 from .errors import CoreError
 from .execution import ExecutionResult, MentalModel, PlanExecutor, Progress
 from .hints import PLANNER, Hint, HintFinder
 from .inference import changed_facts, infer_action
+from .keyframe_extraction import KeyframeExtractor, action_name_for
 from .problems import ProblemEditor
 from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, Solver,
                       planning_problem)
 from .store import Store
 from .world import ObjectTracker, Perception, WorldStateBuilder
 
+UPRIGHT_TOLERANCE = 0.006     # m: a learned object's perceived height vs its type's (upright)
 SECTION_BEFORE = ("precondition", "preconditions", "before", "pre")
 SECTION_AFTER = ("effect", "effects", "after", "eff")
 
@@ -67,6 +73,15 @@ class Robot:
         """Whether the gripper holds something after the last command (None: cannot tell)."""
         return None
 
+    def start_recording(self) -> None:
+        """Start logging the arms' joints and grippers continuously (a demonstration began)."""
+
+    def stop_recording(self, stem: str) -> List[str]:
+        """Stop logging and save what was logged as files named after `stem` (the recording
+        format of iropro.recording, and whatever else the robot keeps, e.g. a rosbag); returns
+        the files written. Robots that cannot log return no files."""
+        return []
+
 
 @dataclass
 class Reply:
@@ -81,6 +96,8 @@ class Reply:
     keyframes: int = 0
     solution: Optional[Solution] = None
     files: List[str] = field(default_factory=list)
+    # learning from a recording: what was found in it, kept and dropped
+    report: List[str] = field(default_factory=list)
 
 
 class TeachingCore:
@@ -88,7 +105,9 @@ class TeachingCore:
                  planner: Optional[Callable[[str, str, float], PlannerReply]] = None,
                  executor_factory: Optional[Callable[[Domain], PlanExecutor]] = None,
                  domain_name: str = "iropro", time_limit: float = 10.0,
-                 grasp_distance: float = 0.03):
+                 grasp_distance: float = 0.03,
+                 kinematics: Optional[Callable[[], Dict[str, object]]] = None,
+                 recordings_dirs: Sequence[str] = ()):
         self.cell = cell
         self.store = store
         self.robot = robot or Robot()
@@ -101,6 +120,9 @@ class TeachingCore:
         self.hint_finder = HintFinder(self.vocabulary)
         self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit)
         self.executor_factory = executor_factory
+        self.kinematics = kinematics
+        self.recordings_dirs = [d for d in recordings_dirs if d]
+        self._learning = threading.Lock()
         self.recorder = DemonstrationRecorder(grasp_distance)
         self.world: Optional[WorldState] = None
         self.world_notes: Dict[str, str] = {}
@@ -395,9 +417,16 @@ class TeachingCore:
             if arm != a.arm:
                 a.arm = arm
                 self._put_action(a)
+        warnings = list(p.warnings)
+        start = getattr(self.robot, "start_recording", None)    # robots that cannot log lack it
+        if start is not None:
+            try:
+                start()
+            except (OSError, ImportError, CoreError) as exc:   # the demonstration goes on
+                warnings.append(f"the motion will not be saved as a recording: {exc}")
         self.on_world(self.world)
         return Reply(f"demonstrating {a.name} on the {arm} arm: move the arm and save poses",
-                     p.warnings, action=a, state=p.state, notes=p.notes,
+                     warnings, action=a, state=p.state, notes=p.notes,
                      lines=language.describe_state(self.vocabulary, p.state, with_reasons=True))
 
     def save_pose(self, arm: str = "", reference: str = "") -> Reply:
@@ -456,14 +485,30 @@ class TeachingCore:
                                          serialize.demonstration_to(demo, {}))
             a = self._action(demo.action)
         self.on_world(self.world)
+        files, saved = self._save_recording(demo.action)
         pre, eff = changed_facts(demo.before, demo.after)
         lines = ["would infer, when: " + ("; ".join(language.facts(self.vocabulary, pre))
                                            or "nothing"),
                  "would infer, then: " + ("; ".join(language.facts(self.vocabulary, eff))
                                            or "nothing")]
         return Reply(f"demonstration of {demo.action} stopped: {len(demo.keyframes)} keyframes; "
-                     f"generate the action to use it", demo.notes + p.warnings, action=a,
-                     state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes)
+                     f"generate the action to use it{saved}", demo.notes + p.warnings, action=a,
+                     state=p.state, lines=lines, keyframes=len(demo.keyframes), notes=p.notes,
+                     files=files)
+
+    def _save_recording(self, action: str):
+        """The continuous recording of the demonstration that just stopped, as files (a failure
+        to write them is said, the demonstration itself is kept)."""
+        stop = getattr(self.robot, "stop_recording", None)
+        if stop is None:
+            return [], ""
+        try:
+            files = stop(action)
+        except (OSError, CoreError) as exc:
+            return [], f" (its motion could not be saved: {exc})"
+        if not files:
+            return [], ""
+        return files, "; its motion is saved as " + ", ".join(files)
 
     def generate_action(self, name: str = "") -> Reply:
         """Infer parameters, preconditions and effects from the latest demonstration."""
@@ -509,6 +554,180 @@ class TeachingCore:
         if not result.success:
             raise CoreError(result.message)
         return Reply(result.message, state=p.state, keyframes=len(demo.keyframes))
+
+    # ---- learning from a recording ----------------------------------------------------------
+    def learn_recording(self, path: str, name: str = "", object_type: str = "") -> Reply:
+        """A new action from a recorded demonstration (a CSV of iropro.recording's format).
+
+        The keyframes a person would have saved are found in the recording
+        (keyframe_extraction); the scene is detected (the recording's object must stand where
+        the recording grasps it); the robot re-enacts the keyframes on it, each relative to its
+        landmark, so the object is really moved; the scene is detected again, and the action's
+        conditions are inferred from the two states as for any demonstration. Refusals are
+        RecordingRefused, whose kind says why (malformed, truncated, no_grasp, two_arms,
+        several_moves, scene, unreachable)."""
+        path = self.recording_path(path)
+        self._refuse_if_busy("learn from a recording")
+        with self._learning:              # one learner at a time (the arm models are shared)
+            return self._learn_recording(path, name, object_type)
+
+    def _learn_recording(self, path: str, name: str, object_type: str) -> Reply:
+        try:
+            rec = recording.read_csv(path)
+            extractor = KeyframeExtractor(self.cell, self._arm_models())
+            ext = extractor.extract(rec, object_type)
+        except recording.RecordingError as exc:
+            raise RecordingRefused(exc.kind, str(exc)) from None
+        with self._operation():
+            self._refuse_if_busy("learn from a recording")
+            if self.recorder.active:
+                raise CoreError("a demonstration is running: stop it before learning from a "
+                                "recording")
+            existing = self.store.action_names(self.domain_name)
+            if name:
+                name = self._new_name(name, "an action", existing)
+            else:
+                name = self._free_name(action_name_for(path), existing)
+            p = self._perceive()
+            obj = match_object(ext, p.state, self.cell.perception["on_position_threshold"])
+            learn_type = object_type or (obj.type if obj.type in self.cell.object_types
+                                         else ext.object_type)
+            notes: List[str] = []
+            if not object_type and learn_type != ext.object_type:
+                notes.append(f"perception sees a {learn_type} where the recording grasps (its "
+                             f"name or gripper suggested a {ext.object_type}): learned for a "
+                             f"{learn_type}")
+            if learn_type != ext.object_type:
+                try:
+                    ext = extractor.extract(rec, learn_type)
+                except recording.RecordingError as exc:
+                    raise RecordingRefused(exc.kind, str(exc)) from None
+            if obj.type != learn_type:
+                # perception could not tell (or was told otherwise): the recording says what
+                # it is, as a user's "change type to" would
+                notes.append(f"perception sees {obj.name} as {obj.type}: taken as a "
+                             f"{learn_type}, the recording's object")
+                self.tracker.override_type(obj.name, learn_type)
+                p = self.builder.build(renamed_objects(p.state, obj, obj.name, learn_type),
+                                       trust_types=True, keep_names=True)
+                obj = p.state.landmarks[obj.name]
+            self.world, self.world_notes = p.state, p.notes
+            demo, more = recorded_demonstration(ext, name, self.cell, obj,
+                                                self.recorder.grasp_distance)
+            notes += more
+            executor = self._executor()
+            self.busy = f"re-enacting {os.path.basename(path)}"
+        self.on_world(self.world)
+        try:
+            result = executor.replay(demo.keyframes, MentalModel(p.state), name)
+        finally:
+            self.busy = ""
+        with self._operation():
+            self.world = result.model
+            self.tracker.follow(result.model.landmarks.values())
+            if not result.success:
+                kind = "cancelled" if result.cancelled else UNREACHABLE
+                raise RecordingRefused(kind, f"the robot could not re-enact the recording on "
+                                             f"this scene, so nothing was learned: "
+                                             f"{result.message}")
+            after = self._perceive(among=[n for n, lm in p.state.landmarks.items()
+                                          if lm.kind == "object"] or None)
+            after = self._after_recording(after, result.model.landmarks[obj.name], obj,
+                                          learn_type, ext)
+            self.world, self.world_notes = after.state, after.notes
+            demo.before, demo.after = p.state, after.state
+            demo.notes += notes
+            inf = infer_action(name, demo, self.vocabulary)
+            inf.action.arm = demo.arm
+            self._put_action(inf.action)
+            self.store.add_demonstration(self.domain_name, name,
+                                         serialize.demonstration_to(demo, inf.bindings))
+            self.current_action = name
+        self.on_world(self.world)
+        self.on_action(inf.action)
+        reply = self._action_reply(
+            inf.action, f"learned {name} from {os.path.basename(path)}: {len(ext.steps)} "
+                        f"keyframes on the {ext.arm} arm ({len(ext.dropped)} candidates "
+                        f"dropped)", p.warnings + after.warnings + notes + inf.notes)
+        reply.report = ext.report()
+        reply.state = after.state
+        return reply
+
+    def _after_recording(self, after, expected, obj, learn_type: str, ext):
+        """The scene after a re-enactment, with the recording's object under its name (the
+        tracker may have named it anew: its perceived type changed with its pose), and checked:
+        it must stand upright where the recording put it, else nothing is learned."""
+        threshold = self.cell.perception["on_position_threshold"]
+        found = after_object(after.state, expected, threshold)
+        what = f"the {learn_type} ({obj.name})"
+        if found is None:
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment perception sees no "
+                                                f"object where the robot put {what}: nothing was "
+                                                f"learned")
+        height = self.cell.object_types[learn_type].size[2]
+        if abs(found.size[2] - height) > UPRIGHT_TOLERANCE:
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment {what} does not stand "
+                                                f"upright (perception sees a box "
+                                                f"{found.size[2] * 100:.1f} cm tall, a "
+                                                f"{learn_type} is {height * 100:.1f} cm): "
+                                                f"nothing was learned")
+        self.tracker.merge(obj.name, found.name)
+        fixed = self.builder.build(renamed_objects(after.state, found, obj.name, learn_type),
+                                   trust_types=True, keep_names=True)
+        fixed.warnings = after.warnings + fixed.warnings
+        place = min(self.cell.positions, key=lambda n: math.hypot(
+            self.cell.positions[n][0] - ext.release_point[0],
+            self.cell.positions[n][1] - ext.release_point[1]))
+        if not fixed.state.holds(Predicate("on", (obj.name, place))):
+            sits = [f for f in fixed.state.facts if f.name == "on" and f.args[0] == obj.name]
+            where = ", ".join(self.vocabulary.english(f) for f in sits) or \
+                "on no table position or object"
+            raise RecordingRefused(REENACTMENT, f"after the re-enactment {what} is not on "
+                                                f"{place}, where the recording put it "
+                                                f"(perception: {where}): nothing was learned")
+        return fixed
+
+    def list_recordings(self) -> Reply:
+        """The recordings (.csv) in the recordings folders, to learn from."""
+        files = []
+        for d in self.recordings_dirs:
+            try:
+                files += sorted(os.path.join(d, f) for f in os.listdir(d)
+                                if f.lower().endswith(".csv"))
+            except OSError:
+                continue
+        where = ", ".join(self.recordings_dirs) or "no folder"
+        return Reply(f"{len(files)} recording{'s' if len(files) != 1 else ''} in {where}",
+                     names=files)
+
+    def recording_path(self, path: str) -> str:
+        """A recording's file: as given, or a bare name found in the recordings folders."""
+        path = (path or "").strip()
+        if not path:
+            raise RecordingRefused(recording.MALFORMED, "no recording given: name a .csv file")
+        if os.path.isabs(path) or os.path.exists(path):
+            return path
+        for d in self.recordings_dirs:
+            candidate = os.path.join(d, path)
+            if os.path.exists(candidate):
+                return candidate
+        return path
+
+    def _arm_models(self) -> Dict[str, object]:
+        if self.kinematics is None:
+            raise CoreError("no arm models are connected: the recording's joints cannot be "
+                            "turned into gripper poses")
+        return self.kinematics()
+
+    @staticmethod
+    def _free_name(base: str, existing: Sequence[str]) -> str:
+        taken = {n.lower() for n in existing}
+        if base.lower() not in taken:
+            return base
+        k = 2
+        while f"{base}-{k}".lower() in taken:
+            k += 1
+        return f"{base}-{k}"
 
     # ---- editing ------------------------------------------------------------------------------
     def edit_condition(self, name: str, section: str, given, op: str = "add") -> Reply:

@@ -144,6 +144,7 @@ class GuiNode:
         threading.Thread(target=self._work, name="gui-worker", daemon=True).start()
         threading.Thread(target=self._draw_loop, name="gui-draw", daemon=True).start()
         self.controller.refresh_names()
+        self.controller.refresh_recordings()
         self.touch()
         server = rospy.resolve_name(self.server_name)
         rospy.loginfo("gui: interactive markers on %s (feedback %s/feedback), panels on "
