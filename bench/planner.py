@@ -208,10 +208,11 @@ def run_fd(args, domain, problem):
         shutil.copyfile(problem, p)
         plan_file = os.path.join(tmp, "plan")
         cmd = [os.path.join(args.comparator_venv, "bin", "python"), fd_driver(args.comparator_venv),
-               "--overall-time-limit", f"{int(args.time)}s",
+               # FD's limits are CPU seconds (RLIMIT_CPU, which it sets itself)
+               "--overall-time-limit", f"{int(args.cpu_limit or args.time)}s",
                "--overall-memory-limit", f"{args.memory}M",
                "--alias", "lama-first", "--plan-file", plan_file, d, p]
-        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory, args.cpu_limit)
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory)
         plan = None
         if os.path.exists(plan_file) and wall <= args.time:
             with open(plan_file) as f:
