@@ -288,20 +288,23 @@ TEST(OptimalSearch, FallsBackToTheSatisficingSearchWhenItsBudgetRunsOut) {
       << r.warnings[0];
   EXPECT_NE(r.warnings[0].find("may be longer than necessary"), std::string::npos);
 
-  // Without a budget of its own, the optimal search gets half of the time limit.
+  // Without a budget of its own, the optimal search gets half of the time limit. The half
+  // left to the fallback search must be ample on a loaded machine: FF's search needs a few
+  // milliseconds here, but 0.2 s of wall clock was not always enough at a load of 20.
   PlannerOptions opt = optimalOptions(0);
-  opt.time_limit_s = 0.4;
+  opt.time_limit_s = 2.0;
   r = solveChecked(domain, gripper(40), opt);
   ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
   EXPECT_FALSE(r.optimal);
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 0.2 s"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
 
   // A budget larger than half of the time limit is cut down to it.
   opt.optimal_time_limit_s = 30;
   r = solveChecked(domain, gripper(40), opt);
+  ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 0.2 s"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
 }
 
 TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
