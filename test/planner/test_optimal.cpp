@@ -17,6 +17,8 @@
 
 using namespace iropro::planner;
 using iropro::planner::testing::dataPath;
+using iropro::planner::testing::Grounded;
+using iropro::planner::testing::groundTexts;
 using iropro::planner::testing::PlanValidator;
 using iropro::planner::testing::readFile;
 using iropro::planner::testing::solveChecked;
@@ -24,18 +26,6 @@ using iropro::planner::testing::TabletopSpec;
 using iropro::planner::testing::TabletopTask;
 
 namespace {
-
-struct Grounded {
-  std::shared_ptr<LiftedTask> lifted;
-  std::shared_ptr<const GroundTask> task;
-};
-
-Grounded groundTexts(const std::string& domain, const std::string& problem) {
-  Grounded g;
-  g.lifted = std::make_shared<LiftedTask>(parseTask(domain, "domain", problem, "problem"));
-  g.task = Grounder(g.lifted).ground().task;
-  return g;
-}
 
 /// Length of a shortest plan from `start` by breadth-first search over every state (-1: none),
 /// and the states of one shortest plan (start first) in `path`. No heuristic, no pruning.

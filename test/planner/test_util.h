@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
+#include "iropro/planner/grounder.h"
 #include "iropro/planner/pddl_parser.h"
 #include "iropro/planner/planner.h"
 #include "plan_validator.h"
@@ -38,6 +40,20 @@ inline PlannerResult solveChecked(const std::string& domain, const std::string& 
 
 inline PlannerResult solveFiles(const std::string& domain_rel, const std::string& problem_rel, PlannerOptions opt = {}) {
   return solveChecked(readFile(dataPath(domain_rel)), readFile(dataPath(problem_rel)), opt);
+}
+
+// A task grounded from PDDL texts; the lifted task is kept alive beside the ground one, which
+// refers to it.
+struct Grounded {
+  std::shared_ptr<LiftedTask> lifted;
+  std::shared_ptr<const GroundTask> task;
+};
+
+inline Grounded groundTexts(const std::string& domain, const std::string& problem) {
+  Grounded g;
+  g.lifted = std::make_shared<LiftedTask>(parseTask(domain, "domain", problem, "problem"));
+  g.task = Grounder(g.lifted).ground().task;
+  return g;
 }
 
 }  // namespace testing
