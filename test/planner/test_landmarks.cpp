@@ -15,24 +15,14 @@
 
 using namespace iropro::planner;
 using iropro::planner::testing::dataPath;
+using iropro::planner::testing::Grounded;
+using iropro::planner::testing::groundTexts;
 using iropro::planner::testing::PlanValidator;
 using iropro::planner::testing::readFile;
 using iropro::planner::testing::solveChecked;
 using iropro::planner::testing::solveFiles;
 
 namespace {
-
-struct Grounded {
-  std::shared_ptr<LiftedTask> lifted;
-  std::shared_ptr<const GroundTask> task;
-};
-
-Grounded groundTexts(const std::string& domain, const std::string& problem) {
-  Grounded g;
-  g.lifted = std::make_shared<LiftedTask>(parseTask(domain, "domain", problem, "problem"));
-  g.task = Grounder(g.lifted).ground().task;
-  return g;
-}
 
 std::vector<std::string> landmarkTexts(const GroundTask& t, const LandmarkGraph& g) {
   std::vector<std::string> out;
