@@ -24,8 +24,9 @@ no stored figures: there FD is the live comparator.
 
 Every plan of every planner is checked by tools/validate_plan.py (its own PDDL reader, nothing
 shared with the planner); an invalid plan counts as unsolved and is listed. Times are wall
-seconds of the whole process; memory is the peak resident set (iropro_ff reports its own VmHWM,
-the others are measured by GNU time). Results go to OUT/results.csv (re-runs skip what is there
+seconds and CPU seconds (user + system, to the microsecond, from wait4) of the whole process;
+memory is the peak resident set (iropro_ff reports its own VmHWM, the others are measured by GNU
+time). Results go to OUT/results.csv (re-runs skip what is there
 with --resume), the tables to stdout and OUT/tables.md, the plot of cost against objects to
 docs/img/planner_tabletop.png.
 """
@@ -142,14 +143,16 @@ def check(domain, problem, plan):
     return r.valid, r.message
 
 
-def timed(cmd, cwd, time_limit, memory_mb, cpu_limit=0.0):
-    """Runs cmd under GNU time: wall seconds, peak RSS in MB and CPU seconds (user + system; None
-    if unknown), exit code, output. With cpu_limit, the kernel stops it a second past that many
-    CPU seconds."""
+def timed(cmd, cwd, time_limit, memory_mb, cpu_limit=0.0, gnu_time=True):
+    """Runs cmd: wall seconds, peak RSS in MB (GNU time's; None without it), CPU seconds (user +
+    system of the process and what it waited for, in microseconds from wait4: GNU time prints
+    hundredths, and most IPC tasks take less than one), exit code, output. With cpu_limit, the
+    kernel stops it a second past that many CPU seconds. gnu_time=False runs cmd alone (when it
+    reports its own peak memory), so the CPU seconds are its own, not GNU time's as well."""
     import resource
     rss_file = os.path.join(cwd, "rss")
-    if os.access("/usr/bin/time", os.X_OK):
-        cmd = ["/usr/bin/time", "-f", "%M %U %S", "-o", rss_file] + cmd
+    if gnu_time and os.access("/usr/bin/time", os.X_OK):
+        cmd = ["/usr/bin/time", "-f", "%M", "-o", rss_file] + cmd
 
     def limit():
         resource.setrlimit(resource.RLIMIT_AS, ((memory_mb + 512) << 20, (memory_mb + 512) << 20))
@@ -161,17 +164,24 @@ def timed(cmd, cwd, time_limit, memory_mb, cpu_limit=0.0):
     with open(out_path, "wb") as out:
         proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, cwd=cwd,
                                 preexec_fn=limit, start_new_session=True)
-        try:
-            proc.wait(timeout=time_limit + 5)
-        except subprocess.TimeoutExpired:
-            os.killpg(proc.pid, 9)
-            proc.wait()
+        usage, pause, killed = None, 0.0005, False
+        while usage is None:
+            pid, status, ru = os.wait4(proc.pid, os.WNOHANG)
+            if pid:
+                proc.returncode = os.waitstatus_to_exitcode(status)
+                usage = ru
+            elif not killed and time.perf_counter() - t0 > time_limit + 5:
+                os.killpg(proc.pid, 9)
+                killed = True
+            else:
+                time.sleep(pause)
+                pause = min(pause * 2, 0.05)
     wall = time.perf_counter() - t0
-    rss = cpu = None
+    cpu = usage.ru_utime + usage.ru_stime
+    rss = None
     try:
         with open(rss_file) as f:
-            kb, user, system = f.read().strip().splitlines()[-1].split()
-        rss, cpu = int(kb) / 1024.0, float(user) + float(system)
+            rss = int(f.read().strip().splitlines()[-1]) / 1024.0
     except (OSError, ValueError, IndexError):
         pass
     with open(out_path, errors="replace") as f:
@@ -184,10 +194,12 @@ def run_iropro(args, config, domain, problem):
         plan_file = os.path.join(tmp, "plan")
         cmd = [args.planner, "-q", "-o", domain, "-f", problem, "-t", str(args.time),
                "-m", str(args.memory), "--plan-file", plan_file] + CONFIGS[config]
-        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory, args.cpu_limit)
+        # iropro_ff reports its own peak memory (VmHWM; GNU time would add the pages of the fork
+        # before exec), so it runs alone and the CPU seconds are its own
+        wall, rss, cpu, rc, out = timed(cmd, tmp, args.time, args.memory, args.cpu_limit,
+                                        gnu_time=False)
         m = re.search(r"peak memory: (\d+) kB", out)
-        if m:  # its own VmHWM: GNU time would add the pages of the fork before exec
-            rss = int(m.group(1)) / 1024.0
+        rss = int(m.group(1)) / 1024.0 if m else None
         plan = None
         if rc == 0 and os.path.exists(plan_file):
             with open(plan_file) as f:
@@ -236,7 +248,7 @@ def run_one(args, planner, task):
                 planner=planner,
                 solved=int(bool(valid) and not over), valid="" if valid is None else int(valid),
                 length=len(plan_steps(plan)) if plan else "", wall=f"{wall:.3f}",
-                cpu="" if cpu is None else f"{cpu:.2f}",
+                cpu="" if cpu is None else f"{cpu:.4f}",
                 rss="" if rss is None else f"{rss:.1f}", time_limit=args.time,
                 note=why if valid is False else line)
 
@@ -309,7 +321,7 @@ def result_table(rows, tasks, planners, stored, title):
                 common = [t for t in sel if ok(p, t) and ok(ref, t)]
                 out.append(f"| {p} | {label} | {len(common)} | "
                            f"{fmt(median(values(p, common, 'wall')), '{:.3f}')} | "
-                           f"{fmt(median(values(p, common, 'cpu')), '{:.2f}')} | "
+                           f"{fmt(median(values(p, common, 'cpu')), '{:.4f}')} | "
                            f"{fmt(median(values(ref, common, 'wall')), '{:.3f}')} | "
                            f"{fmt(median(values(p, common, 'rss')), '{:.1f}')} | "
                            f"{fmt(median(values(ref, common, 'rss')), '{:.1f}')} |")
@@ -364,8 +376,7 @@ def plot(rows, tasks, planners, path, time_limit):
                     continue
                 if r["solved"] in (1, "1"):
                     xs.append(t[3])
-                    # GNU time counts in 0.01 s
-                    ys.append(max(float(r.get("cpu") or r["wall"]), 1e-2))
+                    ys.append(max(float(r.get("cpu") or r["wall"]), 1e-3))
                 else:
                     fx.append(t[3])
             line, = ax.plot(xs, ys, marker="o", ms=4, label=p)
@@ -409,6 +420,9 @@ def main():
     ap.add_argument("--jobs", type=int, default=2,
                     help="runs in parallel (at most 2 on this machine)")
     ap.add_argument("--quick", action="store_true", help="2 tasks per IPC domain, 10 s each")
+    ap.add_argument("--solved-by", metavar="STORED",
+                    help="only the IPC tasks that this planner of baseline.csv solved (e.g. ff): "
+                    "the tasks of the time and memory medians, without the long unsolved runs")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "out", "planner"))
     ap.add_argument("--resume", action="store_true",
                     help="keep results.csv rows of the same time limit")
@@ -425,7 +439,11 @@ def main():
     STORED_DATA.update(stored_figures(args.pddl_dir))
     tasks = []
     if "ipc" in args.sets:
-        tasks += ipc_tasks(args.pddl_dir, args.domains, args.quick)
+        ipc = ipc_tasks(args.pddl_dir, args.domains, args.quick)
+        if args.solved_by:
+            ipc = [t for t in ipc
+                   if STORED_DATA.get((args.solved_by, t[1], t[2]), {}).get("solved") == "1"]
+        tasks += ipc
     if "tabletop" in args.sets:
         tasks += tabletop_tasks(args.out, args.domains)
     csv_path = os.path.join(args.out, "results.csv")

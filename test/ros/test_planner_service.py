@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
-"""The planner node answers /planner/plan: a plan (checked by the validator), an unsolvable task
+"""The planner node answers /planner/plan: a plan (checked by both validators), an unsolvable task
 with its hint material, a parse error with its location, a request's own time limit, and the
 optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out),
 and ~search (a named search configuration; an unknown name leaves the default)."""
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -15,6 +16,8 @@ from roslib.packages import find_node
 from iropro.srv import Plan, PlanRequest, PlanResponse
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+import validate_plan  # noqa: E402  (tools/validate_plan.py: its own PDDL reader)
 THESIS = os.path.join(HERE, "..", "data", "thesis")
 
 
@@ -75,6 +78,10 @@ class PlannerServiceTest(unittest.TestCase):
                     f.write(text)
             r = subprocess.run([tool[0]] + paths, capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        # and by the validator that shares nothing with the planner, so that a parser bug cannot
+        # hide in both
+        v = validate_plan.validate(domain, problem, plan)
+        self.assertTrue(v.valid, v.message)
 
     def test_plan_found_uses_the_problems_spelling(self):
         domain, problem = read("domain.pddl"), read("swap.pddl")
