@@ -51,8 +51,9 @@ sys.path.insert(0, os.path.join(ROOT, "bench"))
 import tabletop_families  # noqa: E402
 import validate_plan  # noqa: E402
 
-# iropro_ff configurations: name -> extra command-line switches. "default" is what the core
-# and a bare `iropro_ff` run.
+# iropro_ff configurations: name -> extra command-line switches. "default" is what a bare
+# `iropro_ff` (and the library's PlannerOptions) runs: FF's strategy. The core's planner node
+# runs ehc-lama+bfws (launch/planner.launch `search`), the configuration these figures chose.
 CONFIGS = {
     "default": [],
     "ff": ["--search", "ff"],              # FF's strategy: EHC, then greedy best-first on h_FF
@@ -429,6 +430,7 @@ def main():
     ap.add_argument("--plot", default=os.path.join(ROOT, "docs", "img", "planner_tabletop.png"))
     args = ap.parse_args()
     args.planner = os.path.abspath(args.planner)
+    args.out = os.path.abspath(args.out)  # the planners run in their own folders
     if args.quick:
         args.time = min(args.time, 10.0)
     if "fd" in args.comparators and not fd_driver(args.comparator_venv):
