@@ -17,6 +17,12 @@ Tuning: the extraction's settings were set looking at the extraction reports of 
 before any was executed; two rules came from particular files (the approach/retreat height rule
 from Participant10 move-electric-roof, whose carry is shorter than two approach distances; the
 made-up retreat from Participant14 ...-103800, which ends at the object). The table marks them.
+
+Held out: with --taught, the same cell first records new demonstrations nobody tuned on (the
+moves in TAUGHT, none of them the study's posB -> posM: the relaxed arm pushed through its
+teach target as the scenarios' demonstrations do, each saved by stop_demo as a recording of
+the study's format), then learns and checks each of them exactly like a study file. Their rows
+are marked "held out" and counted apart.
 """
 import argparse
 import glob
@@ -32,6 +38,15 @@ except ImportError:
     sys.path.insert(0, os.path.join(HERE, "..", "src"))
 
 SHAPED_RULES = ("Participant10-interop-traj-move-electric-roof", "-103800")
+
+# Held-out demonstrations (--taught), chosen before any was run: (arm, object type, yaw of the
+# object, from, to). Paths as in scenarios/72-1 (suction, a base) and 72-6 (claw, a roof).
+TAUGHT = [("right", "base", 0.0, "posA", "posM"),
+          ("right", "base", 0.0, "posM", "posA"),
+          ("right", "base", 0.0, "posB", "posA"),
+          ("left", "roof", 1.5708, "posC", "posM"),
+          ("left", "roof", 1.5708, "posM", "posC"),
+          ("left", "roof", 1.5708, "posB", "posC")]
 SHORT = {"approach": "A", "grasp": "G", "close": "c", "lift": "L", "turn": "t", "pause": "p",
          "place approach": "P", "release": "R", "open": "o", "retreat": "T"}
 
@@ -47,9 +62,16 @@ def main():
                                                 "the keyframes kept and dropped, in this folder")
     ap.add_argument("--plots-only", action="store_true",
                     help="only the plots (no simulator): the extraction alone")
+    ap.add_argument("--taught", action="store_true",
+                    help="also record the held-out demonstrations of TAUGHT on the simulator "
+                         "and learn them the same way")
+    ap.add_argument("--taught-only", action="store_true",
+                    help="only the held-out demonstrations (no study files)")
     args = ap.parse_args()
     files = args.files or sorted(glob.glob(os.path.join(HERE, "..", "test", "data", "demos",
                                                         "*.csv")))
+    if args.taught_only:
+        files, args.taught = [], True
     out = os.fdopen(os.dup(1), "w")
     os.dup2(2, 1)                      # pybullet prints on stdout
 
@@ -64,6 +86,7 @@ def main():
                                           recorded_places)
     from iropro.scenario.private_stack import PrivateStack
     from iropro.scenario.ros_stack import RosStack
+    from iropro.scenario.runner import ScenarioRunner
 
     cell = workcell.load()
     kin = {a: ArmKinematics(a) for a in ("left", "right")}
@@ -83,17 +106,19 @@ def main():
         stack = RosStack(cell)
         stack.wait_ready(120.0)
         learner = Learner(stack, cell, lambda s: print(f"  {s}", file=sys.stderr, flush=True))
-        for k, path in enumerate(files):
+
+        def one(k, path, held_out=False):
             name = os.path.basename(path)
-            print(f"[{k + 1}/{len(files)}] {name}", file=sys.stderr, flush=True)
-            row = {"file": name, "shaped_a_rule": any(s in name for s in SHAPED_RULES)}
+            print(f"[{k + 1}] {name}", file=sys.stderr, flush=True)
+            row = {"file": name, "shaped_a_rule": any(s in name for s in SHAPED_RULES),
+                   "held_out": held_out}
             rows.append(row)
             t0 = time.monotonic()
             try:
                 ext = extractor.extract(recording.read_csv(path))
             except recording.RecordingError as exc:
                 row.update(learned=False, refusal=exc.kind, message=str(exc))
-                continue
+                return
             row["extract_s"] = round(time.monotonic() - t0, 2)
             if args.plots:
                 plot(ext, recording.read_csv(path), kin, args.plots)
@@ -104,11 +129,7 @@ def main():
                        kept=len(ext.steps), dropped=len(ext.dropped),
                        jitter=sum(1 for c in ext.dropped if "jitter" in c.why),
                        table_z=round(ext.table_z, 3))
-            # each recording on its own: no actions or problems of the previous ones
-            for n in stack.core("list_actions").names:
-                stack.core("delete_action", action=n)
-            for n in stack.core("list_problems").names:
-                stack.core("delete_problem", problem=n)
+            clear_session(stack)      # each recording on its own: no earlier actions, problems
             t1 = time.monotonic()
             learner.set_recorded_scene(ext)
             res = learner.learn(os.path.abspath(path), f"learned-{k + 1}")
@@ -119,7 +140,7 @@ def main():
                 row.update(refusal=res.refusal, message=res.message,
                            truth_after=[(lm.name, [round(c, 3) for c in lm.position])
                                         for lm in stack.ground_truth()])
-                continue
+                return
             row["warnings"] = list(res.warnings)
             a = res.action
             row["pre"] = len(a.preconditions)
@@ -138,13 +159,40 @@ def main():
                        else round(v.object_error_m, 4), ok=v.ok, message=v.message,
                        plan="; ".join(v.plan), execution=v.execution,
                        corrections=v.corrections)
+
+        # the held-out demonstrations first: new code and new data fail fast
+        if args.taught:
+            runner = ScenarioRunner(stack, None, cell, say=lambda s: print(s, file=sys.stderr),
+                                    step_pictures=False)
+            saved = os.path.join(private.tmp, "recordings")
+            for j, move in enumerate(TAUGHT):
+                k = len(files) + j
+                print(f"[{k + 1}] teaching {move}", file=sys.stderr, flush=True)
+                clear_session(stack)
+                try:
+                    path = teach(runner, learner, saved, *move)
+                except Exception as exc:       # noqa: BLE001 (a failed one is a row, not a stop)
+                    arm, typ, _, frm, to = move
+                    rows.append({"file": f"taught-{typ}-{frm}-{to}", "held_out": True,
+                                 "shaped_a_rule": False, "arm": arm, "learned": False,
+                                 "refusal": "not recorded",
+                                 "message": f"the demonstration failed: "
+                                            f"{type(exc).__name__}: {exc}"})
+                    continue
+                one(k, path, held_out=True)
+                save(rows, args.json)
+        for k, path in enumerate(files):
+            one(k, path)
+            save(rows, args.json)
+        rows.sort(key=lambda r: r["held_out"])
     total = time.monotonic() - t_all
     for k in kin.values():
         k.close()
 
     ok = sum(1 for r in rows if r.get("ok"))
     shaped = [r for r in rows if r["shaped_a_rule"]]
-    rest = [r for r in rows if not r["shaped_a_rule"]]
+    rest = [r for r in rows if not r["shaped_a_rule"] and not r["held_out"]]
+    held = [r for r in rows if r["held_out"]]
     sep = " | " if args.markdown else "  "
     head = ["recording", "arm", "recorded", "keyframes", "kept", "dropped (jitter)", "table z",
             "learned", "out of reach", "checked", "error cm", "on goal (truth)",
@@ -154,6 +202,8 @@ def main():
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in rows:
         short = r["file"].replace("-interop-traj", "")[:34] + ("*" if r["shaped_a_rule"] else "")
+        if r["held_out"]:
+            short = "held out: " + short
         cells = [short, r.get("arm", ""), r.get("recorded", ""), r.get("keyframes", ""),
                  str(r.get("kept", "")), f"{r.get('dropped', '')} ({r.get('jitter', '')})",
                  str(r.get("table_z", "")), "yes" if r.get("learned") else
@@ -168,9 +218,10 @@ def main():
     out.write("\nkeyframes: A approach, G grasp, c close, L lift, t turn, p pause, P place "
               "approach, R release, o open, T retreat. * = a file that shaped an extraction "
               "rule.\n")
-    out.write(f"verified on ground truth: {ok}/{len(rows)} (files that shaped a rule: "
-              f"{sum(1 for r in shaped if r.get('ok'))}/{len(shaped)}, the others: "
-              f"{sum(1 for r in rest if r.get('ok'))}/{len(rest)}); {total / 60:.1f} min in "
+    out.write(f"verified on ground truth: {ok}/{len(rows)} (study files that shaped a rule: "
+              f"{sum(1 for r in shaped if r.get('ok'))}/{len(shaped)}, the other study files: "
+              f"{sum(1 for r in rest if r.get('ok'))}/{len(rest)}, held-out demonstrations: "
+              f"{sum(1 for r in held if r.get('ok'))}/{len(held)}); {total / 60:.1f} min in "
               f"all, load {load:.1f} at the start\n")
     for r in rows:
         if not r.get("ok") or r.get("execution", "succeeded") != "succeeded":
@@ -180,6 +231,56 @@ def main():
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
     return 0 if ok == len(rows) else 1
+
+
+def save(rows, path):
+    """The rows so far (a long run interrupted keeps what it measured)."""
+    if path:
+        with open(path, "w") as f:
+            json.dump(rows, f, indent=1)
+
+
+def clear_session(stack):
+    for n in stack.core("list_actions").names:
+        stack.core("delete_action", action=n)
+    for n in stack.core("list_problems").names:
+        stack.core("delete_problem", problem=n)
+
+
+def teach(runner, learner, saved, arm, object_type, yaw, frm, to):
+    """A new demonstration on the simulator: the object on `frm`, the relaxed arm pushed to
+    take it and put it on `to` (save_pose never pressed: only the recording counts), saved by
+    stop_demo as a recording; its path."""
+    from iropro.scenario import paths
+    from iropro.scenario.format import Demonstrate, Gripper, Home, Move
+    from iropro.scenario.runner import TaskResult
+    learner.fresh_table(f"objects:\n  - {{name: o1, type: {object_type}, at: {frm}, "
+                        f"yaw: {yaw}}}\n")
+    if object_type == "roof":        # claw: the jaw across the roof's 4 cm (scenario 72-6)
+        g = paths.GRASPS["top-turned"]
+        legs = [("o1", 0.10), ("o1", -0.035), "close", (frm, 0.15), (to, 0.15), (to, 0.018),
+                "open", (to, 0.12)]
+    else:                            # suction cup on the base's top (scenario 72-1)
+        g = paths.GRASPS["top"]
+        legs = [("o1", 0.10), ("o1", -0.002), "close", (frm, 0.15), (to, 0.15), (to, 0.052),
+                "open", (to, 0.15)]
+    path = []
+    for i, leg in enumerate(legs):
+        if isinstance(leg, str):
+            path.append(Gripper(i, leg))
+        else:
+            fine = leg == ("o1", -0.002)
+            path.append(Move(i, leg[0], (0.0, 0.0, leg[1]), g, "", save=False,
+                             tolerance=0.0015 if fine else 0.003))
+    path.append(Home(len(legs)))
+    action = f"taught-{object_type}-{frm}-{to}"
+    before = set(os.listdir(saved)) if os.path.isdir(saved) else set()
+    runner.demonstrate(Demonstrate(0, action, arm, path, generate=False),
+                       TaskResult("held-out", action, action, ""))
+    new = sorted(f for f in os.listdir(saved) if f.endswith(".csv") and f not in before)
+    if len(new) != 1:
+        raise RuntimeError(f"stop_demo saved {len(new)} recordings in {saved}, not one")
+    return os.path.join(saved, new[0])
 
 
 def plot(ext, rec, kin, folder):
