@@ -39,9 +39,15 @@ def cut_holding(rec):
                                {a: v[:k] for a, v in rec.gripper.items()})
 
 
+def two_arms(rec):
+    k = len(rec) // 3
+    rec.gripper["right"][k:k + 300] = 0.0          # the right cup on for 3 s as well
+
+
 @pytest.mark.parametrize("name, change, kind, words", [
     ("nograsp.csv", no_grasp, "no_grasp", ["no grasp", "stays open"]),
     ("cut.csv", cut_holding, "truncated", ["still holding", "cut off"]),
+    ("two.csv", two_arms, "two_arms", ["two arms act", "one arm"]),
 ])
 def test_bad_recordings_are_refused_with_the_kind(tmp_path, name, change, kind, words):
     path = edited(tmp_path, name, change)
