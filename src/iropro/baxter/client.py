@@ -220,7 +220,11 @@ class Limb:
                                for n in joint_names]
         goal.goal_time_tolerance = rospy.Duration.from_sec(goal_time_tolerance)
         self.client.send_goal(goal)
-        deadline = time.monotonic() + points[-1].time + margin
+        # The trajectory's times are on the robot's clock (the simulator's /clock when it
+        # publishes one), so its deadline is too: a simulator running slower than real time on
+        # a loaded machine is no failure. A clock that stops (a hung simulator) is, on the wall.
+        deadline = rospy.get_time() + points[-1].time + margin
+        last_clock, ticked = rospy.get_time(), time.monotonic()
         while not rospy.is_shutdown():
             if self.client.wait_for_result(rospy.Duration(0.02)):
                 break
@@ -228,7 +232,14 @@ class Limb:
                 self.client.cancel_goal()
                 self.client.wait_for_result(rospy.Duration(2.0))
                 raise Cancelled()
-            if time.monotonic() > deadline:
+            clock = rospy.get_time()
+            if clock != last_clock:
+                last_clock, ticked = clock, time.monotonic()
+            elif time.monotonic() - ticked > margin:
+                self.client.cancel_goal()
+                raise RobotError(f"the robot's clock stopped for {margin:.0f} s during the "
+                                 f"{self.side} arm's motion (is the simulator running?)")
+            if clock > deadline:
                 self.client.cancel_goal()
                 raise RobotError(f"the {self.side} arm did not finish its motion in time")
             time.sleep(0.02)
