@@ -183,7 +183,9 @@ class Learner:
             self._ok(self.stack.core("add_problem", problem=problem), "add_problem")
             r = self._ok(self.stack.core("detect_initial_state", problem=problem, timeout=60.0),
                          "detect_initial_state")
-            objects = [o for o in r.problem.objects if o.kind == "object"]
+            # what perception saw, typed or not: an object of unknown type is no PDDL object
+            # of the problem, but it is on the table and its type can be said (as in the GUI)
+            objects = [o for o in r.state.landmarks if o.kind == "object"]
             if len(objects) != 1:
                 raise StackError(f"perception sees {len(objects)} objects on the verification "
                                  f"table ({', '.join(o.name for o in objects) or 'none'}), not "
