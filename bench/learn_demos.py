@@ -67,7 +67,11 @@ def main():
                          "and learn them the same way")
     ap.add_argument("--taught-only", action="store_true",
                     help="only the held-out demonstrations (no study files)")
+    ap.add_argument("--taught-moves", default="",
+                    help="only these of TAUGHT (indices from 0, comma-separated)")
     args = ap.parse_args()
+    taught = ([TAUGHT[int(i)] for i in args.taught_moves.split(",")] if args.taught_moves
+              else TAUGHT)
     files = args.files or sorted(glob.glob(os.path.join(HERE, "..", "test", "data", "demos",
                                                         "*.csv")))
     if args.taught_only:
@@ -165,7 +169,7 @@ def main():
             runner = ScenarioRunner(stack, None, cell, say=lambda s: print(s, file=sys.stderr),
                                     step_pictures=False)
             saved = os.path.join(private.tmp, "recordings")
-            for j, move in enumerate(TAUGHT):
+            for j, move in enumerate(taught):
                 k = len(files) + j
                 print(f"[{k + 1}] teaching {move}", file=sys.stderr, flush=True)
                 clear_session(stack)
