@@ -6,10 +6,11 @@ states, and per side a Limb (trajectories, zero-gravity teaching, holding) and a
 iropro.baxter.interface, relative to the robot's namespace, so a stack under a namespace finds
 its own robot.
 
-Every wait here is on the wall clock: the simulator's clock may run faster or slower than the
-wall, and a real robot has no other. The zero-g stream in particular is paced by the wall clock
-and the robot's command timeout is set (~zero_g_timeout) well above its period, so a busy
-machine does not drop the arm out of teaching mode.
+Every wait here is on the wall clock (the simulator's clock may run faster or slower than the
+wall, and a real robot has no other), except a trajectory's deadline: the trajectory's times
+are on the robot's clock, so its deadline is too (Limb.follow). The zero-g stream in
+particular is paced by the wall clock and the robot's command timeout is set (~zero_g_timeout)
+well above its period, so a busy machine does not drop the arm out of teaching mode.
 """
 from __future__ import annotations
 
