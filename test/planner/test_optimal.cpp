@@ -17,6 +17,8 @@
 
 using namespace iropro::planner;
 using iropro::planner::testing::dataPath;
+using iropro::planner::testing::Grounded;
+using iropro::planner::testing::groundTexts;
 using iropro::planner::testing::PlanValidator;
 using iropro::planner::testing::readFile;
 using iropro::planner::testing::solveChecked;
@@ -24,18 +26,6 @@ using iropro::planner::testing::TabletopSpec;
 using iropro::planner::testing::TabletopTask;
 
 namespace {
-
-struct Grounded {
-  std::shared_ptr<LiftedTask> lifted;
-  std::shared_ptr<const GroundTask> task;
-};
-
-Grounded groundTexts(const std::string& domain, const std::string& problem) {
-  Grounded g;
-  g.lifted = std::make_shared<LiftedTask>(parseTask(domain, "domain", problem, "problem"));
-  g.task = Grounder(g.lifted).ground().task;
-  return g;
-}
 
 /// Length of a shortest plan from `start` by breadth-first search over every state (-1: none),
 /// and the states of one shortest plan (start first) in `path`. No heuristic, no pruning.
@@ -289,20 +279,23 @@ TEST(OptimalSearch, FallsBackToTheSatisficingSearchWhenItsBudgetRunsOut) {
       << r.warnings[0];
   EXPECT_NE(r.warnings[0].find("may be longer than necessary"), std::string::npos);
 
-  // Without a budget of its own, the optimal search gets half of the time limit.
+  // Without a budget of its own, the optimal search gets half of the time limit. The half
+  // left to the fallback search must be ample on a loaded machine: FF's search needs a few
+  // milliseconds here, but 0.2 s of wall clock was not always enough at a load of 20.
   PlannerOptions opt = optimalOptions(0);
-  opt.time_limit_s = 0.4;
+  opt.time_limit_s = 2.0;
   r = solveChecked(domain, gripper(40), opt);
   ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
   EXPECT_FALSE(r.optimal);
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 0.2 s"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
 
   // A budget larger than half of the time limit is cut down to it.
   opt.optimal_time_limit_s = 30;
   r = solveChecked(domain, gripper(40), opt);
+  ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 0.2 s"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
 }
 
 TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
@@ -315,6 +308,68 @@ TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
   r = solveChecked(readFile(dataPath("thesis/domain.pddl")), readFile(dataPath("thesis/swap.pddl")));
   EXPECT_EQ(r.outcome, PlanOutcome::kPlanFound);
   EXPECT_FALSE(r.optimal);  // not asked for: the satisficing search does not claim it
+}
+
+TEST(PlanImprovement, RedundantStepsAreLeftOut) {
+  // There and back again before walking on: the detour goes, the rest stays.
+  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
+                               "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
+  Grounded g = groundTexts(kCorridor, corridor);
+  auto op = [&](const std::string& text) {
+    for (int o = 0; o < g.task->numOperators(); ++o)
+      if (g.task->operatorText(o) == text) return o;
+    return -1;
+  };
+  const std::vector<int> detour{op("(walk l0 l1)"), op("(walk l1 l0)"), op("(walk l0 l1)"), op("(walk l1 l2)")};
+  const std::vector<int> shorter = eliminateRedundantSteps(*g.task, detour);
+  EXPECT_EQ(steps(*g.task, shorter).size(), 2u);
+  EXPECT_EQ(g.task->operatorText(shorter[0]), "(walk l0 l1)");
+  EXPECT_EQ(g.task->operatorText(shorter[1]), "(walk l1 l2)");
+  // Nothing to leave out of a shortest plan.
+  EXPECT_EQ(eliminateRedundantSteps(*g.task, shorter), shorter);
+}
+
+TEST(PlanImprovement, ImprovedPlansOfGeneratedTabletopTasksAreProvedShortest) {
+  // With time to spare, the improvement ends by proving the plan shortest: the satisficing plan
+  // shrinks to the breadth-first length and is marked optimal.
+  const std::string domain = readFile(dataPath("thesis/domain.pddl"));
+  for (int objects : {4, 5, 6})
+    for (uint32_t seed : {11u, 12u, 13u}) {
+      TabletopSpec spec;
+      spec.objects = objects;
+      spec.positions = 4;
+      spec.cubes_on_cubes = true;
+      spec.seed = seed * 100u + uint32_t(objects);
+      const std::string problem = TabletopTask(spec).problem();
+      SCOPED_TRACE(problem);
+      Grounded g = groundTexts(domain, problem);
+      ASSERT_TRUE(g.task);
+      const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
+      PlannerOptions plain;
+      PlannerResult first = solveChecked(domain, problem, plain);
+      PlannerOptions opt;
+      opt.improve_time_s = 60;  // ends early, when the plan is proved shortest
+      PlannerResult r = solveChecked(domain, problem, opt);
+      if (shortest == 0) continue;
+      ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
+      EXPECT_TRUE(r.optimal) << r.message;
+      EXPECT_EQ(int(r.steps.size()), shortest);
+      EXPECT_LE(r.steps.size(), first.steps.size());
+      EXPECT_FALSE(first.optimal);
+    }
+  // Blocks with six blocks: FF's strategy finds 18 steps, the shortest plan has 12.
+  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")), bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
+  Grounded g = groundTexts(bd, bp);
+  const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
+  PlannerResult first = solveChecked(bd, bp);
+  PlannerOptions opt;
+  opt.improve_time_s = 60;
+  PlannerResult r = solveChecked(bd, bp, opt);
+  EXPECT_GT(int(first.steps.size()), shortest);
+  EXPECT_EQ(int(r.steps.size()), shortest);
+  EXPECT_TRUE(r.optimal);
+  EXPECT_NE(r.message.find("improved from"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("(proved shortest)"), std::string::npos) << r.message;
 }
 
 int main(int argc, char** argv) {

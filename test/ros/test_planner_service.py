@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""The planner node answers /planner/plan: a plan (checked by the validator), an unsolvable task
+"""The planner node answers /planner/plan: a plan (checked by both validators), an unsolvable task
 with its hint material, a parse error with its location, a request's own time limit, and the
-optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out)."""
+optimal mode (a shortest plan, or the satisficing one with a warning when its budget runs out),
+and ~search (a named search configuration; an unknown name leaves the default)."""
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -14,6 +16,8 @@ from roslib.packages import find_node
 from iropro.srv import Plan, PlanRequest, PlanResponse
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools"))
+import validate_plan  # noqa: E402  (tools/validate_plan.py: its own PDDL reader)
 THESIS = os.path.join(HERE, "..", "data", "thesis")
 
 
@@ -30,7 +34,8 @@ def hanoi(n):
     init += [f"(on d{i} d{i + 1})" for i in range(1, n)]
     init.append(f"(on d{n} p1)")
     return (f"(define (problem h) (:domain hanoi) (:objects p1 p2 p3 {objs}) "
-            f"(:init {' '.join(init)}) (:goal (and (on d{n} p3))))")
+            f"(:init {' '.join(init)}) "
+            f"(:goal (and (on d{n} p3))))")
 
 
 HANOI_DOMAIN = """(define (domain hanoi) (:requirements :strips)
@@ -73,6 +78,10 @@ class PlannerServiceTest(unittest.TestCase):
                     f.write(text)
             r = subprocess.run([tool[0]] + paths, capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        # and by the validator that shares nothing with the planner, so that a parser bug cannot
+        # hide in both
+        v = validate_plan.validate(domain, problem, plan)
+        self.assertTrue(v.valid, v.message)
 
     def test_plan_found_uses_the_problems_spelling(self):
         domain, problem = read("domain.pddl"), read("swap.pddl")
@@ -133,7 +142,8 @@ class PlannerServiceTest(unittest.TestCase):
     def test_optimal_plan_is_proved_shortest(self):
         domain, problem = read("domain.pddl"), read("house.pddl")
         sat = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem))
-        self.assertFalse(sat.optimal)      # not asked for
+        # Not asked for, but the node's ~improve_time_limit proves such a small plan shortest.
+        self.assertTrue(sat.optimal, sat.message)
         resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True,
                                      optimal_time_limit=5.0))
         self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
@@ -156,6 +166,23 @@ class PlannerServiceTest(unittest.TestCase):
         resp = self.plan(PlanRequest(domain_pddl=domain, problem_pddl=problem, optimal=True))
         self.assertFalse(resp.optimal)
         self.assertTrue(any("time budget of 0.2 s" in w for w in resp.warnings), resp.warnings)
+
+    def test_search_parameter(self):
+        domain, problem = read_ipc("gripper/domain.pddl"), gripper(4)
+        by = {}
+        for ns in ("", "/lama", "/bad"):
+            rospy.wait_for_service(ns + "/planner/plan", timeout=30)
+            resp = rospy.ServiceProxy(ns + "/planner/plan", Plan)(
+                PlanRequest(domain_pddl=domain, problem_pddl=problem))
+            self.assertEqual(resp.outcome, PlanResponse.PLAN_FOUND, resp.message)
+            self.validate(domain, problem, resp.steps)
+            by[ns] = resp.message
+        # The default (launch/planner.launch: ehc-lama+bfws) starts with enforced hill-climbing,
+        # which solves gripper; ~search lama runs the landmark search alone; "fastest" is no
+        # search, so that node keeps the default.
+        self.assertIn(" by enforced hill-climbing", by[""])
+        self.assertIn(" by lazy greedy search on h_FF + landmark count", by["/lama"])
+        self.assertIn(" by enforced hill-climbing", by["/bad"])
 
 
 if __name__ == "__main__":
