@@ -26,8 +26,7 @@ SearchStatus AStarSearch::search() {
   registry_.insert(init.data());
   const int h0 = evaluate(init.data());
   stats_.initial_h = h0;
-  report(name() + ", h(init) = " +
-         (h0 == Heuristic::kDeadEnd ? std::string("dead end") : std::to_string(h0)));
+  report(name() + ", h(init) = " + (h0 == Heuristic::kDeadEnd ? std::string("dead end") : std::to_string(h0)));
   parent_.assign(1, 0);
   via_.assign(1, -1);
   g_.assign(1, 0);
@@ -39,7 +38,7 @@ SearchStatus AStarSearch::search() {
     const OpenEntry e = open_.top();
     open_.pop();
     if (e.g != g_[e.id]) continue;  // a shorter path to this state was found after this entry
-    limits_.checkTime();             // an LM-cut evaluation can take milliseconds on big tasks
+    limits_.checkTime();            // an LM-cut evaluation can take milliseconds on big tasks
     if (e.f > lower_bound_) {
       lower_bound_ = e.f;
       report("  f = " + std::to_string(e.f) + " after " + std::to_string(stats_.expanded) + " expansions, " +

@@ -164,8 +164,8 @@ bool BestFirstWidthSearch::step(uint64_t expansions) {
     if (nodes_[id].open_goals < best_goals_) {
       best_goals_ = nodes_[id].open_goals;
       report("  " + std::to_string(best_goals_) + " goals open after " + std::to_string(stats_.expanded) +
-             " expansions, " + std::to_string(registry_.size()) + " states, " +
-             std::to_string(novelty_.partitions()) + " novelty partitions");
+             " expansions, " + std::to_string(registry_.size()) + " states, " + std::to_string(novelty_.partitions()) +
+             " novelty partitions");
     }
     successors_.applicableOperators(registry_.get(id), applicable_);
     for (int o : applicable_) {

@@ -22,8 +22,7 @@ IdLists invert(int num_facts, int num_ops, const IdLists& lists) {
 }
 }  // namespace
 
-FFHeuristic::FFHeuristic(const GroundTask& task)
-    : task_(task), words_(std::max(1, stateWords(task.numFacts()))) {
+FFHeuristic::FFHeuristic(const GroundTask& task) : task_(task), words_(std::max(1, stateWords(task.numFacts()))) {
   const int nf = task.numFacts(), no = task.numOperators();
   IdLists pre_of = invert(nf, no, task.pre);
   add_of_ = invert(nf, no, task.add);
@@ -93,7 +92,7 @@ int FFHeuristic::evaluate(const StateWord* state) {
 
   auto fire = [&](OpNode& op, int level) {
     op.level = level;
-    for (const int* a = adds + op.add_begin, *e = adds + (&op + 1)->add_begin; a != e; ++a) {
+    for (const int *a = adds + op.add_begin, *e = adds + (&op + 1)->add_begin; a != e; ++a) {
       FactNode& fn = facts[*a];
       if (fn.stamp == stamp) continue;
       fn.stamp = stamp;
@@ -112,7 +111,7 @@ int FFHeuristic::evaluate(const StateWord* state) {
     for (int f : layer_) {
       const FactNode& fn = facts[f];
       work_ += uint64_t(fn.user_end - fn.user_begin) + 1;
-      for (const int* u = users + fn.user_begin, *e = users + fn.user_end; u != e; ++u) {
+      for (const int *u = users + fn.user_begin, *e = users + fn.user_end; u != e; ++u) {
         OpNode& op = ops[*u];
         if (op.stamp != stamp) {
           op.stamp = stamp;

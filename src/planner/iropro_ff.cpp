@@ -130,7 +130,8 @@ int main(int argc, char** argv) {
       variants.improve_time_s = s;
     } else if (a == "--search") {
       const std::string v = i + 1 < argc ? argv[++i] : "";
-      if (!setSearchByName(v, variants)) return usageError("--search needs " + std::string(kSearchNames) + ", got '" + v + "'");
+      if (!setSearchByName(v, variants))
+        return usageError("--search needs " + std::string(kSearchNames) + ", got '" + v + "'");
     } else if (a == "--complete") {
       const std::string v = i + 1 < argc ? argv[++i] : "";
       const bool ehc = variants.enforced_hill_climbing;

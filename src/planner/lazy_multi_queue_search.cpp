@@ -45,8 +45,8 @@ void LazyMultiQueueSearch::expand(uint32_t id, const std::vector<int>& h) {
       if (q.preferred) q.priority -= boost_;
     std::string line = "  h =";
     for (size_t i = 0; i < h.size(); ++i) line += (i ? " / " : " ") + std::to_string(best_h_[i]);
-    report(line + " after " + std::to_string(stats_.expanded) + " expansions, " +
-           std::to_string(registry_.size()) + " states");
+    report(line + " after " + std::to_string(stats_.expanded) + " expansions, " + std::to_string(registry_.size()) +
+           " states");
   }
   if (use_preferred_) {
     if (++mark_ == 0) {

@@ -125,9 +125,10 @@ bool setSearchByName(const std::string& name, PlannerOptions& o) {
 
 std::string searchName(const PlannerOptions& o) {
   using CS = PlannerOptions::CompleteSearch;
-  const char* complete = o.complete_search == CS::kGreedyFF ? "gbfs"
+  const char* complete = o.complete_search == CS::kGreedyFF    ? "gbfs"
                          : o.complete_search == CS::kLandmarks ? "lama"
-                         : o.complete_search == CS::kWidth ? "bfws" : "lama+bfws";
+                         : o.complete_search == CS::kWidth     ? "bfws"
+                                                               : "lama+bfws";
   if (o.enforced_hill_climbing && o.complete_search == CS::kGreedyFF) return "ff";
   return std::string(o.enforced_hill_climbing ? "ehc-" : "") + complete;
 }
@@ -186,7 +187,8 @@ void Planner::improve(const std::shared_ptr<const GroundTask>& task, SearchLimit
   if (options_.time_limit_s > 0) budget = std::min(budget, options_.time_limit_s - limits.elapsedSeconds());
   if (budget <= 0.001) return;
   const std::size_t before = plan.size();
-  SearchLimits improve_limits(budget, options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0);
+  SearchLimits improve_limits(
+      budget, options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0);
   try {
     for (int weight : {5, 3, 2, 1, 0}) {
       std::unique_ptr<Heuristic> h;
@@ -214,12 +216,11 @@ void Planner::improve(const std::shared_ptr<const GroundTask>& task, SearchLimit
     report(what);
   }
   malloc_trim(0);
-  if (plan.size() < before)
-    r.solved_by += ", improved from " + std::to_string(before) + " steps";
+  if (plan.size() < before) r.solved_by += ", improved from " + std::to_string(before) + " steps";
 }
 
-void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits,
-                                PlannerResult& r, std::vector<int>& plan) const {
+void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r,
+                                std::vector<int>& plan) const {
   FFHeuristic h(*task);
   auto finish = [&](const SearchEngine& engine) {
     r.search.add(engine.statistics());

@@ -40,13 +40,13 @@ const char* kCorridor = R"((define (domain corridor) (:requirements :strips)
 
 TEST(LandmarkGraph, CorridorLandmarksAreEveryPlaceOnTheWay) {
   // l0 - l1 - l2 - l3, a dead-end side room l1 - s: to reach l3 one must be at l1 and l2 first.
-  Grounded g = groundTexts(kCorridor, "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3 s) (:init (at l0) "
-                                      "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l1 s) "
-                                      "(next s l1)) (:goal (and (at l3))))");
+  Grounded g = groundTexts(kCorridor,
+                           "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3 s) (:init (at l0) "
+                           "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l1 s) "
+                           "(next s l1)) (:goal (and (at l3))))");
   ASSERT_TRUE(g.task);
   LandmarkGraph lm(*g.task);
-  EXPECT_EQ(landmarkTexts(*g.task, lm),
-            (std::vector<std::string>{"(at l0)", "(at l1)", "(at l2)", "(at l3)"}));
+  EXPECT_EQ(landmarkTexts(*g.task, lm), (std::vector<std::string>{"(at l0)", "(at l1)", "(at l2)", "(at l3)"}));
   // Ordered: at l2 right before at l3, at l1 right before at l2.
   for (int i = 0; i < lm.size(); ++i) {
     const std::string f = g.task->factText(lm.fact(i));
@@ -96,9 +96,10 @@ TEST(LazyLandmarkSearch, ValidPlansOnTheFixtureDomains) {
   opt.time_limit_s = 60;
   opt.enforced_hill_climbing = false;
   opt.complete_search = PlannerOptions::CompleteSearch::kLandmarks;
-  for (const char* dp : {"barman-sat14-strips/p1-11-4-15", "blocks/probBLOCKS-6-0", "childsnack-sat14-strips/child-snack_pfile05",
-                         "depot/p01", "driverlog/p01", "freecell/p01", "gripper/prob03", "hanoi/pfile4",
-                         "logistics98/prob01", "miconic/s1-0", "rovers/p01", "satellite/p01-pfile1", "zenotravel/p01"}) {
+  for (const char* dp :
+       {"barman-sat14-strips/p1-11-4-15", "blocks/probBLOCKS-6-0", "childsnack-sat14-strips/child-snack_pfile05",
+        "depot/p01", "driverlog/p01", "freecell/p01", "gripper/prob03", "hanoi/pfile4", "logistics98/prob01",
+        "miconic/s1-0", "rovers/p01", "satellite/p01-pfile1", "zenotravel/p01"}) {
     SCOPED_TRACE(dp);
     const std::string dir = std::string(dp).substr(0, std::string(dp).find('/'));
     PlannerResult r = solveFiles("ipc/" + dir + "/domain.pddl", "ipc/" + std::string(dp) + ".pddl", opt);
@@ -113,8 +114,9 @@ TEST(LazyLandmarkSearch, ProvesUnsolvableByExhaustion) {
     (:action unlock :parameters (?d) :precondition (and (key) (door ?d)) :effect (and (open ?d) (not (key))))
     (:action switch-on :parameters (?l) :precondition (light ?l) :effect (on ?l))
     (:action switch-off :parameters (?l) :precondition (on ?l) :effect (not (on ?l)))))";
-  const char* prob = "(define (problem ld) (:domain doors) (:objects l0 l1 l2 d1 d2) (:init (key) (door d1) (door d2) "
-                     "(light l0) (light l1) (light l2)) (:goal (and (open d1) (open d2) (on l0) (on l1) (on l2))))";
+  const char* prob =
+      "(define (problem ld) (:domain doors) (:objects l0 l1 l2 d1 d2) (:init (key) (door d1) (door d2) "
+      "(light l0) (light l1) (light l2)) (:goal (and (open d1) (open d2) (on l0) (on l1) (on l2))))";
   PlannerOptions opt;
   opt.enforced_hill_climbing = false;
   opt.complete_search = PlannerOptions::CompleteSearch::kLandmarks;

@@ -312,8 +312,9 @@ TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
 
 TEST(PlanImprovement, RedundantStepsAreLeftOut) {
   // There and back again before walking on: the detour goes, the rest stays.
-  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
-                               "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
+  const std::string corridor =
+      "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
+      "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
   Grounded g = groundTexts(kCorridor, corridor);
   auto op = [&](const std::string& text) {
     for (int o = 0; o < g.task->numOperators(); ++o)
@@ -358,7 +359,8 @@ TEST(PlanImprovement, ImprovedPlansOfGeneratedTabletopTasksAreProvedShortest) {
       EXPECT_FALSE(first.optimal);
     }
   // Blocks with six blocks: FF's strategy finds 18 steps, the shortest plan has 12.
-  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")), bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
+  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")),
+                    bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
   Grounded g = groundTexts(bd, bp);
   const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
   PlannerResult first = solveChecked(bd, bp);

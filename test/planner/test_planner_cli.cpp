@@ -116,14 +116,13 @@ TEST_F(CliTest, SearchesByName) {
   // Every named configuration solves the house (validated); the outcome line names the search.
   const std::string domain = thesis("domain"), problem = thesis("house");
   LiftedTask task = parseTask(readFile(domain), domain, readFile(problem), problem);
-  const std::pair<const char*, const char*> cases[] = {
-      {"ff", "by enforced hill-climbing"},
-      {"gbfs", "by greedy best-first search"},
-      {"lama", "by lazy greedy search on h_FF + landmark count"},
-      {"bfws", "by best-first width search"},
-      {"lama+bfws", "(in turns with "},
-      {"ehc-lama+bfws", "by enforced hill-climbing"},
-      {"ehc-bfws", "by enforced hill-climbing"}};
+  const std::pair<const char*, const char*> cases[] = {{"ff", "by enforced hill-climbing"},
+                                                       {"gbfs", "by greedy best-first search"},
+                                                       {"lama", "by lazy greedy search on h_FF + landmark count"},
+                                                       {"bfws", "by best-first width search"},
+                                                       {"lama+bfws", "(in turns with "},
+                                                       {"ehc-lama+bfws", "by enforced hill-climbing"},
+                                                       {"ehc-bfws", "by enforced hill-climbing"}};
   for (const auto& [name, by] : cases) {
     SCOPED_TRACE(name);
     CliRun r = ff("-q -o " + domain + " -f " + problem + " --search " + name + " --plan-file " + path("p"));

@@ -21,10 +21,10 @@ using iropro::planner::testing::dataPath;
 using iropro::planner::testing::Grounded;
 using iropro::planner::testing::groundTexts;
 using iropro::planner::testing::PlanValidator;
-using iropro::planner::testing::Validation;
 using iropro::planner::testing::readFile;
 using iropro::planner::testing::solveChecked;
 using iropro::planner::testing::solveFiles;
+using iropro::planner::testing::Validation;
 
 namespace {
 
@@ -50,10 +50,19 @@ const char* kDoorsProblem =
     "(define (problem ld) (:domain doors) (:objects l0 l1 l2 d1 d2) (:init (key) (door d1) (door d2) "
     "(light l0) (light l1) (light l2)) (:goal (and (open d1) (open d2) (on l0) (on l1) (on l2))))";
 
-const char* kFixtures[] = {"barman-sat14-strips/p1-11-4-15", "blocks/probBLOCKS-6-0",
-                           "childsnack-sat14-strips/child-snack_pfile05", "depot/p01", "driverlog/p01",
-                           "freecell/p01", "gripper/prob03", "hanoi/pfile4", "logistics98/prob01", "miconic/s1-0",
-                           "rovers/p01", "satellite/p01-pfile1", "zenotravel/p01"};
+const char* kFixtures[] = {"barman-sat14-strips/p1-11-4-15",
+                           "blocks/probBLOCKS-6-0",
+                           "childsnack-sat14-strips/child-snack_pfile05",
+                           "depot/p01",
+                           "driverlog/p01",
+                           "freecell/p01",
+                           "gripper/prob03",
+                           "hanoi/pfile4",
+                           "logistics98/prob01",
+                           "miconic/s1-0",
+                           "rovers/p01",
+                           "satellite/p01-pfile1",
+                           "zenotravel/p01"};
 
 std::string dirOf(const std::string& dp) { return dp.substr(0, dp.find('/')); }
 
@@ -192,7 +201,8 @@ namespace {
 /// A steppable search that gives up after `steps` steps, or never ends, or finds nothing.
 class GivesUp : public SteppableSearch {
  public:
-  GivesUp(const GroundTask& t, Heuristic& h, SearchLimits& l, uint64_t steps) : SteppableSearch(t, h, l), left_(steps) {}
+  GivesUp(const GroundTask& t, Heuristic& h, SearchLimits& l, uint64_t steps)
+      : SteppableSearch(t, h, l), left_(steps) {}
   void begin() override { done_ = false; }
   bool step(uint64_t n) override {
     stats_.expanded += std::min(n, left_);

@@ -19,11 +19,11 @@ namespace planner {
 /// Numbered as in srv/Plan.srv.
 enum class PlanOutcome : uint8_t {
   kPlanFound = 0,
-  kEmptyPlan = 1,    ///< the goal holds in the initial state
-  kUnsolvable = 2,   ///< proved: relaxed reachability, or a complete search ran out of states
+  kEmptyPlan = 1,   ///< the goal holds in the initial state
+  kUnsolvable = 2,  ///< proved: relaxed reachability, or a complete search ran out of states
   kTimeLimit = 3,
   kMemoryLimit = 4,
-  kParseError = 5,   ///< message says file, line, column and what was expected
+  kParseError = 5,  ///< message says file, line, column and what was expected
 };
 const char* outcomeName(PlanOutcome outcome);
 
@@ -38,11 +38,11 @@ struct PlannerOptions {
   double time_limit_s = 0;          ///< <= 0: none
   std::size_t memory_limit_mb = 0;  ///< 0: none (resident set size of the whole process)
   bool enforced_hill_climbing = true;
-  bool helpful_pruning = true;       ///< EHC looks at helpful operators only (FF's default)
-  bool added_goal_deletion = true;   ///< EHC's goal-ordering pruning (FF's default)
-  bool goal_agenda = true;           ///< EHC reaches ordered groups of goals one after another
-  uint64_t plateau_limit = 20000;    ///< EHC hands over after a plateau this large (0 = never)
-  bool best_first_fallback = true;   ///< the complete search after EHC gives up
+  bool helpful_pruning = true;      ///< EHC looks at helpful operators only (FF's default)
+  bool added_goal_deletion = true;  ///< EHC's goal-ordering pruning (FF's default)
+  bool goal_agenda = true;          ///< EHC reaches ordered groups of goals one after another
+  uint64_t plateau_limit = 20000;   ///< EHC hands over after a plateau this large (0 = never)
+  bool best_first_fallback = true;  ///< the complete search after EHC gives up
   /// The complete search: greedy best-first on h_FF (FF's), LAMA's lazy greedy search on h_FF
   /// and the landmark count with preferred operators, best-first width search (novelty first),
   /// or the last two in turns (an interleaved portfolio).

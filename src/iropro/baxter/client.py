@@ -12,9 +12,9 @@ the wall clock. A trajectory of 8 s takes 8 s of the robot's time however slowly
 machine runs the simulator; with a wall-clock deadline (its length + 10 s), at a load average of
 27 core_sim reported a correct motion as "did not finish its motion in time". A robot clock
 that stops moving for STALLED_CLOCK wall seconds ends such a wait too, so a simulator that died
-never hangs its caller. Waits for connections and echoes, and the zero-g stream, are on the wall clock: the
-stream is paced by it and the robot's command timeout is set (~zero_g_timeout) well above its
-period, so a busy machine does not drop the arm out of teaching mode.
+never hangs its caller. Waits for connections and echoes, and the zero-g stream, are on the wall
+clock: the stream is paced by it and the robot's command timeout is set (~zero_g_timeout) well
+above its period, so a busy machine does not drop the arm out of teaching mode.
 """
 from __future__ import annotations
 
