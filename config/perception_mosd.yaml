@@ -14,3 +14,4 @@ cluster_max_points: 150000
 color_threshold: 0.0          # printed boxes: colour edges are everywhere, not between objects
 plane_inlier_distance: 0.015 # Kinect at ~1 m: a tighter band keeps flat books and DVDs off the table
 support_grow_hidden: false  # unknown objects: a thin box under a wide one may really be thin
+object_models: ""             # not the work cell's blocks: every cluster is an unknown box

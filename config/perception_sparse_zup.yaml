@@ -13,3 +13,4 @@ object_max_height: 0.6
 cluster_tolerance: 0.02
 cluster_min_points: 30
 cluster_max_points: 50000
+object_models: ""             # not the work cell blocks

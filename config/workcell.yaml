@@ -31,6 +31,7 @@ types:
   roof: object
 
 # Object types that perception can recognise, with their boxes (x, y, z) and default properties.
+# launch/perception.launch's object_models repeats the sizes and shapes (a test checks that).
 object_types:
   cube:
     size: [0.066, 0.066, 0.05]
@@ -44,6 +45,7 @@ object_types:
     size: [0.04, 0.067, 0.05]
     color: [0.2, 0.7, 0.3]
     properties: [thin]            # claw only: its top is not flat
+    shape: gable                  # box (default) | gable: a ridge along y (perception reads it)
 
 # Properties every table position has.
 position_properties: [flat]

@@ -67,6 +67,12 @@
     <param name="support_min_overlap" value="0.2"/>           <!-- footprint overlap to rest on an object -->
     <param name="support_contact_tolerance" value="0.02"/>    <!-- gap between a top and the bottom resting on it, metres -->
     <param name="support_grow_hidden" value="true"/>          <!-- a supporter seen as a sliver reaches under what it carries -->
+    <!-- the work cell's object types (config/workcell.yaml object_types), read from their piles -->
+    <param name="object_models" value="cube 0.066 0.066 0.05 box; base 0.04 0.11 0.04 box; roof 0.04 0.067 0.05 gable"/>
+    <param name="model_height_tolerance" value="0.008"/>      <!-- a stack's heights against its pile's, metres -->
+    <param name="model_footprint_tolerance" value="0.012"/>   <!-- faces seen against a type's sides, metres -->
+    <param name="model_connect_distance" value="0.004"/>      <!-- neighbouring pixels farther apart (plus the pixel term) are not one surface -->
+    <param name="model_connect_pixels" value="3.0"/>          <!-- pixel spacings added to model_connect_distance -->
     <rosparam if="$(eval params == 'mosd')" command="load" file="$(find iropro)/config/perception_mosd.yaml"/>
   </node>
 </launch>

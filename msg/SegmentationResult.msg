@@ -14,3 +14,4 @@ Landmark table            # size = extent of the table plane, pose = its centre 
 Landmark[] objects
 float64 seconds           # time spent in the pipeline
 int32[] supported_by      # per object: index in objects of the object it rests on, -1 = the table
+string[] notes            # per object: why it is this type (or unknown), from what was seen

@@ -14,8 +14,6 @@ tasks:
         - {name: c4, type: cube, on: c3}
     problem:
       name: benchmark
-      types: {c4: cube}        # a cube flush on a cube is one cluster to perception, which the
-                               # core reads as a roof on a cube (its rules forbid cube on cube)
       delete_facts: [posA is clear]
       goal: [c2 is on c1, c3 is on c2, c4 is on c3]
     final: [c1 is on posB]

@@ -41,11 +41,4 @@ tasks:
             - {name: r1, type: roof, at: posC, yaw: 1.5708}
     problem:
       name: benchmark
-      types: {r1: roof}        # task 2's fourth cube was corrected from roof to cube, and the
-                               # robot remembers that for the name it gives this roof: correct it
       goal: [b1 is on posB, k1 is on b1, r1 is on k1]
-    # No perception check between steps: with a cube on it, a base turned a degree or two is
-    # sometimes seen as two unknown pieces (the cube hides its top's middle), and the check
-    # would stop a plan that works. Each step moves one object, so the model stays right;
-    # the goal is checked on the simulator's ground truth.
-    check_perception: false

@@ -23,11 +23,5 @@ tasks:
         - {name: r1, type: roof, on: k1, yaw: 1.5708}
     problem:
       name: benchmark
-      types: {r1: roof}        # as in task 5: the name the robot gives this roof was a cube once
       delete_facts: [posA is clear]
       goal: [b1 is on posM, k1 is on b1, r1 is on k1]
-    # No perception check between steps: a base with a cube on it, turned a degree or two, is
-    # sometimes seen as two unknown pieces, and the check would stop a plan that works. Each
-    # step moves one object, so the model stays right; the goal is checked on the simulator's
-    # ground truth.
-    check_perception: false

@@ -17,6 +17,3 @@ tasks:
     problem:
       name: cube-on-base
       goal: [k1 is on b1]
-    # no perception check: a base under a cube, turned a degree or two, is sometimes seen as two
-    # unknown pieces (see 71-5-house.yaml); the goal is checked on the simulator's ground truth
-    check_perception: false

@@ -29,4 +29,3 @@ tasks:
     problem:
       name: move-roof
       goal: [r1 is on posB]
-    check_perception: false       # see docs/SCENARIOS.md: the placed roof was once seen as a new object

@@ -23,6 +23,10 @@ class ObjectType:
     size: Tuple[float, float, float]
     color: Tuple[float, float, float]
     properties: Tuple[str, ...]
+    shape: str = "box"        # box, or gable (a roof: no flat top, a ridge along its y)
+
+
+SHAPES = ("box", "gable")
 
 
 @dataclass(frozen=True)
@@ -216,7 +220,10 @@ def parse(doc: yamlio.YamlDoc) -> Workcell:
         for i, p in enumerate(props):
             if p not in predicates or predicates[p].arity != 1:
                 raise doc.error(f"{f}.properties[{i}]", f"'{p}' is not a one-argument predicate")
-        object_types[name] = ObjectType(name, size, color, props)
+        shape = spec.get("shape", "box")
+        if shape not in SHAPES:
+            raise doc.error(f"{f}.shape", f"must be one of {', '.join(SHAPES)}, got {shape!r}")
+        object_types[name] = ObjectType(name, size, color, props, shape)
 
     pos_props = tuple(d.get("position_properties", []) or [])
     for i, p in enumerate(pos_props):

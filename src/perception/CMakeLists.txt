@@ -12,6 +12,7 @@ add_library(iropro_perception
   object_grouping.cpp
   segment_refinement.cpp
   upright_box_fitter.cpp
+  pile_interpreter.cpp
   table_leveler.cpp
   tabletop_params.cpp
   tabletop_segmenter.cpp

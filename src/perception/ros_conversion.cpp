@@ -26,12 +26,14 @@ SegmentationResult toMessage(const SegmentationOutput& out, const std::string& f
   msg.table.pose.header.stamp = stamp;
   for (std::size_t k = 0; k < out.objects.size(); ++k) {
     const DetectedObject& o = out.objects[k];
-    Landmark lm = makeLandmark("obj" + std::to_string(k + 1), Landmark::KIND_OBJECT, "unknown",
+    Landmark lm = makeLandmark("obj" + std::to_string(k + 1), Landmark::KIND_OBJECT,
+                               o.type.empty() ? "unknown" : o.type,
                                o.box, frame, o.r, o.g, o.b,
                                static_cast<std::uint32_t>(o.indices.size()));
     lm.pose.header.stamp = stamp;
     msg.objects.push_back(lm);
     msg.supported_by.push_back(o.supported_by);
+    msg.notes.push_back(o.note);
   }
   return msg;
 }

@@ -20,6 +20,7 @@
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "iropro/perception/labelled_objects.h"
 #include "iropro/perception/params_file.h"
@@ -45,6 +46,8 @@ const char* kUsage =
     "                             the cloud frame's pose in base\n"
     "  --viewpoint X Y Z          sensor position in the cloud frame (default: the file's)\n"
     "  --params-file FILE         YAML name: value pairs (e.g. config/perception_mosd.yaml)\n"
+    "  --prior FILE               objects the robot expects (YAML or JSON list of {name, type,\n"
+    "                             center: [x, y, z], size: [x, y, z], yaw}, in base): a prior\n"
     "  --param NAME=VALUE         one setting (after the file); --list-params shows them all\n"
     "  --label-field NAME         per-point labels (mOSD: object = label / 10, table 1-9):\n"
     "                             adds label counts per object and the labelled objects' boxes\n"
@@ -86,7 +89,7 @@ Eigen::Matrix3f opticalToLink() {
 
 int main(int argc, char** argv) {
   pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // failures come back as statuses
-  std::string path, frame = "optical", params_file, label_field, image_path;
+  std::string path, frame = "optical", params_file, label_field, image_path, prior_file;
   std::vector<std::string> param_settings;
   bool json = false, have_pose = false, have_transform = false, have_viewpoint = false;
   std::vector<double> pose, transform, viewpoint;
@@ -126,6 +129,9 @@ int main(int argc, char** argv) {
     } else if (a == "--viewpoint") {
       if (!parseNumbers(argc, argv, k, 3, viewpoint)) return usageError("--viewpoint needs 3 numbers");
       have_viewpoint = true;
+    } else if (a == "--prior") {
+      if (k + 1 >= argc) return usageError("--prior needs a file");
+      prior_file = argv[++k];
     } else if (a == "--params-file") {
       if (k + 1 >= argc) return usageError("--params-file needs a file");
       params_file = argv[++k];
@@ -231,6 +237,31 @@ int main(int argc, char** argv) {
     level_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  std::vector<ExpectedObject> prior;
+  if (!prior_file.empty()) {
+    try {
+      const YAML::Node list = YAML::LoadFile(prior_file);
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const YAML::Node e = list[k];
+        ExpectedObject o;
+        o.name = e["name"] ? e["name"].as<std::string>() : "";
+        o.type = e["type"].as<std::string>();
+        o.box.cx = e["center"][0].as<double>();
+        o.box.cy = e["center"][1].as<double>();
+        o.box.cz = e["center"][2].as<double>();
+        o.box.sx = e["size"][0].as<double>();
+        o.box.sy = e["size"][1].as<double>();
+        o.box.sz = e["size"][2].as<double>();
+        o.box.yaw = e["yaw"] ? e["yaw"].as<double>() : 0.0;
+        prior.push_back(o);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "segment_pcd: " << prior_file << ": " << e.what()
+                << " (expected a list of {name, type, center, size, yaw})\n";
+      return 2;
+    }
+  }
+
   SegmentationOutput out;
   Cloud cloud;
   if (original.empty()) {
@@ -243,7 +274,7 @@ int main(int argc, char** argv) {
     std::vector<double> times, cpu_times;
     for (int r = 0; r < repeat; ++r) {
       cloud = original;  // the copy is the file reader's job, outside the timed pipeline
-      out = segmenter.segment(cloud, to_base, has_color);
+      out = segmenter.segment(cloud, to_base, has_color, &prior);
       times.push_back(out.seconds);
       cpu_times.push_back(out.cpu_seconds);
     }

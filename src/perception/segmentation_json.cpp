@@ -52,6 +52,7 @@ std::string objectToJson(const DetectedObject& o, const std::string& extra) {
      << ", \"top\": " << jsonNumber(o.top_height) << ", \"bottom\": " << jsonNumber(o.bottom_height)
      << ", \"supported_by\": " << o.supported_by;
   if (o.has_color) os << ", \"color\": " << triple(o.r, o.g, o.b);
+  if (!o.type.empty()) os << ", \"type\": " << jsonString(o.type) << ", \"note\": " << jsonString(o.note);
   os << extra << "}";
   return os.str();
 }

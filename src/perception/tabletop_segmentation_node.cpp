@@ -158,12 +158,60 @@ class TabletopSegmentationNode {
       publish(res.result);
       return true;
     }
-    res.result = process(*cloud);
+    std::vector<ExpectedObject> prior;
+    std::string why;
+    if (!expectedObjects(req.expected, &prior, &why)) {
+      ROS_WARN("tabletop_segmentation: the expected objects are not used: %s", why.c_str());
+      prior.clear();
+    }
+    res.result = process(*cloud, &prior);
     publish(res.result);
     return true;
   }
 
-  SegmentationResult process(const sensor_msgs::PointCloud2& msg) {
+  // The request's expected objects (the robot's world model) in the target frame.
+  bool expectedObjects(const std::vector<Landmark>& in, std::vector<ExpectedObject>* out,
+                       std::string* why) {
+    for (const auto& lm : in) {
+      if (lm.kind != Landmark::KIND_OBJECT) continue;
+      Eigen::Isometry3d to_target = Eigen::Isometry3d::Identity();
+      const std::string& frame = lm.pose.header.frame_id;
+      if (!frame.empty() && frame != target_frame_) {
+        try {
+          to_target = tf2::transformToEigen(tf_buffer_.lookupTransform(
+              target_frame_, frame, ros::Time(0), ros::Duration(tf_timeout_)));
+        } catch (const tf2::TransformException& e) {
+          *why = "cannot transform expected object '" + lm.name + "' from '" + frame + "': " + e.what();
+          return false;
+        }
+      }
+      const auto& q = lm.pose.pose.orientation;
+      const Eigen::Quaterniond rot(q.w, q.x, q.y, q.z);
+      if (!(rot.norm() > 1e-6)) {
+        *why = "expected object '" + lm.name + "' has no orientation";
+        return false;
+      }
+      const Eigen::Vector3d c = to_target * Eigen::Vector3d(lm.pose.pose.position.x,
+                                                            lm.pose.pose.position.y,
+                                                            lm.pose.pose.position.z);
+      const Eigen::Vector3d x = to_target.linear() * (rot.normalized() * Eigen::Vector3d::UnitX());
+      ExpectedObject e;
+      e.name = lm.name;
+      e.type = lm.type;
+      e.box.cx = c.x();
+      e.box.cy = c.y();
+      e.box.cz = c.z();
+      e.box.sx = lm.size.x;
+      e.box.sy = lm.size.y;
+      e.box.sz = lm.size.z;
+      e.box.yaw = std::atan2(x.y(), x.x());
+      out->push_back(e);
+    }
+    return true;
+  }
+
+  SegmentationResult process(const sensor_msgs::PointCloud2& msg,
+                             const std::vector<ExpectedObject>* prior = nullptr) {
     std::lock_guard<std::mutex> lock(process_mutex_);
     SegmentationOutput out;
     auto fail = [&](Status status, const std::string& why) {
@@ -193,7 +241,7 @@ class TabletopSegmentationNode {
     Cloud cloud;
     pcl::fromROSMsg(msg, cloud);
     cloud.sensor_origin_ = Eigen::Vector4f(0, 0, 0, 1);  // the cloud frame is the sensor's
-    out = segmenter_.segment(cloud, to_target, hasColor(msg));
+    out = segmenter_.segment(cloud, to_target, hasColor(msg), prior);
     SegmentationResult result = toMessage(out, target_frame_, msg.header.stamp);
     if (out.status == Status::OK || out.status == Status::NO_OBJECTS) {
       ROS_INFO("tabletop_segmentation: %s (%.1f ms)", out.message.c_str(), out.seconds * 1e3);

@@ -76,10 +76,12 @@ void TabletopSegmenter::setParams(const TabletopParams& params) {
   std::string error;
   if (!validateTabletopParams(params, &error)) throw std::invalid_argument(error);
   params_ = params;
+  parseObjectModels(params.object_models, &models_, &error);
 }
 
 SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
-                                              bool has_color) const {
+                                              bool has_color,
+                                              const std::vector<ExpectedObject>* prior) const {
   // Point counts, the patch size and the range term of the neighbour distance are set for a
   // frame `reference_width` wide; an organized cloud of another size (a 320x240 simulated
   // camera) gets them scaled to its pixel count and spacing.
@@ -163,7 +165,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   selector.setMinHeight(static_cast<float>(p.object_min_height));
   selector.setMaxHeight(static_cast<float>(p.object_max_height));
   selector.setHullMargin(static_cast<float>(p.hull_margin));
-  const pcl::Indices above = selector.select(cloud, cropped, out.table);
+  pcl::Indices above = selector.select(cloud, cropped, out.table);
   clock.mark("above");
 
   const std::string table_text =
@@ -172,7 +174,27 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
              out.table.extent.sy);
   if (above.empty()) return finish(Status::NO_OBJECTS, table_text + ", nothing on it");
 
-  // 5. Objects.
+  // 5. Objects of known types, read from their piles (organized clouds with object models);
+  // what they do not explain goes on to the generic grouping.
+  std::vector<DetectedObject> typed;
+  if (!models_.empty() && cloud.isOrganized()) {
+    PileInterpreter piles;
+    piles.setModels(models_);
+    piles.setHeightTolerance(static_cast<float>(p.model_height_tolerance));
+    piles.setFootprintTolerance(static_cast<float>(p.model_footprint_tolerance));
+    piles.setConnectDistance(static_cast<float>(p.model_connect_distance),
+                             static_cast<float>(p.model_connect_pixels));
+    piles.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
+    piles.setMinPoints(static_cast<std::size_t>(p.cluster_min_points));
+    piles.setTableSnapHeight(static_cast<float>(p.table_snap_height));
+    piles.setPrior(prior);
+    pcl::Indices rest;
+    typed = piles.interpret(cloud, above, out.table, viewpoint, &rest);
+    above.swap(rest);
+    clock.mark("piles");
+  }
+
+  // 6. Other objects.
   // "auto": convexity needs normals turned towards a real viewpoint. An organized cloud always
   // has one (its sensor); an unorganized one only if its sensor origin is above the table (a
   // cloud saved in a world frame often carries the origin as its "sensor").
@@ -180,7 +202,9 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   const bool convex = p.clustering == "convex" ||
                       (p.clustering == "auto" && (cloud.isOrganized() || viewpoint_above));
   std::vector<pcl::Indices> groups;
-  if (convex) {
+  if (above.empty()) {
+    // every point explained by the object models
+  } else if (convex) {
     PatchGraph graph;
     float patch_size;
     if (cloud.isOrganized()) {
@@ -257,7 +281,9 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
   }
   clock.mark("grouping");
 
-  // 6. Boxes of the groups of a plausible size.
+  // 7. Boxes of the groups of a plausible size.
+  out.objects = std::move(typed);
+  const std::size_t typed_count = out.objects.size();
   UprightBoxFitter fitter;
   fitter.setTrimFraction(static_cast<float>(p.box_trim_fraction));
   fitter.setTableSnapHeight(static_cast<float>(p.table_snap_height));
@@ -274,6 +300,8 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     }
     out.objects.push_back(fitter.fit(cloud, g, out.table));
   }
+  PileInterpreter namer;
+  namer.setModels(models_);
   SupportResolver support;
   support.setMinOverlap(static_cast<float>(p.support_min_overlap));
   support.setContactTolerance(static_cast<float>(p.support_contact_tolerance));
@@ -286,6 +314,25 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
       seen_under[k] = under.seesUnder(cloud, out.objects[k], out.table);
   }
   support.resolve(out.objects, out.table, &seen_under);
+  // A typed object whose carrier no model explained rests on the generic object under it.
+  for (std::size_t k = 0; k < typed_count; ++k) {
+    DetectedObject& o = out.objects[k];
+    if (o.supported_by >= 0 || o.bottom_height <= 0.0f) continue;
+    float best = p.support_contact_tolerance;
+    for (std::size_t j = typed_count; j < out.objects.size(); ++j) {
+      const DetectedObject& lower = out.objects[j];
+      const float gap = std::fabs(lower.top_height - o.bottom_height);
+      if (gap <= best && footprintOverlap(o.box, lower.box) > 0) {
+        best = gap;
+        o.supported_by = static_cast<int>(j);
+      }
+    }
+  }
+  if (!models_.empty())
+    for (std::size_t k = typed_count; k < out.objects.size(); ++k) {
+      out.objects[k].type = "unknown";
+      out.objects[k].note = namer.unknownNote(out.objects[k].box);
+    }
   // Left to right as the robot sees the table (+y is its left), so names are stable.
   std::vector<std::size_t> order(out.objects.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;

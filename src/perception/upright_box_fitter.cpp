@@ -226,6 +226,7 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
   });
   for (const std::size_t k : order) {
     DetectedObject& upper = objects[k];
+    if (!upper.type.empty() && upper.type != "unknown") continue;  // read with its model
     upper.supported_by = -1;
     if (upper.bottom_height <= 0.0f) continue;  // already on the table
     const double area = upper.box.sx * upper.box.sy;
@@ -269,6 +270,7 @@ void SupportResolver::resolve(std::vector<DetectedObject>& objects, const TableM
   for (const auto& upper : objects) {
     if (!grow_hidden_ || upper.supported_by < 0) continue;
     DetectedObject& lower = objects[upper.supported_by];
+    if (!lower.type.empty() && lower.type != "unknown") continue;  // already the model's size
     growUnder(lower, upper.box, 0.005f);
     lower.box.cz = table.surfaceZ(static_cast<float>(lower.box.cx), static_cast<float>(lower.box.cy)) +
                    0.5 * (lower.top_height + lower.bottom_height);

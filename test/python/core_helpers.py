@@ -217,7 +217,7 @@ class TableWorld:
             out.append(perceived(x, y, CELL.object_types[t].size, yaw, floor))
         return out
 
-    def detect(self):
+    def detect(self, expected=()):
         from iropro.core.errors import CoreError
         if self.fail_detect:
             raise CoreError("segmentation: no cloud received in 5 s")

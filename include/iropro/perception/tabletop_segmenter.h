@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 
+#include "iropro/perception/pile_interpreter.h"
 #include "iropro/perception/types.h"
 
 namespace iropro {
@@ -79,6 +80,14 @@ struct TabletopParams {
   double support_min_overlap = 0.2;
   double support_contact_tolerance = 0.02;
   bool support_grow_hidden = true;
+  // Known object types (PileInterpreter): "name sx sy sz [box|gable]; ...", the work cell's
+  // (config/workcell.yaml object_types) by default; "" reads every cluster as an unknown box.
+  std::string object_models =
+      "cube 0.066 0.066 0.05 box; base 0.04 0.11 0.04 box; roof 0.04 0.067 0.05 gable";
+  double model_height_tolerance = 0.008;
+  double model_footprint_tolerance = 0.012;
+  double model_connect_distance = 0.004;
+  double model_connect_pixels = 3.0;
 };
 
 // A parameter's name, kind and where it lives, for reading them from ROS or a command line.
@@ -109,11 +118,15 @@ class TabletopSegmenter {
 
   // Moves `cloud` into the base frame in place (its only copy is the caller's: a 640x480 frame
   // is not duplicated), then segments it. cloud.sensor_origin_ (cloud frame) is the viewpoint.
+  // `prior`: the objects the robot expects (in base), a prior the points confirm or refute
+  // (PileInterpreter); null or empty for none.
   SegmentationOutput segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
-                             bool has_color = true) const;
+                             bool has_color = true,
+                             const std::vector<ExpectedObject>* prior = nullptr) const;
 
  private:
   TabletopParams params_;
+  std::vector<ObjectModel> models_;
 };
 
 }  // namespace perception

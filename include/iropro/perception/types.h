@@ -62,6 +62,10 @@ struct DetectedObject {
   bool has_color = false;
   float r = 0.5f, g = 0.5f, b = 0.5f;  // mean colour, 0..1
   pcl::Indices indices;          // its points, as indices into the segmented cloud
+  // With object models (PileInterpreter): the model's name, or "unknown"; empty without them.
+  // A typed object's box is the model's, placed on what was seen; `note` says why.
+  std::string type;
+  std::string note;
 };
 
 // Wall-clock seconds of each stage, in pipeline order (for the bench and the node's debug log).

@@ -44,6 +44,7 @@ class SupportResolver {
   // Grow a supporter seen as a sliver to reach under what it carries (default true). Right for
   // the cell's blocks (a cube whose top a roof hides), wrong for a real pillar under a wide box.
   void setGrowHidden(bool on) { grow_hidden_ = on; }
+  // Objects typed by their model (DetectedObject::type) keep their support and box.
   // `seen_under[k]`: the camera sees into the space under object k (FreeSpaceUnderTest), so it
   // cannot stand on the table: any object touching it at its foot supports it, sliver or not.
   void resolve(std::vector<DetectedObject>& objects, const TableModel& table,

@@ -262,7 +262,7 @@ class PlanExecutor:
 
     # ---- public -------------------------------------------------------------------------------
     def execute(self, steps: Sequence[PlanStep], model: MentalModel,
-                check_perception: bool = False) -> ExecutionResult:
+                check_perception: bool = True) -> ExecutionResult:
         total = len(steps)
         perceived = None
         self._home = {}

@@ -27,6 +27,7 @@ from .errors import CoreError
 from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, PlanExecutor
 from .session import Reply, Robot, TeachingCore
 from .store import Store, default_path
+from .world import Detected
 
 ARMS = ("left", "right")
 JOINTS = ("s0", "s1", "e0", "e1", "w0", "w1", "w2")
@@ -78,29 +79,34 @@ class RosRobot(Robot, GripperDriver):
         return [f"{arm}_{j}" for j in JOINTS]
 
     # Robot
-    def detect(self):
+    def detect(self, expected=()):
         name = self.segment_service if self.perception == "segment" else self.ground_truth_service
         try:
             rospy.wait_for_service(name, timeout=2.0)
         except rospy.ROSException:
             raise CoreError(f"perception is not running: no service {name}") from None
         try:
+            notes, supports = [], []
             if self.perception == "segment":
-                res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout).result
+                prior = [rosmsg.landmark_to_msg(lm) for lm in expected]
+                res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout,
+                                                          expected=prior).result
                 if res.status not in (M.SegmentationResult.OK, M.SegmentationResult.NO_OBJECTS):
                     raise CoreError(f"perception failed: {res.message}")
                 lms = list(res.objects)
+                notes, supports = list(res.notes), list(res.supported_by)
             else:
                 lms = [lm for lm in rospy.ServiceProxy(name, S.GetLandmarks)().landmarks.landmarks
                        if lm.kind == M.Landmark.KIND_OBJECT]
         except rospy.ServiceException as exc:
             raise CoreError(f"perception call {name} failed: {exc}") from None
         out = []
-        for m in lms:
+        for k, m in enumerate(lms):
             frame = m.pose.header.frame_id or self.cell.frame
             if frame != self.cell.frame:
                 m.pose = self._to_base(m.pose)
-            out.append(rosmsg.landmark_from_msg(m))
+            out.append(Detected(rosmsg.landmark_from_msg(m), notes[k] if k < len(notes) else "",
+                                supports[k] if k < len(supports) else -1))
         return out
 
     def _to_base(self, pose_stamped):
@@ -497,7 +503,8 @@ class CoreNode:
                 keyframes_total=p.keyframes_total, text=p.text))
         steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
         try:
-            out = self.core.execute(goal.problem, steps, goal.check_perception, feedback,
+            check = goal.check_perception or not goal.skip_perception_check
+            out = self.core.execute(goal.problem, steps, check, feedback,
                                     self._server.is_preempt_requested)
         except (CoreError, DomainError) as exc:
             result.success, result.message = False, str(exc)

@@ -22,7 +22,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
-from ..domain import (ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
+from ..domain import (KIND_OBJECT, ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
                       WorldState)
 from .. import pddl
 from . import language, serialize, transfer
@@ -50,7 +50,10 @@ class Robot:
 
     trusts_types = False
 
-    def detect(self) -> List[Landmark]:
+    def detect(self, expected: Sequence[Landmark] = ()) -> List:
+        """The objects on the table: Landmarks, or world.Detected (with perception's note and
+        support). expected: the objects the robot believes are there (a prior for perception,
+        which confirms or refutes it)."""
         raise CoreError("no perception is connected")
 
     def tool_pose(self, arm: str):
@@ -235,15 +238,21 @@ class TeachingCore:
             raise CoreError(f"cannot {what} while {self.busy}: wait for it or stop it")
 
     # ---- perception --------------------------------------------------------------------------
-    def _perceive(self, among=None) -> Perception:
-        boxes = self.robot.detect()
+    def _perceive(self, among=None, expected: Optional[Sequence[Landmark]] = None) -> Perception:
+        """A detection, typed and named. expected: what the robot believes is on the table (by
+        default its last world state), passed to perception as a prior."""
+        if expected is None:
+            expected = [lm for lm in (self.world.landmarks.values() if self.world else ())
+                        if lm.kind == KIND_OBJECT]
+        boxes = self.robot.detect(list(expected))
         return self.builder.build(boxes, trust_types=self.robot.trusts_types, among=among)
 
     def _perceive_following(self, objects: Sequence[Landmark]) -> WorldState:
-        """For execution checks: names follow the mental model, then a fresh detection."""
+        """For execution checks: names follow the mental model, then a fresh detection with
+        the model as perception's prior."""
         with self._lock:
             self.tracker.follow(objects)
-            return self._perceive().state
+            return self._perceive(expected=list(objects)).state
 
     # =========================================================================================
     # world

@@ -1,15 +1,16 @@
 """World state from perception: perceived boxes -> typed, stably named landmarks -> symbols.
 
-Three small algorithms, composed by WorldStateBuilder:
+Perception with the work cell's object models (src/perception, PileInterpreter) types each
+object itself, says why, and says what it rests on; those Detections are taken as they come.
+For a source that only gives boxes, two small algorithms stand in:
 
 * TypeClassifier: a box's type is the reference type whose sorted dimensions are closest (max
   per-dimension error); a box far from every reference is an unknown object, not a guess (the
   original system's nearest-size rule without sorting or cut-off read bases as roofs).
 * StackClassifier: a cluster that is no single type but is as tall as two known types over one
   footprint is a stack of two, split into two landmarks with on(top, bottom).
-* ObjectTracker: names (obj1, obj2, ...) that stay the same across detections: a detection takes
-  the name of the nearest known object of the same perceived type; new objects get the next
-  number, never a reused one.
+
+Names come from tracking.ObjectTracker (detections matched to the objects already known).
 
 Facts: on(o, p) when o stands at table level within perception.on_position_threshold of position
 p's centre; on(o, s) when o's bottom rests on s's top; clear(e) when nothing stands on e; thin,
@@ -23,6 +24,16 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 from ..domain import KIND_OBJECT, KIND_POSITION, UNKNOWN_TYPE, Landmark, Predicate, WorldState
 from . import geometry
+from .tracking import Matching, ObjectTracker, Observation, TrackedObject  # noqa: F401
+
+
+@dataclass
+class Detected:
+    """One perceived object: its box (type set when perception read it with a model), why
+    perception says so, and the index of the detection it rests on (-1: the table)."""
+    landmark: Landmark
+    note: str = ""
+    supported_by: int = -1
 
 
 # --------------------------------------------------------------------------------------------
@@ -104,7 +115,10 @@ class StackClassifier:
                     fits.append((not allowed, err, bottom, top))
         if not fits:
             return None
-        fits.sort()
+        # The heights and footprints decide; the stacking rules only choose among fits within
+        # a few millimetres (a roof on a cube and a cube on a cube are the same box).
+        best = min(f[1] for f in fits)
+        fits.sort(key=lambda f: (f[1] > best + 0.004, f[0], f[1]))
         forbidden, err, bottom, top = fits[0]
         others = [f"{t} on {b}" for _, _, b, t in fits[1:]]
         reason = (f"one cluster {_fmt_size(size)} m is as tall as a {top} on a {bottom} "
@@ -117,101 +131,6 @@ class StackClassifier:
 
 
 # --------------------------------------------------------------------------------------------
-# Stable names
-# --------------------------------------------------------------------------------------------
-@dataclass
-class TrackedObject:
-    name: str
-    perceived_type: str
-    position: Tuple[float, float, float]
-    type_override: str = ""          # set by the user ("change type to"), kept across detections
-
-
-class ObjectTracker:
-    """Keeps object names stable across detections (see the module docstring).
-
-    Known objects that are not seen are remembered, so an object taken away and put back gets
-    its old name. Unknown-type detections only take a known name within unknown_match_distance,
-    because their type says nothing about which object they are.
-    """
-
-    def __init__(self, prefix: str = "obj", unknown_match_distance: float = 0.05):
-        self.prefix = prefix
-        self.unknown_match_distance = unknown_match_distance
-        self.known: Dict[str, TrackedObject] = {}
-        self.next_index = 1
-
-    def assign(self, detections: Sequence[Tuple[str, Sequence[float]]],
-               among: Optional[Iterable[str]] = None) -> List[str]:
-        """One name per (perceived type, position) detection, in the same order.
-
-        among: only these known names may be given (the objects known to be on the table, e.g.
-        at the start of a demonstration); other remembered objects are left out, so an object
-        carried to where a remembered one was last seen keeps its own name."""
-        allowed = None if among is None else set(among)
-        pairs = []
-        for i, (ptype, pos) in enumerate(detections):
-            for name, k in self.known.items():
-                if k.perceived_type != ptype:
-                    continue
-                if allowed is not None and name not in allowed:
-                    continue
-                d = geometry.distance(pos, k.position)
-                if ptype == UNKNOWN_TYPE and d > self.unknown_match_distance:
-                    continue
-                pairs.append((d, i, name))
-        pairs.sort()
-        names: List[Optional[str]] = [None] * len(detections)
-        taken = set()
-        for _, i, name in pairs:
-            if names[i] is None and name not in taken:
-                names[i] = name
-                taken.add(name)
-        for i, (ptype, pos) in enumerate(detections):
-            if names[i] is None:
-                names[i] = self._new_name()
-                self.known[names[i]] = TrackedObject(names[i], ptype, tuple(pos))
-            k = self.known[names[i]]
-            k.position = tuple(float(v) for v in pos)
-        return names  # type: ignore[return-value]
-
-    def _new_name(self) -> str:
-        while f"{self.prefix}{self.next_index}" in self.known:
-            self.next_index += 1
-        name = f"{self.prefix}{self.next_index}"
-        self.next_index += 1
-        return name
-
-    def override_type(self, name: str, type_name: str) -> None:
-        if name in self.known:
-            self.known[name].type_override = type_name
-
-    def follow(self, landmarks: Iterable[Landmark]) -> None:
-        """Move known objects to where a model (the mental model) says they are now."""
-        for lm in landmarks:
-            if lm.kind == KIND_OBJECT and lm.name in self.known:
-                self.known[lm.name].position = tuple(lm.position)
-
-    def forget(self) -> None:
-        self.known.clear()
-        self.next_index = 1
-
-    # persistence (names must survive a restart of the node)
-    def to_dict(self) -> dict:
-        return {"next_index": self.next_index,
-                "known": [{"name": k.name, "perceived_type": k.perceived_type,
-                           "position": list(k.position), "type_override": k.type_override}
-                          for k in self.known.values()]}
-
-    def load_dict(self, data: dict) -> None:
-        self.next_index = int(data.get("next_index", 1))
-        self.known = {}
-        for k in data.get("known", []):
-            self.known[k["name"]] = TrackedObject(k["name"], k["perceived_type"],
-                                                  tuple(k["position"]), k.get("type_override", ""))
-
-
-# --------------------------------------------------------------------------------------------
 # Symbols
 # --------------------------------------------------------------------------------------------
 @dataclass
@@ -221,9 +140,15 @@ class Perception:
     state: WorldState
     notes: Dict[str, str] = field(default_factory=dict)      # landmark -> why its type / place
     warnings: List[str] = field(default_factory=list)       # things the user should look at
+    new: Dict[str, str] = field(default_factory=dict)       # name -> where a new object is
+    missing: Dict[str, str] = field(default_factory=dict)   # name -> where it was last
 
     def unknown_objects(self) -> List[str]:
         return [n for n, lm in self.state.landmarks.items() if lm.type == UNKNOWN_TYPE]
+
+
+def _xy(p) -> str:
+    return f"({p[0]:.3f}, {p[1]:.3f})"
 
 
 class WorldStateBuilder:
@@ -242,21 +167,32 @@ class WorldStateBuilder:
         self.support_tolerance = float(support_tolerance)
 
     # ---- landmarks ---------------------------------------------------------------------------
-    def build(self, detected: Sequence[Landmark], trust_types: bool = False,
+    def build(self, detected: Sequence, trust_types: bool = False,
               keep_names: bool = False, among: Optional[Iterable[str]] = None) -> Perception:
         """Landmarks and facts for one detection.
 
+        detected: Landmarks, or Detected (a landmark with perception's note and support).
         trust_types: take each landmark's given type when it is a known object type (simulator
-        ground truth, a stored problem) instead of classifying its box.
+        ground truth, a stored problem) instead of classifying its box. A Detected with a note
+        is always taken as perception typed it (it read the object with the cell's models).
         keep_names: the landmarks are already named (a stored problem): keep their names
         instead of asking the tracker.
-        among: the known names the tracker may give (ObjectTracker.assign).
+        among: the known names the tracker may give (ObjectTracker.match).
         """
         notes: Dict[str, str] = {}
         warnings: List[str] = []
         pieces: List[Tuple[Landmark, str, str]] = []      # (landmark, perceived type, note)
         stacked: List[Tuple[int, int, str]] = []          # (top piece, bottom piece, reason)
-        for lm in detected:
+        index_of: List[int] = []                          # detection -> its (first) piece
+        supports: List[int] = []                          # detection -> detection it rests on
+        for d in detected:
+            det = d if isinstance(d, Detected) else Detected(d)
+            lm = det.landmark
+            index_of.append(len(pieces))
+            supports.append(det.supported_by)
+            if det.note and (lm.type in self.cell.object_types or lm.type == UNKNOWN_TYPE):
+                pieces.append((lm, lm.type, f"perception: {det.note}"))
+                continue
             if trust_types and lm.type in self.cell.object_types:
                 pieces.append((lm, lm.type, f"a {lm.type} (type given by the source)"))
                 continue
@@ -271,12 +207,23 @@ class WorldStateBuilder:
             bottom, top = self._split(lm, s)
             pieces.append((bottom, s.bottom, f"bottom of a stack: {s.reason}"))
             pieces.append((top, s.top, f"top of a stack: {s.reason}"))
-            stacked.append((len(pieces) - 1, len(pieces) - 2, s.reason))
+            stacked.append((len(pieces) - 1, len(pieces) - 2, "perception: " + s.reason))
+        for k, below in enumerate(supports):
+            if 0 <= below < len(index_of) and below != k:
+                top, bottom = index_of[k], index_of[below]
+                if bottom + 1 < len(pieces) and any(b == bottom for _, b, _ in stacked):
+                    bottom += 1             # rests on the top half of a split stack
+                stacked.append((top, bottom, "perception: its foot rests on the other's top"))
 
+        matching = None
         if keep_names and all(lm.name for lm, _, _ in pieces):
             names = [lm.name for lm, _, _ in pieces]
         else:
-            names = self.tracker.assign([(t, lm.position) for lm, t, _ in pieces], among)
+            levels = self._levels(len(pieces), stacked)
+            matching = self.tracker.match(
+                [Observation(t, tuple(lm.position), tuple(lm.size), levels[i])
+                 for i, (lm, t, _) in enumerate(pieces)], among)
+            names = matching.names
         landmarks = list(self.cell.position_landmarks())
         objects: List[Landmark] = []
         for (lm, ptype, note), name in zip(pieces, names):
@@ -294,10 +241,55 @@ class WorldStateBuilder:
                                 f"off the table")
         landmarks += objects
         state = WorldState(landmarks)
-        forced = {(objects[top].name, objects[bottom].name): reason
-                  for top, bottom, reason in stacked}
+        forced = {}
+        for top, bottom, reason in stacked:
+            if objects[top].name not in {a for a, _ in forced}:
+                forced[(objects[top].name, objects[bottom].name)] = reason
         self._derive_facts(state, objects, forced, notes, warnings)
-        return Perception(state, notes, warnings)
+        perception = Perception(state, notes, warnings)
+        if matching is not None:
+            self._report(perception, matching, objects)
+        return perception
+
+    @staticmethod
+    def _levels(n: int, stacked: Sequence[Tuple[int, int, str]]) -> List[int]:
+        """How many pieces are under each piece."""
+        below = {top: bottom for top, bottom, _ in stacked}
+        out = []
+        for i in range(n):
+            level, j, seen = 0, i, {i}
+            while j in below and below[j] not in seen:
+                j = below[j]
+                seen.add(j)
+                level += 1
+            out.append(level)
+        return out
+
+    def _report(self, perception: Perception, matching: Matching,
+                objects: List[Landmark]) -> None:
+        """New and missing objects, with where, as warnings and in Perception.new / missing."""
+        state = perception.state
+        on = {f.args[0]: f.args[1] for f in state.facts if f.name == "on"}
+        for i in matching.new:
+            o = objects[i]
+            where = f"at {_xy(o.position)}" + (f" on {on[o.name]}" if o.name in on else "")
+            perception.new[o.name] = where
+            perception.notes[o.name] = perception.notes.get(o.name, "") + \
+                "; a new object (it matches no object seen before)"
+        for name in matching.missing:
+            k = self.tracker.known[name]
+            where = f"last at {_xy(k.position)}" + (f" on {k.support}" if k.support else "")
+            perception.missing[name] = where
+            perception.warnings.append(f"{name} ({k.type_override or k.perceived_type}) is not "
+                                       f"seen any more: it was {where}")
+        for name, d in matching.moved.items():
+            perception.notes[name] = perception.notes.get(name, "") + \
+                f"; {d * 100:.0f} cm from where it was last seen or put: taken to be moved"
+        # remember what each object stands on, for the next matching's report
+        for o in objects:
+            k = self.tracker.known.get(o.name)
+            if k is not None:
+                k.support = on.get(o.name, "")
 
     def _split(self, lm: Landmark, s: StackMatch) -> Tuple[Landmark, Landmark]:
         """Two landmarks for one stacked cluster: reference boxes, one above the other."""

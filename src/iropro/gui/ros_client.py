@@ -158,7 +158,8 @@ class RosCoreClient(CoreClient):
             done(status == GoalStatus.SUCCEEDED and bool(result and result.success), message)
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
-                                                  check_perception=check_perception),
+                                                  check_perception=check_perception,
+                                                  skip_perception_check=not check_perception),
                                 done_cb=finished)
         return Reply(True, f"sent {problem}'s plan to the robot")
 

@@ -339,7 +339,7 @@ class ScenarioReader:
                 raise doc.error(f"{f}.execute", "a task that expects no plan has nothing to "
                                                 "execute")
         check = self._bool(doc, raw["check_perception"], f"{f}.check_perception") \
-            if raw.get("check_perception") is not None else False
+            if raw.get("check_perception") is not None else True
         final = [self._string(doc, x, f"{f}.final[{i}]", "a fact in English")
                  for i, x in enumerate(self._list(doc, raw.get("final"), f"{f}.final", "facts"))]
         timeout = self._number(doc, raw["timeout"], f"{f}.timeout", positive=True) \

@@ -122,7 +122,8 @@ class RosStack(Stack):
             if not self._exec.wait_for_server(rospy.Duration(0)):
                 raise StackError(f"{self.core_ns}/execute is not running")
         self._exec.send_goal(M.ExecutePlanGoal(problem=problem,
-                                               check_perception=check_perception),
+                                               check_perception=check_perception,
+                                               skip_perception_check=not check_perception),
                              feedback_cb=lambda fb: feedback(fb.text))
 
         def finished() -> bool:
