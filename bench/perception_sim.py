@@ -158,7 +158,7 @@ def score_scene(truth, perception, match_distance):
     for tn, pn in match.items():
         want = truth[tn]["support"]
         got = on.get(pn, "")
-        if want == "table":
+        if want not in truth:          # the table, or a position on it
             support_ok[tn] = got == "" or got not in used
         else:
             support_ok[tn] = got == match.get(want, "?")

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -176,6 +177,47 @@ int main(int argc, char** argv) {
   const TabletopSegmenter segmenter(params);
 
   pcl::PCLPointCloud2 blob;
+  std::vector<ExpectedObject> prior;
+  if (!prior_file.empty()) {
+    try {
+      const YAML::Node list = YAML::LoadFile(prior_file);
+      for (std::size_t k = 0; k < list.size(); ++k) {
+        const YAML::Node e = list[k];
+        ExpectedObject o;
+        o.name = e["name"] ? e["name"].as<std::string>() : "";
+        o.type = e["type"].as<std::string>();
+        o.box.cx = e["center"][0].as<double>();
+        o.box.cy = e["center"][1].as<double>();
+        o.box.cz = e["center"][2].as<double>();
+        o.box.sx = e["size"][0].as<double>();
+        o.box.sy = e["size"][1].as<double>();
+        o.box.sz = e["size"][2].as<double>();
+        o.box.yaw = e["yaw"] ? e["yaw"].as<double>() : 0.0;
+        prior.push_back(o);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "segment_pcd: " << prior_file << ": " << e.what()
+                << " (expected a list of {name, type, center, size, yaw})\n";
+      return 2;
+    }
+  }
+
+  // PCL's reader crashes on some files that are no PCD at all (an empty file, a text file):
+  // a PCD file names its FIELDS and its DATA in the header, within its first few lines.
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(&head[0], static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(0, in.gcount())));
+    if (!in.good() && head.empty()) {
+      std::cerr << "segment_pcd: " << path << ": cannot open it, or it is empty\n";
+      return 2;
+    }
+    if (head.find("FIELDS") == std::string::npos || head.find("DATA") == std::string::npos) {
+      std::cerr << "segment_pcd: " << path << ": not a PCD file (no FIELDS and DATA header)\n";
+      return 2;
+    }
+  }
   if (pcl::io::loadPCDFile(path, blob) != 0) {
     std::cerr << "segment_pcd: " << path << ": cannot read it as a PCD file\n";
     return 2;
@@ -235,31 +277,6 @@ int main(int argc, char** argv) {
     leveler.setMinInliers(static_cast<std::size_t>(params.table_min_points));
     if (!leveler.estimate(original, to_base, &level_message)) level_status = Status::NO_PLANE;
     level_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-
-  std::vector<ExpectedObject> prior;
-  if (!prior_file.empty()) {
-    try {
-      const YAML::Node list = YAML::LoadFile(prior_file);
-      for (std::size_t k = 0; k < list.size(); ++k) {
-        const YAML::Node e = list[k];
-        ExpectedObject o;
-        o.name = e["name"] ? e["name"].as<std::string>() : "";
-        o.type = e["type"].as<std::string>();
-        o.box.cx = e["center"][0].as<double>();
-        o.box.cy = e["center"][1].as<double>();
-        o.box.cz = e["center"][2].as<double>();
-        o.box.sx = e["size"][0].as<double>();
-        o.box.sy = e["size"][1].as<double>();
-        o.box.sz = e["size"][2].as<double>();
-        o.box.yaw = e["yaw"] ? e["yaw"].as<double>() : 0.0;
-        prior.push_back(o);
-      }
-    } catch (const std::exception& e) {
-      std::cerr << "segment_pcd: " << prior_file << ": " << e.what()
-                << " (expected a list of {name, type, center, size, yaw})\n";
-      return 2;
-    }
   }
 
   SegmentationOutput out;
