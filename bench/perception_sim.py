@@ -199,7 +199,8 @@ def main():
     exe = find_segment_pcd()
     if exe is None:
         sys.exit("segment_pcd not found: run tools/build.sh first")
-    seed0 = args.seed if args.seed is not None else (HELD_OUT_SEED if args.held_out else TUNING_SEED)
+    seed0 = args.seed if args.seed is not None else (
+        HELD_OUT_SEED if args.held_out else TUNING_SEED)
     cell = workcell.load()
     from iropro.sim.simulator import Simulator
     sim = Simulator(cell, camera=True, camera_width=320, camera_height=240)
@@ -263,8 +264,9 @@ def main():
         shutil.rmtree(tmp, ignore_errors=True)
 
     which = "held-out" if args.held_out else "tuning"
+    settings = " ".join(args.param) or "defaults"
     print(f"\n{args.scenes} random scenes ({which} seeds {seed0}..{seed - 1}; {skipped} seeds "
-          f"skipped: a pile did not stand as placed), settings: {' '.join(args.param) or 'defaults'}")
+          f"skipped: a pile did not stand as placed), settings: {settings}")
     head = (f"| {'configuration':<14} | exact | typed | stacks | type acc. | box err top med/95 mm "
             f"| box err under med/95 mm | CPU ms med/95 | wall ms med |")
     print(head)

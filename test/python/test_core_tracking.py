@@ -91,8 +91,8 @@ def test_a_moved_object_keeps_its_name_where_the_model_put_it():
 
 
 def test_cubes_of_a_tower_keep_their_names_by_height():
-    builder, p = b(typed("posB", "cube"), typed("posB", "cube", floor=PAD_TOP + 0.05,
-                                                 supported_by=0))
+    builder, p = b(typed("posB", "cube"),
+                   typed("posB", "cube", floor=PAD_TOP + 0.05, supported_by=0))
     assert p.state.holds(P("on", ("obj2", "obj1")))
     # seen again, listed top first and a little off: the same names, by height and level
     p = builder.build([typed("posB", "cube", floor=PAD_TOP + 0.05, dx=0.004, supported_by=1),

@@ -228,7 +228,8 @@ class ObjectTracker:
         if name in self.known:
             self.known[name].type_override = type_name
 
-    def follow(self, landmarks: Iterable[Landmark], supports: Optional[Dict[str, str]] = None) -> None:
+    def follow(self, landmarks: Iterable[Landmark],
+               supports: Optional[Dict[str, str]] = None) -> None:
         """Move known objects to where a model (the mental model) says they are now. supports:
         object -> what it stands on in that model; without it, read from the boxes (a box whose
         bottom is on another's top, over it, stands on it)."""

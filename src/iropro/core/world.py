@@ -302,8 +302,8 @@ class WorldStateBuilder:
             ref = self.cell.object_types[t].size
             fp = geometry.canonical_footprint(ref[0], ref[1])
             size = (fp[0], fp[1], ref[2])
-            out.append(Landmark("", KIND_OBJECT, t, (lm.position[0], lm.position[1],
-                                                    z + ref[2] / 2.0),
+            centre = (lm.position[0], lm.position[1], z + ref[2] / 2.0)
+            out.append(Landmark("", KIND_OBJECT, t, centre,
                                 q, size, lm.color, lm.frame or "base", lm.point_count // 2))
             z += ref[2]
         return out[0], out[1]

@@ -22,8 +22,9 @@ from .scene import DROP_GAP, PlacedObject, Scene
 # pose, a little inside the table's edges (x forward, y left, in base).
 REGION_X = (0.56, 0.86)
 REGION_Y = (-0.42, 0.38)
-GAP = 0.02                  # m between the footprints of two piles (touching piles of one
-                            #   colour are one object to any camera: docs/PERCEPTION.md)
+# m between the footprints of two piles (touching piles of one colour are one object to any
+# camera: docs/PERCEPTION.md)
+GAP = 0.02
 MAX_TURN = math.radians(20.0)   # an object's yaw on the one below: up to this either way
 MAX_SHIFT = 0.015           # m: an object's centre off the centre of the one below
 
