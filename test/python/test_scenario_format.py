@@ -97,7 +97,14 @@ def test_a_valid_file_reads_into_steps(tmp_path):
     assert isinstance(edit, Edit) and edit.service == "add_condition" and \
         edit.section == "precondition" and edit.value == "obj is clear"
     assert t.scene_objects == {"b1": "base"}
-    assert t.problem.goal == ["b1 is on posM"] and t.execute and not t.check_perception
+    # the perception check is on unless a task turns it off
+    assert t.problem.goal == ["b1 is on posM"] and t.execute and t.check_perception
+
+
+def test_a_task_may_turn_the_perception_check_off(tmp_path):
+    text = BASE.replace("    problem:\n", "    check_perception: false\n    problem:\n")
+    t = load(tmp_path, text).get("small").scenario.tasks[0]
+    assert t.execute and not t.check_perception
 
 
 def test_a_scene_step_changes_the_objects_later_facts_may_name(tmp_path):
