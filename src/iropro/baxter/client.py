@@ -6,10 +6,15 @@ states, and per side a Limb (trajectories, zero-gravity teaching, holding) and a
 iropro.baxter.interface, relative to the robot's namespace, so a stack under a namespace finds
 its own robot.
 
-Every wait here is on the wall clock: the simulator's clock may run faster or slower than the
-wall, and a real robot has no other. The zero-g stream in particular is paced by the wall clock
-and the robot's command timeout is set (~zero_g_timeout) well above its period, so a busy
-machine does not drop the arm out of teaching mode.
+Waits for what the robot does (a trajectory to its end, a gripper to settle, the arm to come to
+rest) are on the robot's clock, ROS time: in simulation the simulator's /clock, on the real robot
+the wall clock. A trajectory of 8 s takes 8 s of the robot's time however slowly a loaded
+machine runs the simulator; with a wall-clock deadline (its length + 10 s), at a load average of
+27 core_sim reported a correct motion as "did not finish its motion in time". A robot clock
+that stops moving for STALLED_CLOCK wall seconds ends such a wait too, so a simulator that died
+never hangs its caller. Waits for connections and echoes, and the zero-g stream, are on the wall clock: the
+stream is paced by it and the robot's command timeout is set (~zero_g_timeout) well above its
+period, so a busy machine does not drop the arm out of teaching mode.
 """
 from __future__ import annotations
 
@@ -38,10 +43,53 @@ class Cancelled(Exception):
     """A motion was stopped on request (the arm stopped where it was)."""
 
 
+STALLED_CLOCK = 20.0     # wall seconds without the robot's clock moving: the robot is not running
+
+
 def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
+    """Until condition() or `timeout` wall seconds (connections, echoes)."""
     deadline = time.monotonic() + timeout
     while not condition():
         if time.monotonic() > deadline or rospy.is_shutdown():
+            return condition()
+        time.sleep(period)
+    return True
+
+
+class RobotDeadline:
+    """`seconds` from now on the robot's clock (see the module docstring). passed() turns true
+    at the deadline, or when the clock has not moved for `stall` wall seconds (stalled)."""
+
+    def __init__(self, seconds: float, stall: float = STALLED_CLOCK):
+        self.start = rospy.get_time()
+        self.end = self.start + seconds
+        self.stall = stall
+        self._last = self.start
+        self._moved_at = time.monotonic()
+        self.stalled = False
+
+    def passed(self) -> bool:
+        now = rospy.get_time()
+        if now != self._last:
+            self._last, self._moved_at = now, time.monotonic()
+        elif time.monotonic() - self._moved_at > self.stall:
+            self.stalled = True
+            return True
+        return now >= self.end
+
+    def why(self) -> str:
+        """What ran out, in words, for an error message."""
+        if self.stalled:
+            return (f"the robot's clock stopped for {self.stall:.0f} s (is the robot or the "
+                    f"simulator running?)")
+        return f"in {self.end - self.start:.0f} s of the robot's time"
+
+
+def _wait_robot(condition: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
+    """Until condition() or `timeout` seconds of the robot's clock (RobotDeadline)."""
+    deadline = RobotDeadline(timeout)
+    while not condition():
+        if deadline.passed() or rospy.is_shutdown():
             return condition()
         time.sleep(period)
     return True
@@ -220,7 +268,7 @@ class Limb:
                                for n in joint_names]
         goal.goal_time_tolerance = rospy.Duration.from_sec(goal_time_tolerance)
         self.client.send_goal(goal)
-        deadline = time.monotonic() + points[-1].time + margin
+        deadline = RobotDeadline(points[-1].time + margin)
         while not rospy.is_shutdown():
             if self.client.wait_for_result(rospy.Duration(0.02)):
                 break
@@ -228,9 +276,10 @@ class Limb:
                 self.client.cancel_goal()
                 self.client.wait_for_result(rospy.Duration(2.0))
                 raise Cancelled()
-            if time.monotonic() > deadline:
+            if deadline.passed():
                 self.client.cancel_goal()
-                raise RobotError(f"the {self.side} arm did not finish its motion in time")
+                raise RobotError(f"the {self.side} arm did not finish its motion "
+                                 f"({points[-1].time:.1f} s long) {deadline.why()}")
             time.sleep(0.02)
         res = self.client.get_result()
         if res is None:
@@ -243,7 +292,7 @@ class Limb:
     def wait_still(self, timeout: float = 1.5, speed: float = 0.02) -> None:
         """Until the arm's joints are (almost) at rest, so the next motion starts from where
         the arm really is."""
-        _wait(lambda: max(self.robot.speeds(self.side) or [0.0]) < speed, timeout)
+        _wait_robot(lambda: max(self.robot.speeds(self.side) or [0.0]) < speed, timeout)
 
 
 class Gripper:
@@ -312,10 +361,11 @@ class Gripper:
                               "state only", self.side)
         if not self._echoes:
             time.sleep(0.2)
-        if not _wait(lambda: done(self.state()), self.timeout):
+        if not _wait_robot(lambda: done(self.state()), self.timeout):
             s = self.state()
             raise RobotError(f"the {self.side} gripper did not finish '{command}' in "
-                             f"{self.timeout:.0f} s (position {s.position:.0f} %, "
+                             f"{self.timeout:.0f} s of the robot's time (position "
+                             f"{s.position:.0f} %, "
                              f"moving {s.moving == bx.STATE_TRUE})")
         s = self.state()
         if s.error == bx.STATE_TRUE:
