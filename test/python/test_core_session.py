@@ -335,3 +335,34 @@ def test_a_demonstrated_object_keeps_its_name_where_a_remembered_one_stood(tmp_p
     assert after["obj1"].position[1] == pytest.approx(CELL.positions["posC"][1], abs=0.01)
     gen = core.generate_action("move")
     assert sorted(p.name.lstrip("?") for p in gen.action.parameters) == ["from", "obj", "to"]
+
+
+def test_a_position_the_user_kept_out_is_not_a_perception_mismatch(setup):
+    """The user deletes 'posM is clear' (keeps posM out of plans, as the claw's scenarios did for
+    posA): perception, which sees posM clear, does not stop the plan; a real change still does."""
+    core, world, _ = setup
+    teach_move(core, world)
+    core.generate_action("move")
+    core.edit_condition("move", "precondition", "obj is clear")
+    world.boxes["b0"][1:4] = [*CELL.positions["posA"], world.boxes["b0"][3]]
+    core.add_problem("keep-out")
+    det = core.detect_initial_state("keep-out")
+    obj = [f.args[0] for f in det.problem.init if f.name == "on" and f.args[1] == "posA"][0]
+    core.edit_initial_state("keep-out", "posM is clear", op="delete")
+    core.edit_goal("keep-out", f"{obj} is on posB")
+    sol = core.solve("keep-out").solution
+    assert sol.outcome == S.PLAN_FOUND and all("posM" not in s.args for s in sol.steps)
+    result = core.execute("keep-out", check_perception=True)
+    assert result.success, result.message
+    assert world.where()["b0"][1] == "posB"
+    assert P("clear", ("posM",)) not in result.model.facts       # still the user's
+    # a real change of the scene is still seen: a second base appears on posC
+    core.add_problem("back")
+    core.detect_initial_state("back")
+    core.edit_initial_state("back", "posM is clear", op="delete")
+    core.edit_goal("back", f"{obj} is on posA")
+    assert core.solve("back").solution.outcome == S.PLAN_FOUND
+    world.boxes["b9"] = ["base", *CELL.positions["posC"], world.boxes["b0"][3], 0.0]
+    result = core.execute("back", check_perception=True)
+    assert not result.success and "before step 1" in result.message
+    assert "posC is clear" in result.message, result.message

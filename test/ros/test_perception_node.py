@@ -29,6 +29,9 @@ TABLE_Z = -0.18
 CELL = [((0.656, -0.33), (0.066, 0.066, 0.05), 0.3, (217, 51, 51)),
         ((0.656, 0.25), (0.04, 0.11, 0.04), -0.2, (51, 102, 217)),
         ((0.76, -0.01), (0.04, 0.067, 0.05), 0.6, (51, 179, 77))]
+# what perception makes of them with the work cell's object models: a cube, a base, and a box
+# of a roof's footprint that has a flat top where a roof has a ridge (no type, with the reason)
+CELL_TYPES = ["cube", "base", "unknown"]
 
 
 def rpy_matrix(yaw, pitch, roll):
@@ -159,7 +162,7 @@ class PerceptionNodeTest(unittest.TestCase):
 
     def call(self, timeout=5.0):
         started = time.time()
-        result = self.segment(timeout).result
+        result = self.segment(timeout=timeout).result
         return result, time.time() - started
 
     def test_0_no_cloud_yet(self):
@@ -178,13 +181,15 @@ class PerceptionNodeTest(unittest.TestCase):
         self.assertEqual(len(result.objects), 3, result.message)
         self.assertEqual([o.name for o in result.objects], ["obj1", "obj2", "obj3"])
         self.assertEqual(list(result.supported_by), [-1, -1, -1])
-        for (bx, by), size, _, _ in CELL:
+        for ((bx, by), size, _, _), want_type in zip(CELL, CELL_TYPES):
             near = [o for o in result.objects
                     if np.hypot(o.pose.pose.position.x - bx, o.pose.pose.position.y - by) < 0.02]
             self.assertEqual(len(near), 1, f"object at {bx}, {by}")
             o = near[0]
             self.assertEqual(o.kind, "object")
-            self.assertEqual(o.type, "unknown")
+            note = result.notes[list(result.objects).index(o)]
+            self.assertEqual(o.type, want_type, note)
+            self.assertTrue(note.startswith(want_type + ":") or want_type == "unknown", note)
             self.assertEqual(o.pose.header.frame_id, "base")
             got = sorted([o.size.x, o.size.y], reverse=True) + [o.size.z]
             want = sorted(size[:2], reverse=True) + [size[2]]

@@ -49,7 +49,7 @@ class PerceptionOnSimulatorTest(unittest.TestCase):
         reply = self.load(scene_yaml=text or "", path=path or "")
         self.assertTrue(reply.success, reply.message)
         time.sleep(1.0)  # let the camera render the settled scene
-        result = self.segment(10.0).result
+        result = self.segment(timeout=10.0).result
         self.assertEqual(result.status, SegmentationResult.OK, result.message)
         return result, self.truth().landmarks.landmarks
 

@@ -259,14 +259,21 @@ class PlanExecutor:
         self._label = ""
         self.feedback: Callable[[Progress], None] = lambda p: None
         self.should_stop: Callable[[], bool] = lambda: False
+        self._assumed: Dict[Predicate, bool] = {}
 
     # ---- public -------------------------------------------------------------------------------
     def execute(self, steps: Sequence[PlanStep], model: MentalModel,
-                check_perception: bool = True) -> ExecutionResult:
+                check_perception: bool = True,
+                assumed: Optional[Dict[Predicate, bool]] = None) -> ExecutionResult:
+        """assumed: facts the user set in the initial state against what was detected (e.g.
+        deleted 'posA is clear' to keep a position out of plans), with the value the user gave
+        them; while the model still gives them that value, the perception check leaves them
+        alone (the user's decision, not a change of the scene)."""
         total = len(steps)
         perceived = None
         self._home = {}
         self.notes = []
+        self._assumed = dict(assumed or {})
         if check_perception and self.perceive is not None and steps:
             # the scene may have changed since its initial state was detected
             perceived = self.perceive([lm for lm in model.state.landmarks.values()
@@ -486,10 +493,12 @@ class PlanExecutor:
         expects them: a positive literal the model holds and perception does not see, or a
         negated one the model holds false and perception sees true."""
         names = set(model.landmarks)
+        assumed = self._assumed
 
         def relevant(state):
             return {f for f in state.facts if f.name in self.compared and
-                    all(a in names for a in f.args)}
+                    all(a in names for a in f.args) and
+                    not (f in assumed and model.holds(f) == assumed[f])}
 
         expected, got = relevant(model), relevant(seen)
         missing = sorted(expected - got)

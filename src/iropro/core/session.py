@@ -22,8 +22,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
-from ..domain import (KIND_OBJECT, ActionModel, Domain, Landmark, PlanStep, Problem, UNKNOWN_TYPE,
-                      WorldState)
+from ..domain import (KIND_OBJECT, ActionModel, Domain, Landmark, PlanStep, Predicate,
+                      Problem, UNKNOWN_TYPE, WorldState)
 from .. import pddl
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
@@ -780,7 +780,7 @@ class TeachingCore:
             self.busy = f"executing {p.name}"
         try:
             result = executor.execute(list(steps), MentalModel(p.initial_state()),
-                                      check_perception)
+                                      check_perception, self._assumed_facts(p))
         finally:
             self.busy = ""
         with self._operation():
@@ -792,6 +792,21 @@ class TeachingCore:
         if self.world is not None:
             self.on_world(self.world)
         return result
+
+    def _assumed_facts(self, p: Problem) -> Dict[Predicate, bool]:
+        """Facts about table positions alone that the problem's initial state gives otherwise
+        than its own geometry does: the user's edits (a deleted 'posA is clear' keeps posA out
+        of plans), with the user's value. The perception check leaves them alone."""
+        objects = [lm for lm in p.landmarks.values() if lm.kind == KIND_OBJECT]
+        derived = set(self.builder.build(objects, trust_types=True, keep_names=True).state.facts)
+        positions = {n for n, lm in p.landmarks.items() if lm.kind != KIND_OBJECT}
+        positions |= set(self.cell.positions)
+        init = set(p.init)
+        out: Dict[Predicate, bool] = {}
+        for f in derived ^ init:
+            if f.args and all(a in positions for a in f.args):
+                out[f] = f in init
+        return out
 
     # =========================================================================================
     # transfer
