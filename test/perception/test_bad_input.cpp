@@ -115,8 +115,11 @@ TEST(BadInput, PlaneWithNothingOnIt) {
 }
 
 TEST(BadInput, OnlyObjectsTooLargeToBeObjects) {
+  // the size limit of the generic grouping (objects of the cell's known shapes are read by
+  // their models, whatever their point count: the cell's models are off here)
   TabletopParams params;
   params.cluster_max_points = 200;
+  params.object_models = "";
   const SegmentationOutput out = run(renderScene({cube(0.7f, 0.0f)}, SceneTable(), PinholeCamera()), params);
   EXPECT_EQ(out.status, Status::NO_OBJECTS);
   EXPECT_TRUE(contains(out.message, "over 200")) << out.message;
@@ -268,9 +271,15 @@ TEST(Conversion, MessageAndMarkers) {
   EXPECT_EQ(msg.objects[0].name, "obj1");
   EXPECT_NEAR(msg.objects[0].pose.pose.position.y, 0.25, 0.01);
   EXPECT_EQ(msg.objects[1].name, "obj2");
+  // typed by the cell's object models, each with why
+  ASSERT_EQ(msg.notes.size(), 2u);
+  EXPECT_EQ(msg.objects[0].type, "base");
+  EXPECT_EQ(msg.objects[1].type, "cube");
+  for (std::size_t k = 0; k < msg.objects.size(); ++k) {
+    EXPECT_EQ(msg.notes[k].rfind(msg.objects[k].type + ":", 0), 0u) << msg.notes[k];
+  }
   for (const auto& o : msg.objects) {
     EXPECT_EQ(o.kind, iropro::Landmark::KIND_OBJECT);
-    EXPECT_EQ(o.type, "unknown");
     EXPECT_EQ(o.pose.header.frame_id, "base");
     EXPECT_GT(o.point_count, 100u);
     EXPECT_GT(o.color.r + o.color.g + o.color.b, 0.1f);

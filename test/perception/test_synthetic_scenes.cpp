@@ -251,18 +251,27 @@ TEST(SyntheticScenes, PclLccpGivesTheSameObjects) {
   expectObjects(pcl, truth, 0.005f);
 }
 
-TEST(SyntheticScenes, ColourSeparatesWhatShapeCannot) {
+TEST(SyntheticScenes, ColourOrKnownShapesSeparateWhatGenericShapeCannot) {
   // A cube standing against the back of a base block: seen from the camera, the cube shows a
-  // centimetre above the base, too little for patches of 8 pixels; its red does not.
+  // centimetre above the base, too little for patches of 8 pixels; its red does not. Without
+  // colour the generic stages see one object; the pile reading of the cell's known shapes (a
+  // base's top and height, a cube's beside it) still finds both.
   const PinholeCamera cam;
   const std::vector<SceneBox> truth = {baseBlock(0.70f, 0.0f), cube(0.70f + 0.02f + 0.033f, 0.0f)};
   Cloud with_colour = renderScene(truth, SceneTable(), cam);
   Cloud without = with_colour;
+  Cloud without_models = with_colour;
   const SegmentationOutput a = TabletopSegmenter().segment(with_colour, cam.opticalToBase());
   expectObjects(a, truth, 0.005f);
   const SegmentationOutput b = TabletopSegmenter().segment(without, cam.opticalToBase(), /*has_color=*/false);
   ASSERT_EQ(b.status, Status::OK);
-  EXPECT_EQ(b.objects.size(), 1u) << describe(b);
+  expectObjects(b, truth, 0.005f);
+  TabletopParams generic;
+  generic.object_models = "";
+  const SegmentationOutput c =
+      TabletopSegmenter(generic).segment(without_models, cam.opticalToBase(), /*has_color=*/false);
+  ASSERT_EQ(c.status, Status::OK);
+  EXPECT_EQ(c.objects.size(), 1u) << describe(c);
 }
 
 int main(int argc, char** argv) {
