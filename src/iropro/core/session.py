@@ -249,10 +249,15 @@ class TeachingCore:
 
     def _perceive_following(self, objects: Sequence[Landmark]) -> WorldState:
         """For execution checks: names follow the mental model, then a fresh detection with
-        the model as perception's prior."""
+        the model as perception's prior. Only the model's objects may lend their names: an
+        object remembered from an earlier scene, last seen where this plan has just put one of
+        its own, must not take the detection (demo_scenarios' build-house: the base set on posB
+        was named after a base an earlier scenario had left there, and the plan's base was
+        reported missing)."""
         with self._lock:
             self.tracker.follow(objects)
-            return self._perceive(expected=list(objects)).state
+            return self._perceive(among=[lm.name for lm in objects],
+                                  expected=list(objects)).state
 
     # =========================================================================================
     # world
