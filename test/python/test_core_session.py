@@ -366,3 +366,23 @@ def test_a_position_the_user_kept_out_is_not_a_perception_mismatch(setup):
     result = core.execute("back", check_perception=True)
     assert not result.success and "before step 1" in result.message
     assert "posC is clear" in result.message, result.message
+
+
+def test_an_execution_check_names_detections_after_the_plans_own_objects(setup):
+    """An object remembered from an earlier scene, last seen exactly where the plan has just put
+    one of its own, does not take the detection: the plan's object keeps its name."""
+    from core_helpers import perceived
+    from iropro.core.tracking import TrackedObject
+    core, world, _ = setup
+    x, y = CELL.positions["posB"]
+    world.boxes = {"b0": ["base", x, y, world.boxes["b0"][3], 0.0]}
+    size = CELL.object_types["base"].size
+    seen = perceived(x, y, size)
+    core.tracker.known["obj50"] = TrackedObject("obj50", "base", seen.position, size=size,
+                                                present=False)
+    # the model's estimate of where its base is: 1 cm off what the camera will see
+    mine = perceived(x + 0.01, y, size, name="obj1")
+    mine.type = "base"
+    state = core._perceive_following([mine])
+    objects = [n for n, lm in state.landmarks.items() if lm.kind == "object"]
+    assert objects == ["obj1"], objects
