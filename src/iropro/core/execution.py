@@ -518,15 +518,8 @@ class PlanExecutor:
 
     @staticmethod
     def _adopt_poses(model: MentalModel, seen: WorldState) -> None:
-        """After a matching check, perception's measurements replace the model's estimates
-        where the camera measures them well: where objects that nothing stands on are on the
-        table (x, y) and how they are turned. Heights and sizes stay the model's (the types'
-        sizes stacked as the steps put them), and so does everything about an object under
-        another (seen only in part). Adopting the perceived boxes whole made the fourth cube of
-        demo_scenarios' tower-of-four knock the tower over; with this it is built (one run)."""
-        covered = {f.args[1] for f in model.state.facts if f.name == "on"}
+        """After a matching check, perception's poses are better than the model's estimates."""
         for n, lm in seen.landmarks.items():
-            if n in model.state.landmarks and lm.kind == KIND_OBJECT and n not in covered:
+            if n in model.state.landmarks and lm.kind == KIND_OBJECT:
                 mine = model.state.landmarks[n]
-                mine.position = (lm.position[0], lm.position[1], mine.position[2])
-                mine.orientation = lm.orientation
+                mine.position, mine.orientation, mine.size = lm.position, lm.orientation, lm.size
