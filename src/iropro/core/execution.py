@@ -518,8 +518,22 @@ class PlanExecutor:
 
     @staticmethod
     def _adopt_poses(model: MentalModel, seen: WorldState) -> None:
-        """After a matching check, perception's poses are better than the model's estimates."""
+        """After a matching check, take from perception what the camera measures well and keep
+        the rest of the model. Taken: where each object is on the table (x, y), how it is turned
+        and the height of its top face (the simulator bench: within 1.7 mm at the 95th
+        percentile); the centre is put under that top by the model's own height of the object.
+        Kept: the sizes (the boxes perception fits to a pile's lower objects are partial, and
+        whole perceived boxes made the fourth cube of tower-of-four knock the tower), and
+        everything about an object something stands on (its top is hidden). Without the
+        measured top, a base let go above its pad stays as high in the model as it was let
+        go, and the suction cup no longer reaches it (move-base-anywhere, swap-bases)."""
+        covered = {f.args[1] for f in model.state.facts if f.name == "on" and len(f.args) == 2}
         for n, lm in seen.landmarks.items():
-            if n in model.state.landmarks and lm.kind == KIND_OBJECT:
-                mine = model.state.landmarks[n]
-                mine.position, mine.orientation, mine.size = lm.position, lm.orientation, lm.size
+            if n not in model.state.landmarks or lm.kind != KIND_OBJECT or n in covered:
+                continue
+            mine = model.state.landmarks[n]
+            if mine.kind != KIND_OBJECT:
+                continue
+            top = lm.position[2] + lm.size[2] / 2.0
+            mine.position = (lm.position[0], lm.position[1], top - mine.size[2] / 2.0)
+            mine.orientation = lm.orientation
