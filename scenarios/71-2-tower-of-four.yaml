@@ -14,6 +14,5 @@ tasks:
         - {name: c4, type: cube, on: c3}
     problem:
       name: benchmark
-      delete_facts: [posA is clear]
       goal: [c2 is on c1, c3 is on c2, c4 is on c3]
     final: [c1 is on posB]

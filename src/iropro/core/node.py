@@ -9,6 +9,7 @@ name is relative (or private), so the stack runs under a namespace.
 """
 from __future__ import annotations
 
+import os
 import threading
 import traceback
 
@@ -25,6 +26,7 @@ from . import solving
 from .errors import CoreError
 from ..baxter.client import BaxterRobot
 from .execution import PlanExecutor
+from .from_recording import RecordingRefused
 from .robot_ros import ARMS, GripperTargets, RosArms, RosRobot  # noqa: F401 (shelf uses them)
 from .session import Reply, TeachingCore
 from .store import Store, default_path
@@ -77,6 +79,10 @@ def plan_result_msg(sol) -> M.PlanResult:
     m.hint_kinds = [h.kind for h in sol.hints]
     m.warnings = list(sol.warnings)
     m.seconds, m.expanded_states = float(sol.seconds), int(sol.expanded_states)
+    m.optimal_requested, m.optimal = bool(sol.optimal_requested), bool(sol.optimal)
+    m.reach_checked, m.reach_seconds = bool(sol.reach_checked), float(sol.reach_seconds)
+    m.at_edge = bool(getattr(sol, "at_edge", False))
+    m.planner_domain_pddl, m.planner_problem_pddl = sol.domain_pddl, sol.problem_pddl
     return m
 
 
@@ -131,12 +137,27 @@ class CoreNode:
                             float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
+        self._kinematics_lock = threading.Lock()
+        self._learning_kinematics = None   # the learner's own (models are not thread-safe)
+        saved = p("recordings_dir", "") or os.path.join(
+            os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "iropro_recordings")
+        library = p("recordings_dirs", [])
+        if isinstance(library, str):
+            library = [d for d in library.split(":") if d]
+        if p("save_recordings", True):
+            from .trajectory_log import TrajectoryLog
+            self.robot.log = TrajectoryLog(saved, self.cell, self.baxter.names)
         self.core = TeachingCore(self.cell, Store(db_path), self.robot,
                                  ros_planner(p("planner_service", "planner/plan"),
                                              float(p("planner_call_margin", 5.0))),
                                  self._executor, p("domain_name", "iropro"),
                                  float(p("planner_time_limit", 10.0)),
-                                 float(p("grasp_distance", 0.03)))
+                                 float(p("grasp_distance", 0.03)),
+                                 kinematics=self._arm_models,
+                                 optimal_time_limit=float(p("optimal_time_limit", 5.0)),
+                                 max_replans=int(p("max_replans", 3)),
+                                 recordings_dirs=[saved] + list(library),
+                                 learning_kinematics=self._learning_models)
         self._publishers()
         self._services()
         self._targets = GripperTargets(self.robot, self.arms, self._arm_model,
@@ -165,14 +186,27 @@ class CoreNode:
                             f"{self.robot.joint_names(arm)}")
         return k
 
+    def _arm_models(self):
+        """Both arms' models, loaded on first use; shared by execution and the core's reach
+        analysis (their IK is pure numpy, thread-safe)."""
+        with self._kinematics_lock:
+            if self._kinematics is None:
+                self._kinematics = {a: self._arm_model(a) for a in ARMS}
+            return self._kinematics
+
     def kinematics(self, arm):
-        """Execution's arm models, loaded on first use."""
-        if self._kinematics is None:
-            self._kinematics = {a: self._arm_model(a) for a in ARMS}
-        return self._kinematics[arm]
+        """Execution's model of one arm, loaded on first use."""
+        return self._arm_models()[arm]
+
+    def _learning_models(self):
+        """Arm models for turning recordings into poses: a set of their own, since learning
+        runs in a service thread while execution may use the others."""
+        if self._learning_kinematics is None:
+            self._learning_kinematics = {a: self._arm_model(a) for a in ARMS}
+        return self._learning_kinematics
 
     def _executor(self, domain):
-        kins = {a: self.kinematics(a) for a in ARMS}
+        kins = self._arm_models()
         self.robot.hold_all()        # a relaxed (teaching) arm does not follow trajectories
         return PlanExecutor(domain, self.core.vocabulary, kins, self.arms,
                             self.robot, self.speed_fraction)
@@ -246,6 +280,7 @@ class CoreNode:
             "gripper": lambda r: c.gripper(r.arm, r.gripper_command, r.gripper_position),
             "stop_demo": lambda r: c.stop_demo(),
             "replay_demo": lambda r: c.replay_demo(r.action),
+            "list_recordings": lambda r: c.list_recordings(),
         }
         for name, fn in actions.items():
             self._serve(name, A, fn)
@@ -284,9 +319,31 @@ class CoreNode:
             r.paths[0] if r.paths else "", r.format or "json"))
         self._serve("import", S.Transfer, lambda r: c.import_(list(r.paths), r.format,
                                                               r.replace))
+        rospy.Service("~learn_demo", S.LearnDemo, self._learn_demo)
         rospy.Service("~describe", S.Describe, self._describe)
         rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
         rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
+        rospy.Service("~execution_choice", S.ExecutionChoice, self._choose)
+
+    def _learn_demo(self, req):
+        res = S.LearnDemoResponse()
+        try:
+            res.path = self.core.recording_path(req.path)
+            r = self.core.learn_recording(req.path, req.name, req.object_type)
+            _fill(res, r)
+            res.report = r.report
+            rospy.loginfo("learn_demo: %s", r.message)
+        except RecordingRefused as exc:
+            res.success, res.message, res.refusal = False, str(exc), exc.kind
+            rospy.logwarn("learn_demo refused (%s): %s", exc.kind, exc)
+        except (CoreError, DomainError, yamlio.InputError) as exc:
+            res.success, res.message, res.refusal = False, str(exc), "other"
+            rospy.logwarn("learn_demo refused: %s", exc)
+        except Exception as exc:         # a bug must not take the node down
+            res.success, res.message, res.refusal = False, f"internal error in learn_demo: " \
+                                                           f"{exc}", "other"
+            rospy.logerr("learn_demo: %s", traceback.format_exc())
+        return res
 
     def _describe(self, req):
         res = S.DescribeResponse()
@@ -316,12 +373,15 @@ class CoreNode:
         def feedback(p):
             self._server.publish_feedback(M.ExecutePlanFeedback(
                 step=p.step, steps_total=p.steps_total, keyframe=p.keyframe,
-                keyframes_total=p.keyframes_total, text=p.text))
+                keyframes_total=p.keyframes_total, text=p.text, state=p.state,
+                failure=p.failure, choices=list(p.choices),
+                plan=[rosmsg.plan_step_to_msg(s) for s in p.plan]))
         steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
         try:
             check = goal.check_perception or not goal.skip_perception_check
             out = self.core.execute(goal.problem, steps, check, feedback,
-                                    self._server.is_preempt_requested)
+                                    self._server.is_preempt_requested,
+                                    goal.on_failure or "replan", int(goal.max_replans))
         except (CoreError, DomainError) as exc:
             result.success, result.message = False, str(exc)
             rospy.logwarn("execute refused: %s", exc)
@@ -335,11 +395,22 @@ class CoreNode:
         result.success, result.steps_done, result.message = out.success, out.steps_done, \
             out.message
         result.mismatches = rosmsg.predicates_to_msg(out.mismatches)
+        result.recoveries = list(out.recoveries)
+        result.replans = int(out.replans)
         final = out.perceived if (out.mismatches and out.perceived) else out.model
         if final is not None:
             result.final_state = rosmsg.world_state_to_msg(final)
+        for r in out.recoveries:
+            rospy.loginfo("execute: recovery: %s", r)
         rospy.loginfo("execute: %s", out.message)
         end_goal(self._server, result, out)
+
+    def _choose(self, req):
+        try:
+            r = self.core.choose(req.choice)
+            return S.ExecutionChoiceResponse(True, r.message)
+        except CoreError as exc:
+            return S.ExecutionChoiceResponse(False, str(exc))
 
 
 def end_goal(server: actionlib.SimpleActionServer, result, out) -> None:

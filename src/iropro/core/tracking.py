@@ -228,6 +228,16 @@ class ObjectTracker:
         if name in self.known:
             self.known[name].type_override = type_name
 
+    def merge(self, keep: str, other: str) -> None:
+        """`other` was `keep` seen again (told by a source that knows, e.g. where the robot put
+        it): keep's name takes other's perceived type, place and size, other is forgotten."""
+        if keep == other or other not in self.known or keep not in self.known:
+            return
+        seen = self.known.pop(other)
+        k = self.known[keep]
+        k.perceived_type, k.position, k.size = seen.perceived_type, seen.position, seen.size
+        k.level, k.support, k.present = seen.level, seen.support, seen.present
+
     def follow(self, landmarks: Iterable[Landmark],
                supports: Optional[Dict[str, str]] = None) -> None:
         """Move known objects to where a model (the mental model) says they are now. supports:

@@ -15,7 +15,7 @@ from typing import Callable, Optional
 
 from ..domain import ActionModel, Problem, WorldState
 from .client import CoreClient, Reply
-from .menu import Command
+from .menu import ON_FAILURE, Command
 from .view import CoreView, Display, PlanView, Progress, ShelfView, Status, VIEWS
 
 # Core services whose reply describes a detection (facts with their reasons)
@@ -24,7 +24,7 @@ DETECTING = ("detect_world", "detect_conditions", "start_demo", "stop_demo",
 DEMONSTRATING = ("detect_conditions", "start_demo", "stop_demo")
 # what takes long enough that the user should see "busy" (the node runs them in its worker)
 SLOW = ("replay", "solve", "start_demo", "stop_demo", "detect_conditions",
-        "detect_initial_state", "detect_world", "replay_demo")
+        "detect_initial_state", "detect_world", "replay_demo", "learn")
 
 
 def is_slow(cmd: Command) -> bool:
@@ -86,6 +86,12 @@ class GuiController:
             r = self.client.call(service)
             if r.success:
                 setattr(self.view, attr, list(r.names))
+
+    def refresh_recordings(self) -> None:
+        """The recordings the core can learn from (its folders; read at start and Refresh)."""
+        r = self.client.call("list_recordings")
+        if r.success:
+            self.view.recordings = list(r.names)
 
     # ---- commands -----------------------------------------------------------------------------
     def run(self, cmd: Command, source: str = "") -> None:
@@ -201,7 +207,7 @@ class GuiController:
             self.say(f"no plan to execute for {problem}: {why}. Solve it first (Problems > "
                      f"Solve); nothing moved", "refused")
             return
-        if self.view.progress.state == "running":
+        if self.view.progress.active:
             self.say("a plan is already executing: wait for it or stop it", "refused")
             return
 
@@ -218,7 +224,8 @@ class GuiController:
         self.view.progress = Progress(problem=problem, state="running",
                                       steps_total=len(plan.steps))
         self.say(f"executing {problem}: {len(plan.steps)} steps", "busy")
-        reply = self.client.execute(problem, self.check_perception, done)
+        reply = self.client.execute(problem, self.check_perception, done,
+                                    self.display.on_failure)
         if reply.success:
             # the core holds both arms before the robot moves
             self.display.relaxed = {arm: False for arm in self.display.relaxed}
@@ -226,10 +233,46 @@ class GuiController:
             self.display.busy, self.view.progress = before
             self._said(reply)
 
+    def _execution_choice(self, cmd: Command) -> None:
+        choice = cmd.get("choice", "")
+        if self.view.progress.state != "waiting_for_choice":
+            self.say(f"no execution is waiting for a choice ('{choice}' not sent)", "refused")
+            return
+        reply = self.client.call("execution_choice", choice=choice)
+        if reply.success:
+            self.view.progress.state = "recovering"
+            self.say(f"execution: {choice} (the robot goes on)", "busy")
+        else:
+            self._said(reply)
+
+    def _on_failure(self, cmd: Command) -> None:
+        policy = cmd.get("policy", "")
+        words = dict(ON_FAILURE)
+        if policy not in words:
+            self.say(f"'{policy}' is not a choice for a failed step ({', '.join(words)})",
+                     "refused")
+            return
+        self.display.on_failure = policy
+        self.say(f"when a step fails, the robot will {words[policy]}", "ok")
+
     def _stop(self, cmd: Command) -> None:
         self.client.cancel_execution()
         reply = self.client.call("stop")
         self._said(reply)
+
+    def _learn(self, cmd: Command) -> None:
+        """Learn an action from a recording: the core re-enacts it on the table as it is."""
+        path = cmd.get("path", "")
+        self.display.relaxed = {arm: False for arm in self.display.relaxed}
+        reply = self.client.call("learn_demo", path=path, name="")
+        if reply.success:
+            if reply.description:
+                self.view.action_lines = list(reply.description)
+            self.view.demo_lines = list(reply.report)
+            self.display.focus = "demonstration"
+        self._said(reply)
+        self.refresh_names()
+        self.refresh_recordings()
 
     def _replay(self, cmd: Command) -> None:
         action = cmd.get("action")
@@ -275,6 +318,7 @@ class GuiController:
     def _refresh(self, cmd: Command) -> None:
         self.refresher()
         self.refresh_names()
+        self.refresh_recordings()
         self.say("read everything from the core again", "ok")
 
     def _explain(self, cmd: Command) -> None:

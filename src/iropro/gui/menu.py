@@ -147,8 +147,9 @@ def arm_label(cell, arm: str) -> str:
 # --------------------------------------------------------------------------------------------
 def main_menu(view: CoreView, display: Display, vocabulary: Vocabulary, cell) -> MenuNode:
     root = MenuNode("iRoPro")
+    waiting_menu(root, view)
     actions_menu(root.sub("Actions"), view, vocabulary, cell)
-    problems_menu(root.sub("Problems"), view, vocabulary)
+    problems_menu(root.sub("Problems"), view, vocabulary, display)
     shelf_menu(root.sub("Shelf"), view)
     v = root.sub("View")
     for name in VIEWS:
@@ -195,6 +196,7 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
     for arm in ("left", "right"):
         new.add(f"on {arm_label(cell, arm)}: named {generated}",
                 core("add_action", action=generated, arm=arm))
+    recordings_menu(m.sub("Learn from a recording"), view)
     a = view.action
     name = _saved_items_entries(
         m, "action", existing, a.name if a is not None else "", "demonstrations",
@@ -205,6 +207,29 @@ def actions_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary, cell) -> N
     demonstration_menu(m.sub("Demonstration"), a, cell)
     conditions_menu(m.sub("Conditions"), a, vocabulary)
     parameters_menu(m.sub("Parameters"), a, vocabulary)
+
+
+def recordings_menu(m: MenuNode, view: CoreView) -> None:
+    """The recordings the core knows, grouped by the action their file names (the study's
+    files by move-electric-roof / move-vacuum-base); each learns a new action from it."""
+    if not view.recordings:
+        m.add("(no recordings: the core lists the .csv files of its ~recordings_dirs)",
+              explain("no recordings to learn from: put .csv recordings in the core's "
+                      "recordings folders (~recordings_dirs), or record one: a demonstration "
+                      "is saved as one when it stops; then View > Refresh"))
+        return
+    m.add("the robot re-enacts the recording on the table as it is: its object must stand "
+          "where the recording grasps it", explain(
+              "learning from a recording: the robot moves the object as the recording did, "
+              "the scene before and after gives the conditions; in the simulator, "
+              "rosrun iropro learn_demo FILE sets the table first"))
+    groups: Dict[str, List[str]] = {}
+    for path in view.recordings:
+        groups.setdefault(names.recording_group(path), []).append(path)
+    for group, paths in groups.items():
+        node = m.sub(f"{group} ({len(paths)})") if len(groups) > 1 else m
+        for path in paths:
+            node.add(names.recording_title(path), command("learn", path=path))
 
 
 def demonstration_menu(m: MenuNode, a: ActionModel, cell) -> None:
@@ -261,7 +286,41 @@ def parameters_menu(m: MenuNode, a: ActionModel, vocabulary: Vocabulary) -> None
             node.add(t, core("change_type", target=a.name, name=names_of(p.name), type=t))
 
 
-def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
+# what execution does when a step fails (ExecutePlan.on_failure), and the choices it offers
+ON_FAILURE = (("ask", "ask me (retry, continue, re-plan or stop)"),
+              ("replan", "detect the scene and plan again by itself"),
+              ("stop", "stop"))
+CHOICES = (("retry", "Retry the step (after setting things right)"),
+           ("continue", "Continue: the step is done (I did it by hand)"),
+           ("replan", "Re-plan from what the camera sees"),
+           ("stop", "Stop here"))
+
+
+def waiting_menu(m: MenuNode, view: CoreView) -> None:
+    """An execution that waits after a failed step: the thesis's per-step choices, first in
+    the main menu while it waits."""
+    prog = view.progress
+    if prog.state != "waiting_for_choice":
+        return
+    w = m.sub(f"Execution waits: step {prog.step + 1} failed")
+    w.add(f"(why: {prog.failure})", explain(f"step {prog.step + 1} failed: {prog.failure}"))
+    for choice, label in CHOICES:
+        if not prog.choices or choice in prog.choices:
+            w.add(label, command("execution_choice", choice=choice))
+
+
+def execution_menu(m: MenuNode, display: Optional[Display]) -> None:
+    """What execution does when a step fails."""
+    if display is None:
+        return
+    f = m.sub("When a step fails")
+    for policy, label in ON_FAILURE:
+        mark = "(*) " if display.on_failure == policy else "( ) "
+        f.add(mark + label, command("on_failure", policy=policy))
+
+
+def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary,
+                  display: Optional[Display] = None) -> None:
     existing = view.problem_names
     generated = names.numbered("problem", existing)
     m.add(f"New problem: named {generated}", core("add_problem", problem=generated))
@@ -305,6 +364,7 @@ def problems_menu(m: MenuNode, view: CoreView, vocabulary: Vocabulary) -> None:
     m.add("Show plan", command("show_plan", problem=name))
     m.add("Show hints (why no plan?)", core("show_hints", problem=name))
     m.add("Execute plan", command("execute", problem=name))
+    execution_menu(m, display)
     m.add("Stop the robot", command("stop"))
 
 

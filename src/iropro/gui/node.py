@@ -107,6 +107,7 @@ class GuiNode:
                                     wait=float(p("service_wait", 2.0)))
         self.controller = GuiController(self.client, check_perception=bool(
             p("check_perception", True)), refresher=self._resubscribe, changed=self.touch)
+        self.controller.display.on_failure = str(p("on_failure", "ask"))
         d = self.controller.display
         d.user = p("user", "") or os.environ.get("USER", "")
         d.session = os.path.basename(str(rospy.get_param(f"{self.core_ns}/db_path", "") or ""))
@@ -144,6 +145,7 @@ class GuiNode:
         threading.Thread(target=self._work, name="gui-worker", daemon=True).start()
         threading.Thread(target=self._draw_loop, name="gui-draw", daemon=True).start()
         self.controller.refresh_names()
+        self.controller.refresh_recordings()
         self.touch()
         server = rospy.resolve_name(self.server_name)
         rospy.loginfo("gui: interactive markers on %s (feedback %s/feedback), panels on "
@@ -228,9 +230,14 @@ class GuiNode:
     def _on_exec_feedback(self, m):
         f = m.feedback
         old = self.controller.view.progress
-        self.controller.on_progress(Progress(old.problem, "running", f.step, f.steps_total,
+        state = f.state or "running"
+        self.controller.on_progress(Progress(old.problem, state, f.step, f.steps_total,
                                              f.keyframe, f.keyframes_total, f.text, "",
-                                             f.step))
+                                             f.step, f.failure, list(f.choices)))
+        if state == "waiting_for_choice":
+            self.controller.say(f"step {f.step + 1} failed: {f.failure}. The robot waits: "
+                                f"iRoPro menu > Execution waits (retry, continue, re-plan, "
+                                f"stop)", "warning")
         self.touch()
 
     def _on_exec_result(self, m):
@@ -242,7 +249,8 @@ class GuiNode:
         self.controller.on_progress(Progress(old.problem, state, old.step, old.steps_total,
                                              old.keyframe, old.keyframes_total, old.text,
                                              m.result.message or m.status.text,
-                                             int(m.result.steps_done)))
+                                             int(m.result.steps_done),
+                                             recoveries=list(m.result.recoveries)))
         self.controller.display.busy = ""
         self.touch()
 

@@ -19,7 +19,7 @@ from .view import PlanView, ShelfProposal, ShelfView
 ACTION_SERVICES = ("list_actions", "add_action", "open_action", "save_action", "quit_action",
                    "rename_action", "copy_action", "delete_action", "detect_conditions",
                    "generate_action", "start_demo", "save_pose", "gripper", "stop_demo",
-                   "replay_demo")
+                   "replay_demo", "list_recordings")
 EDIT_SERVICES = ("add_condition", "delete_condition", "negate_condition", "change_type",
                  "add_initial_fact", "delete_initial_fact", "add_goal", "delete_goal",
                  "change_object_type")
@@ -44,8 +44,10 @@ def service_types(core_ns: str) -> Dict[str, Tuple[str, type]]:
     out["show_hints"] = (f"{core_ns}/show_hints", S.Solve)
     out["detect_world"] = (f"{core_ns}/detect_world", S.Detect)
     out["describe"] = (f"{core_ns}/describe", S.Describe)
+    out["learn_demo"] = (f"{core_ns}/learn_demo", S.LearnDemo)
     out["relax_arm"] = (f"{core_ns}/relax_arm", S.SetRelaxed)
     out["stop"] = (f"{core_ns}/stop", Trigger)
+    out["execution_choice"] = (f"{core_ns}/execution_choice", S.ExecutionChoice)
     return out
 
 
@@ -104,11 +106,13 @@ class RosCoreClient(CoreClient):
         return self._reply(service, res)
 
     def _reply(self, service: str, res) -> Reply:
-        r = Reply(bool(getattr(res, "success", True)), getattr(res, "message", ""))
+        r = Reply(bool(getattr(res, "success", getattr(res, "ok", True))),
+                  getattr(res, "message", ""))
         r.warnings = list(getattr(res, "warnings", []))
         r.description = list(getattr(res, "description", []))
         r.names = list(getattr(res, "names", []))
         r.notes = list(getattr(res, "notes", []))
+        r.report = list(getattr(res, "report", []))
         a = getattr(res, "action", None)
         if a is not None and a.name:
             r.action = rosmsg.action_from_msg(a)
@@ -147,7 +151,7 @@ class RosCoreClient(CoreClient):
 
     # ---- execution ----------------------------------------------------------------------------
     def execute(self, problem: str, check_perception: bool,
-                done: Callable[[bool, str], None]) -> Reply:
+                done: Callable[[bool, str], None], on_failure: str = "replan") -> Reply:
         if not self.executor.wait_for_server(rospy.Duration(self.wait)):
             return Reply(False, f"the teaching core's {self.core_ns}/execute action is not "
                                 f"running")
@@ -159,7 +163,8 @@ class RosCoreClient(CoreClient):
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
                                                   check_perception=check_perception,
-                                                  skip_perception_check=not check_perception),
+                                                  skip_perception_check=not check_perception,
+                                                  on_failure=on_failure),
                                 done_cb=finished)
         return Reply(True, f"sent {problem}'s plan to the robot")
 
