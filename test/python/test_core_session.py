@@ -363,7 +363,7 @@ def test_a_position_the_user_kept_out_is_not_a_perception_mismatch(setup):
     core.edit_goal("back", f"{obj} is on posA")
     assert core.solve("back").solution.outcome == S.PLAN_FOUND
     world.boxes["b9"] = ["base", *CELL.positions["posC"], world.boxes["b0"][3], 0.0]
-    result = core.execute("back", check_perception=True)
+    result = core.execute("back", check_perception=True, on_failure="stop")
     assert not result.success and "before step 1" in result.message
     assert "posC is clear" in result.message, result.message
 

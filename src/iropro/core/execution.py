@@ -34,6 +34,7 @@ from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, A
                       Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
                       WorldState)
 from . import geometry
+from .clearance import SweepCheck, box_corners_in as clearance_corners
 from .demonstration import BASE, point_to_box_distance
 from .errors import CoreError
 
@@ -269,6 +270,10 @@ class PlanExecutor:
         # After each step the arms that moved go back to the joints they started from (the
         # thesis's neutral pose), so the camera sees the table and not the arm.
         self.return_home = return_home
+        # motion is in joint space: a sweep that passes through an object goes round it from
+        # above (iropro.core.clearance); None: straight, as demonstrated
+        self.sweep: Optional[SweepCheck] = SweepCheck()
+        self.clearance = 0.02               # m between the hand and the tops it goes over
         self._home: Dict[str, List[float]] = {}
         self.notes: List[str] = []          # what was only approximately done
         self._label = ""
@@ -449,6 +454,10 @@ class PlanExecutor:
             start = list(self.arms.joints(arm))
             if max(abs(a - b) for a, b in zip(start, home)) < 1e-3:
                 continue
+            for _, q in self.detour(arm, kin, start, home, None, model, 0):
+                pts = min_jerk_trajectory(start, q, kin.max_velocity, self.speed_fraction)
+                self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
+                start = q
             pts = min_jerk_trajectory(start, home, kin.max_velocity, self.speed_fraction)
             self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
             if model.holding(arm):
@@ -480,19 +489,70 @@ class PlanExecutor:
                 seeds.append(known)
             if len(kf.joint_seed) == len(kin.joint_names):
                 seeds.append(list(kf.joint_seed))
-            if kf.arm in last:
-                seeds.append(last[kf.arm])
-            else:
-                seeds.append(list(self.arms.joints(kf.arm)))
+            start = list(last[kf.arm]) if kf.arm in last else list(self.arms.joints(kf.arm))
+            seeds.append(start)
             try:
                 joints = self.solve_ik(kin, target, seeds, k)
             except CoreError:
                 self.unreachable(kf.arm, target)
                 raise
+            for way, way_joints in self.detour(kf.arm, kin, start, joints, target, model, k):
+                motions.append(Motion(kf, way, way_joints))
+                model.carry(kf.arm, way)
             last[kf.arm] = joints
             motions.append(Motion(kf, target, joints))
             model.carry(kf.arm, target)
         return motions
+
+    def detour(self, arm: str, kin, start: Sequence[float], end: Sequence[float],
+               target: Optional[geometry.Pose], model: MentalModel,
+               k: int) -> List[Tuple[geometry.Pose, List[float]]]:
+        """Waypoints (pose, joints) that take the hand over the objects the straight joint-space
+        motion from start to end would sweep it through: up from where it is to above the
+        highest of them, across, and down onto the target (target None: only up, then the
+        motion goes on to `end`). [] when the motion is clear, or when no waypoint is reachable
+        (then it goes straight, as before, and a note says so)."""
+        if self.sweep is None or not hasattr(kin, "fk"):
+            return []
+        carried, names = [], set()
+        if arm in model.held:
+            for name, offset in [model.held[arm]] + model.riders.get(arm, []):
+                names.add(name)
+                carried.append(clearance_corners(offset, model.state.landmarks[name]))
+        boxes = [lm for lm in model.state.landmarks.values()
+                 if lm.kind == KIND_OBJECT and lm.name not in names]
+        points = self.sweep.hand_points(arm, carried)
+        hit = self.sweep.hits(kin.fk, start, end, points, boxes)
+        if not hit:
+            return []
+        top = max(lm.position[2] + lm.size[2] / 2.0 for lm in hit)
+        p0 = kin.fk(list(start))
+        poses = [(tuple(float(v) for v in p0[0]), tuple(float(v) for v in p0[1]))]
+        if target is not None:
+            poses.append(target)
+        below = max(self.sweep.height_above(points, q) for _, q in poses)
+        ways: List[Tuple[geometry.Pose, List[float]]] = []
+        for attempt in range(3):        # higher each time the way over still sweeps through
+            safe = top + below + self.clearance * (1 + 2 * attempt)
+            ways, seed = [], list(start)
+            for (x, y, z), quat in poses:
+                if z >= safe:
+                    continue
+                pose = ((x, y, safe), quat)
+                try:
+                    q = self.solve_ik(kin, pose, [seed, list(end)], k)
+                except CoreError:
+                    self.notes.append(f"{self._label}: keyframe {k + 1} passes close to "
+                                      f"{', '.join(lm.name for lm in hit)} (no way over "
+                                      f"them within reach)")
+                    return []
+                ways.append((pose, q))
+                seed = q
+            legs = [list(start)] + [q for _, q in ways] + [list(end)]
+            if not any(self.sweep.hits(kin.fk, a, b, points, boxes)
+                       for a, b in zip(legs, legs[1:])):
+                break
+        return ways
 
     def target(self, kf: Keyframe, bindings: Dict[str, str], state: WorldState) -> geometry.Pose:
         """The absolute tool pose of a pose keyframe on this scene."""
