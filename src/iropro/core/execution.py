@@ -340,7 +340,10 @@ class PlanExecutor:
                 return failed(f"cancelled during {label}; the arm stopped where it was: detect "
                               f"the scene before planning again", cancelled=True)
             except (CoreError, MotionError) as exc:
-                return failed(f"{label}: {exc}")
+                # how the motion differed from the demonstration (a way over a pile) may be why
+                went = [n[len(label) + 2:] for n in dict.fromkeys(self.notes)
+                        if n.startswith(f"{label}: ")]
+                return failed(f"{label}: {exc}" + (f" ({'; '.join(went)})" if went else ""))
             model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
             if check_perception and self.perceive is not None:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
@@ -454,7 +457,7 @@ class PlanExecutor:
             start = list(self.arms.joints(arm))
             if max(abs(a - b) for a, b in zip(start, home)) < 1e-3:
                 continue
-            for _, q in self.detour(arm, kin, start, home, None, model, 0):
+            for _, q in self.detour(arm, kin, start, home, None, model, -1):
                 pts = min_jerk_trajectory(start, q, kin.max_velocity, self.speed_fraction)
                 self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
                 start = q
@@ -511,7 +514,8 @@ class PlanExecutor:
         motion from start to end would sweep it through: up from where it is to above the
         highest of them, across, and down onto the target (target None: only up, then the
         motion goes on to `end`). [] when the motion is clear, or when no waypoint is reachable
-        (then it goes straight, as before, and a note says so)."""
+        (then it goes straight, as before, and a note says so), or when every way over would
+        sweep through something too (then it goes straight, as demonstrated)."""
         if self.sweep is None or not hasattr(kin, "fk"):
             return []
         carried, names = [], set()
@@ -526,12 +530,14 @@ class PlanExecutor:
         if not hit:
             return []
         top = max(lm.position[2] + lm.size[2] / 2.0 for lm in hit)
+        where = f"keyframe {k + 1}" if k >= 0 else "the way home"
         p0 = kin.fk(list(start))
         poses = [(tuple(float(v) for v in p0[0]), tuple(float(v) for v in p0[1]))]
         if target is not None:
             poses.append(target)
         below = max(self.sweep.height_above(points, q) for _, q in poses)
         ways: List[Tuple[geometry.Pose, List[float]]] = []
+        clear = False
         for attempt in range(3):        # higher each time the way over still sweeps through
             safe = top + below + self.clearance * (1 + 2 * attempt)
             ways, seed = [], list(start)
@@ -542,7 +548,7 @@ class PlanExecutor:
                 try:
                     q = self.solve_ik(kin, pose, [seed, list(end)], k)
                 except CoreError:
-                    self.notes.append(f"{self._label}: keyframe {k + 1} passes close to "
+                    self.notes.append(f"{self._label}: {where} passes close to "
                                       f"{', '.join(lm.name for lm in hit)} (no way over "
                                       f"them within reach)")
                     return []
@@ -551,7 +557,16 @@ class PlanExecutor:
             legs = [list(start)] + [q for _, q in ways] + [list(end)]
             if not any(self.sweep.hits(kin.fk, a, b, points, boxes)
                        for a, b in zip(legs, legs[1:])):
+                clear = True
                 break
+        if not clear:
+            # no way over is clear either (e.g. a side grasp, whose target is beside the pile:
+            # coming down on it from above would go through the pile): as demonstrated
+            return []
+        if ways:
+            self.notes.append(f"{self._label}: {where} went over "
+                              f"{', '.join(sorted(lm.name for lm in hit))} (the straight "
+                              f"motion would have swept the {arm} hand through)")
         return ways
 
     def target(self, kf: Keyframe, bindings: Dict[str, str], state: WorldState) -> geometry.Pose:
