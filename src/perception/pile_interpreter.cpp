@@ -21,21 +21,21 @@ namespace perception {
 
 namespace {
 
-constexpr float kTopBand = 0.008f;       // a pile's top region: this far below its highest point
-constexpr float kRidgeBand = 0.003f;     // a ridge: the points this close to the top
-constexpr float kHorizontalCos = 0.94f;  // normals within 20 deg of up: a horizontal face
-constexpr float kFaceCos = 0.8f;         // a side face across an axis: normal within 37 deg of it
-constexpr float kTopOfBand = 0.006f;     // a horizontal surface this close to a band's top is it
-constexpr float kBoundary = 0.002f;      // walls this close to a contact belong to neither object
-constexpr float kSeedGrow = 0.015f;      // a band's points start under the object above, grown
-constexpr float kOwnGrow = 0.008f;       // an object's points: in its footprint grown by this
-constexpr float kHiddenCost = 0.3f;      // a band that shows nothing costs this many tolerances
-constexpr float kPriorMargin = 0.004f;   // readings this close in cost: the prior chooses
-constexpr int kMaxLayers = 4;            // objects under a pile's top object, at most
-constexpr int kMaxColumns = 64;          // tops tried in one pile, at most
-constexpr float kEave = 0.5f;            // a gable's walls: this part of its height
-constexpr float kGrazing = 0.25f;        // a wall seen at a smaller cosine tells nothing
-constexpr float kCell = 0.02f;           // grid cell for finding points in a footprint
+constexpr float kTopBand = 0.008f;            // a pile's top region: this far below its highest point
+constexpr float kRidgeBand = 0.003f;          // a ridge: the points this close to the top
+constexpr float kHorizontalCos = 0.94f;       // normals within 20 deg of up: a horizontal face
+constexpr float kFaceCos = 0.8f;              // a side face across an axis: normal within 37 deg of it
+constexpr float kTopOfBand = 0.006f;          // a horizontal surface this close to a band's top is it
+constexpr float kBoundary = 0.002f;           // walls this close to a contact belong to neither object
+constexpr float kSeedGrow = 0.015f;           // a band's points start under the object above, grown
+constexpr float kOwnGrow = 0.008f;            // an object's points: in its footprint grown by this
+constexpr float kHiddenCost = 0.3f;           // a band that shows nothing costs this many tolerances
+constexpr float kPriorMargin = 0.004f;        // readings this close in cost: the prior chooses
+constexpr int kMaxLayers = 4;                 // objects under a pile's top object, at most
+constexpr int kMaxColumns = 64;               // tops tried in one pile, at most
+constexpr float kEave = 0.5f;                 // a gable's walls: this part of its height
+constexpr float kGrazing = 0.25f;             // a wall seen at a smaller cosine tells nothing
+constexpr float kCell = 0.02f;                // grid cell for finding points in a footprint
 constexpr float kContradictionScale = 0.04f;  // all of a placement's surface contradicted: 4 cm
 
 std::string cm(float metres) {
@@ -50,12 +50,12 @@ struct Pt {
   pcl::index_t index = 0;
   int u = 0, v = 0;
   Eigen::Vector3f p = Eigen::Vector3f::Zero();
-  float h = 0;                // above the table
+  float h = 0;  // above the table
   Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
   bool has_normal = false;
-  bool interior = false;      // the normal is from neighbours on both sides (not at an edge)
+  bool interior = false;  // the normal is from neighbours on both sides (not at an edge)
   bool horizontal = false;
-  float spacing = 0.002f;     // metres between neighbouring pixels at this range
+  float spacing = 0.002f;  // metres between neighbouring pixels at this range
   Eigen::Vector3f chroma = Eigen::Vector3f::Constant(1.0f / 3.0f);
   float brightness = 0;
 };
@@ -88,8 +88,8 @@ float overlapFraction(const Footprint& a, const Footprint& b) {
   int in = 0, total = 0;
   for (int i = 0; i < 9; ++i)
     for (int j = 0; j < 9; ++j) {
-      const Eigen::Vector2f q = s.c + s.u() * (s.sx * ((i + 0.5f) / 9.0f - 0.5f)) +
-                                s.v() * (s.sy * ((j + 0.5f) / 9.0f - 0.5f));
+      const Eigen::Vector2f q =
+          s.c + s.u() * (s.sx * ((i + 0.5f) / 9.0f - 0.5f)) + s.v() * (s.sy * ((j + 0.5f) / 9.0f - 0.5f));
       in += l.contains(q, 0.0f);
       ++total;
     }
@@ -104,16 +104,16 @@ struct Placement {
 };
 
 struct Layer {
-  int model = -1;            // -1: not explained
+  int model = -1;  // -1: not explained
   Footprint fp;
   float bottom = 0, top = 0;
   float err = 0;
   bool hidden = false;
   float seen_u = 0, seen_v = 0;
-  std::vector<int> pts;      // indices into the frame's points
+  std::vector<int> pts;  // indices into the frame's points
 };
 
-struct Reading {             // one stack under a top object: its layers, bottom first
+struct Reading {  // one stack under a top object: its layers, bottom first
   std::vector<int> models;
   std::vector<Layer> layers;
   float cost = std::numeric_limits<float>::max();
@@ -123,8 +123,7 @@ struct Reading {             // one stack under a top object: its layers, bottom
 
 }  // namespace
 
-bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models,
-                       std::string* error) {
+bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models, std::string* error) {
   models->clear();
   std::stringstream all(text);
   std::string entry;
@@ -149,8 +148,7 @@ bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models
       }
     }
     if (in >> extra) return fail("unexpected '" + extra + "' after the shape");
-    if (!(m.sx > 0.005f && m.sy > 0.005f && m.sz > 0.005f && m.sx < 1.0f && m.sy < 1.0f &&
-          m.sz < 1.0f))
+    if (!(m.sx > 0.005f && m.sy > 0.005f && m.sz > 0.005f && m.sx < 1.0f && m.sy < 1.0f && m.sz < 1.0f))
       return fail("sizes must be between 0.005 and 1 m");
     for (const auto& o : *models)
       if (o.name == m.name) return fail("the name '" + m.name + "' is used twice");
@@ -160,8 +158,8 @@ bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models
 }
 
 std::string PileInterpreter::unknownNote(const UprightBox& box) const {
-  const float a = static_cast<float>(std::min(box.sx, box.sy)),
-              b = static_cast<float>(std::max(box.sx, box.sy)), h = static_cast<float>(box.sz);
+  const float a = static_cast<float>(std::min(box.sx, box.sy)), b = static_cast<float>(std::max(box.sx, box.sy)),
+              h = static_cast<float>(box.sz);
   std::string out = cm(a) + " x " + cm(b) + " x " + cm(h) + " cm";
   if (models_.empty()) return out + ": no object types are known";
   float best = std::numeric_limits<float>::max();
@@ -174,9 +172,8 @@ std::string PileInterpreter::unknownNote(const UprightBox& box) const {
       nearest = &m;
     }
   }
-  return out + ": fits no type (nearest: " + nearest->name + " " +
-         cm(std::min(nearest->sx, nearest->sy)) + " x " + cm(std::max(nearest->sx, nearest->sy)) +
-         " x " + cm(nearest->sz) + " cm, " + cm(best) + " cm off)";
+  return out + ": fits no type (nearest: " + nearest->name + " " + cm(std::min(nearest->sx, nearest->sy)) + " x " +
+         cm(std::max(nearest->sx, nearest->sy)) + " x " + cm(nearest->sz) + " cm, " + cm(best) + " cm off)";
 }
 
 namespace {
@@ -184,10 +181,14 @@ namespace {
 // Everything one interpretation needs about the candidate points, built once per frame.
 class Frame {
  public:
-  Frame(const Cloud& cloud, const pcl::Indices& points, const TableModel& table,
-        const Eigen::Vector3f& viewpoint, float connect, float connect_pixels)
-      : cloud_(cloud), width_(static_cast<int>(cloud.width)), height_(static_cast<int>(cloud.height)),
-        viewpoint_(viewpoint), connect_(connect), connect_pixels_(connect_pixels) {
+  Frame(const Cloud& cloud, const pcl::Indices& points, const TableModel& table, const Eigen::Vector3f& viewpoint,
+        float connect, float connect_pixels)
+      : cloud_(cloud),
+        width_(static_cast<int>(cloud.width)),
+        height_(static_cast<int>(cloud.height)),
+        viewpoint_(viewpoint),
+        connect_(connect),
+        connect_pixels_(connect_pixels) {
     slot_.assign(static_cast<std::size_t>(width_) * height_, -1);
     pts.resize(points.size());
     for (std::size_t k = 0; k < points.size(); ++k) {
@@ -258,8 +259,7 @@ class Frame {
       if (q.u + 1 >= width_) continue;
       const auto& r = cloud_[static_cast<std::size_t>(q.v) * width_ + q.u + 1];
       if (!std::isfinite(r.x)) continue;
-      const Eigen::Vector3f d1 = (q.p - viewpoint_).normalized(),
-                            d2 = (r.getVector3fMap() - viewpoint_).normalized();
+      const Eigen::Vector3f d1 = (q.p - viewpoint_).normalized(), d2 = (r.getVector3fMap() - viewpoint_).normalized();
       a.push_back(std::acos(std::min(1.0f, d1.dot(d2))));
     }
     if (a.empty()) return 1.0f / 525.0f * 640.0f / std::max(1, width_);
@@ -311,9 +311,7 @@ class Frame {
       bv += Eigen::Vector2d(y, 1) * pts[k].v;
       samples.emplace_back(x, y, pts[k].u, pts[k].v);
     }
-    if (samples.size() < 10 || std::fabs(au.determinant()) < 1e-12 ||
-        std::fabs(av.determinant()) < 1e-12)
-      return;
+    if (samples.size() < 10 || std::fabs(au.determinant()) < 1e-12 || std::fabs(av.determinant()) < 1e-12) return;
     const Eigen::Vector2d su = au.ldlt().solve(bu), sv = av.ldlt().solve(bv);
     double err = 0;
     for (const auto& s : samples)
@@ -340,12 +338,20 @@ class Frame {
 // Reads the piles of one frame (see the header).
 class Reader {
  public:
-  Reader(const Frame& frame, const std::vector<ObjectModel>& models, float height_tol,
-         float footprint_tol, float color_threshold, std::size_t min_points, float snap,
-         const std::vector<ExpectedObject>* prior, const TableModel& table)
-      : f_(frame), models_(models), height_tol_(height_tol), footprint_tol_(footprint_tol),
-        color_(color_threshold), min_points_(min_points), snap_(snap), prior_(prior),
-        table_(table), avail_(frame.pts.size(), 0), skip_(frame.pts.size(), 0) {
+  Reader(const Frame& frame, const std::vector<ObjectModel>& models, float height_tol, float footprint_tol,
+         float color_threshold, std::size_t min_points, float snap, const std::vector<ExpectedObject>* prior,
+         const TableModel& table)
+      : f_(frame),
+        models_(models),
+        height_tol_(height_tol),
+        footprint_tol_(footprint_tol),
+        color_(color_threshold),
+        min_points_(min_points),
+        snap_(snap),
+        prior_(prior),
+        table_(table),
+        avail_(frame.pts.size(), 0),
+        skip_(frame.pts.size(), 0) {
     for (std::size_t i = 0; i < f_.pts.size(); ++i)
       grid_[key(cell(f_.pts[i].p.x()), cell(f_.pts[i].p.y()))].push_back(static_cast<int>(i));
     min_height_ = std::numeric_limits<float>::max();
@@ -397,7 +403,8 @@ class Reader {
     std::vector<char> done(f_.pts.size(), 0);
     for (int s = 0; s < n; ++s) {
       if (!avail_[s] || done[s]) continue;
-      std::vector<int> piece = grow({s}, [](int) { return true; }, nullptr, false, true);
+      std::vector<int> piece = grow(
+          {s}, [](int) { return true; }, nullptr, false, true);
       for (const int i : piece) done[i] = 1;
       std::vector<int> owner(piece.size(), -1);
       int inside = 0;
@@ -426,8 +433,8 @@ class Reader {
       fp.yaw = static_cast<float>(o.box.yaw);
       fp.sx = static_cast<float>(o.box.sx);
       fp.sy = static_cast<float>(o.box.sy);
-      if (fp.contains(q.p.head<2>(), kOwnGrow + q.spacing) &&
-          q.h <= o.top_height + kTopOfBand && q.h >= o.bottom_height - kTopOfBand)
+      if (fp.contains(q.p.head<2>(), kOwnGrow + q.spacing) && q.h <= o.top_height + kTopOfBand &&
+          q.h >= o.bottom_height - kTopOfBand)
         return static_cast<int>(k);
     }
     return -1;
@@ -445,15 +452,12 @@ class Reader {
         const auto it = grid_.find(key(cx, cy));
         if (it == grid_.end()) continue;
         for (const int i : it->second)
-          if (avail_[i] && keep(i) && fp.contains(f_.pts[i].p.head<2>(), grow_by + f_.pts[i].spacing))
-            out.push_back(i);
+          if (avail_[i] && keep(i) && fp.contains(f_.pts[i].p.head<2>(), grow_by + f_.pts[i].spacing)) out.push_back(i);
       }
     return out;
   }
   static int cell(float x) { return static_cast<int>(std::floor(x / kCell)); }
-  static long long key(int cx, int cy) {
-    return (static_cast<long long>(cx) << 32) ^ static_cast<unsigned int>(cy);
-  }
+  static long long key(int cx, int cy) { return (static_cast<long long>(cx) << 32) ^ static_cast<unsigned int>(cy); }
 
   // ---- one pile -------------------------------------------------------------------------------
   void readPile(const std::vector<int>& pile) {
@@ -486,17 +490,14 @@ class Reader {
 
   // Region growing over available points that pass `keep`, from `seeds`.
   template <typename Keep>
-  std::vector<int> grow(const std::vector<int>& seeds, Keep&& keep,
-                        const std::vector<char>* taken = nullptr, bool colour = false,
-                        bool skipped_too = false) const {
+  std::vector<int> grow(const std::vector<int>& seeds, Keep&& keep, const std::vector<char>* taken = nullptr,
+                        bool colour = false, bool skipped_too = false) const {
     std::vector<int> out;
     std::vector<char>& mark = mark_;
     mark.assign(f_.pts.size(), 0);
     std::queue<int> todo;
     for (const int s : seeds) {
-      if (!avail_[s] || (skip_[s] && !skipped_too) || mark[s] || (taken && (*taken)[s]) ||
-          !keep(s))
-        continue;
+      if (!avail_[s] || (skip_[s] && !skipped_too) || mark[s] || (taken && (*taken)[s]) || !keep(s)) continue;
       mark[s] = 1;
       todo.push(s);
     }
@@ -505,12 +506,9 @@ class Reader {
       todo.pop();
       out.push_back(i);
       f_.forNeighbours(i, [&](int j) {
-        if (mark[j] || !avail_[j] || (skip_[j] && !skipped_too) || (taken && (*taken)[j]) ||
-            !keep(j))
-          return;
+        if (mark[j] || !avail_[j] || (skip_[j] && !skipped_too) || (taken && (*taken)[j]) || !keep(j)) return;
         if (colour && color_ > 0 &&
-            chromaDistance(f_.pts[i].chroma, f_.pts[i].brightness, f_.pts[j].chroma,
-                           f_.pts[j].brightness) > color_)
+            chromaDistance(f_.pts[i].chroma, f_.pts[i].brightness, f_.pts[j].chroma, f_.pts[j].brightness) > color_)
           return;
         if (concave(i, j)) return;
         mark[j] = 1;
@@ -541,8 +539,7 @@ class Reader {
     // The prior picks among tops that fit about equally well.
     if (!expected.empty()) {
       for (std::size_t k = 1; k < tops.size(); ++k)
-        if (tops[k].model == expected.back() &&
-            tops[k].place.err <= tops.front().place.err + kPriorMargin)
+        if (tops[k].model == expected.back() && tops[k].place.err <= tops.front().place.err + kPriorMargin)
           std::swap(tops[0], tops[k]);
     }
     for (const TopFit& t : tops) {
@@ -585,8 +582,8 @@ class Reader {
   std::vector<TopFit> fitTops(const std::vector<int>& region, float top) const {
     std::vector<TopFit> out;
     std::vector<cv::Point2f> xy, crest_xy;
-    std::vector<int> crest;       // the highest points: a whole flat top, or a ridge line
-    std::vector<float> tilts;     // how far the normals below the crest lean from up
+    std::vector<int> crest;    // the highest points: a whole flat top, or a ridge line
+    std::vector<float> tilts;  // how far the normals below the crest lean from up
     float spacing = 0;
     for (const int i : region) {
       const Pt& q = f_.pts[i];
@@ -608,8 +605,8 @@ class Reader {
       tilt = tilts[tilts.size() / 2];
     }
     // A ridge: a crest no wider than a few pixels, with slopes (not walls) under it.
-    const bool ridge = crest_width <= std::max(0.015f, 3.0f * spacing) && tilts.size() >= 4 &&
-                       tilt > 0.5f && tilt < 1.2f;
+    const bool ridge =
+        crest_width <= std::max(0.015f, 3.0f * spacing) && tilts.size() >= 4 && tilt > 0.5f && tilt < 1.2f;
     const cv::RotatedRect rect = cv::minAreaRect(xy);
     for (std::size_t k = 0; k < models_.size(); ++k) {
       const ObjectModel& m = models_[k];
@@ -637,8 +634,7 @@ class Reader {
             fit.place.seen_v = sv;
           }
         }
-        fit.seen = "its top, " + cm(fit.place.seen_u) + " x " + cm(fit.place.seen_v) + " cm at " +
-                   cm(top) + " cm,";
+        fit.seen = "its top, " + cm(fit.place.seen_u) + " x " + cm(fit.place.seen_v) + " cm at " + cm(top) + " cm,";
       } else {
         if (!ridge || crest.size() < 2) continue;
         // The ridge runs along the model's y; the roof's centre is under it.
@@ -673,20 +669,18 @@ class Reader {
       if (fit.place.err > footprint_tol_) continue;
       // What the camera would see of the whole object must be there (a rim at a contact is a
       // thin crest too, with nothing of a roof under it).
-      const float seen_past = contradiction(fit.place.fp, std::max(0.0f, top - m.sz), top, false,
-                                            m.gable);
+      const float seen_past = contradiction(fit.place.fp, std::max(0.0f, top - m.sz), top, false, m.gable);
       fit.place.err = std::max(fit.place.err, seen_past);
       if (fit.place.err <= footprint_tol_) out.push_back(fit);
     }
-    std::sort(out.begin(), out.end(),
-              [](const TopFit& a, const TopFit& b) { return a.place.err < b.place.err; });
+    std::sort(out.begin(), out.end(), [](const TopFit& a, const TopFit& b) { return a.place.err < b.place.err; });
     return out;
   }
 
   // Extents of the points along u and v, the few outermost on each side left out (1 %: a
   // stray pixel of a neighbour must not widen an object).
-  void extents(const std::vector<int>& ids, const Eigen::Vector2f& u, const Eigen::Vector2f& v,
-               float* a0, float* a1, float* b0, float* b1) const {
+  void extents(const std::vector<int>& ids, const Eigen::Vector2f& u, const Eigen::Vector2f& v, float* a0, float* a1,
+               float* b0, float* b1) const {
     std::vector<float>& a = scratch_a_;
     std::vector<float>& b = scratch_b_;
     a.clear();
@@ -737,9 +731,7 @@ class Reader {
   }
 
   // Height slack of a stack of n objects (each contact adds a little).
-  float tolerance(std::size_t n) const {
-    return height_tol_ * (1.0f + 0.25f * static_cast<float>(n > 0 ? n - 1 : 0));
-  }
+  float tolerance(std::size_t n) const { return height_tol_ * (1.0f + 0.25f * static_cast<float>(n > 0 ? n - 1 : 0)); }
 
   // How well the points under `object` fit a stack of `models` (bottom first).
   Reading evaluate(const std::vector<int>& models, const Layer& object) {
@@ -747,7 +739,7 @@ class Reader {
     r.models = models;
     float total = 0;
     for (const int k : models) total += models_[k].sz;
-    const float scale = object.bottom / total;   // spreads the height mismatch over the layers
+    const float scale = object.bottom / total;  // spreads the height mismatch over the layers
     std::vector<float> z(models.size() + 1, 0.0f);
     for (std::size_t j = 0; j < models.size(); ++j) z[j + 1] = z[j] + models_[models[j]].sz * scale;
     std::vector<char> taken(f_.pts.size(), 0);
@@ -791,9 +783,11 @@ class Reader {
         }
       }
       if (std::getenv("IROPRO_PILE_DEBUG"))
-        std::fprintf(stderr, "  layer %d %s band %.3f-%.3f seeds %zu region %zu seen %.3f x %.3f err %.4f hidden %d c %.3f %.3f yaw %.2f\n",
-                     j, m.name.c_str(), lo, hi, seeds.size(), region.size(), place.seen_u, place.seen_v,
-                     place.err, place.hidden, place.fp.c.x(), place.fp.c.y(), place.fp.yaw);
+        std::fprintf(stderr,
+                     "  layer %d %s band %.3f-%.3f seeds %zu region %zu seen %.3f x %.3f err %.4f hidden %d c %.3f "
+                     "%.3f yaw %.2f\n",
+                     j, m.name.c_str(), lo, hi, seeds.size(), region.size(), place.seen_u, place.seen_v, place.err,
+                     place.hidden, place.fp.c.x(), place.fp.c.y(), place.fp.yaw);
       if (std::getenv("IROPRO_LOOK_DEBUG")) contradiction(place.fp, lo, hi, true);
       if (std::getenv("IROPRO_PILE_DUMP")) {
         static int dump = 0;
@@ -802,7 +796,8 @@ class Reader {
         FILE* fd = std::fopen(name, "w");
         for (const int i : region)
           std::fprintf(fd, "%f %f %f %f %f %f %d %d %d\n", f_.pts[i].p.x(), f_.pts[i].p.y(), f_.pts[i].h,
-                       f_.pts[i].n.x(), f_.pts[i].n.y(), f_.pts[i].n.z(), f_.pts[i].horizontal, f_.pts[i].u, f_.pts[i].v);
+                       f_.pts[i].n.x(), f_.pts[i].n.y(), f_.pts[i].n.z(), f_.pts[i].horizontal, f_.pts[i].u,
+                       f_.pts[i].v);
         std::fclose(fd);
       }
       Layer& layer = r.layers[j];
@@ -817,14 +812,13 @@ class Reader {
       const float carried = overlapFraction(place.fp, above);
       if (carried < 0.25f) {
         layer.err += footprint_tol_;
-        if (r.why_not.empty())
-          r.why_not = "a " + m.name + " there would not carry what stands on it";
+        if (r.why_not.empty()) r.why_not = "a " + m.name + " there would not carry what stands on it";
       }
       if (layer.err > footprint_tol_) {
         r.valid = false;
         if (r.why_not.empty())
-          r.why_not = "the faces seen between " + cm(lo) + " and " + cm(hi) + " cm (" +
-                      cm(place.seen_u) + " x " + cm(place.seen_v) + " cm) do not fit a " + m.name;
+          r.why_not = "the faces seen between " + cm(lo) + " and " + cm(hi) + " cm (" + cm(place.seen_u) + " x " +
+                      cm(place.seen_v) + " cm) do not fit a " + m.name;
       }
       for (const int i : region)
         if (place.fp.contains(f_.pts[i].p.head<2>(), kOwnGrow + f_.pts[i].spacing)) {
@@ -842,8 +836,8 @@ class Reader {
   // (or outline, or of the object it carries), the extents seen along it, and where the points
   // show less than the model, the placement whose surfaces the camera would see (not see past)
   // where it shows them.
-  Placement placeModel(const std::vector<int>& region, const ObjectModel& m,
-                       const Footprint& above, float lo, float hi) const {
+  Placement placeModel(const std::vector<int>& region, const ObjectModel& m, const Footprint& above, float lo,
+                       float hi) const {
     Placement best;
     if (region.size() < 3) {
       best.hidden = true;
@@ -912,8 +906,7 @@ class Reader {
   // How much of a box placed at fp between heights lo and hi the camera would have seen where
   // it sees past it, as metres of error: the fraction of its visible surface points that are
   // contradicted, times kContradictionScale. 0 when the camera model is unknown.
-  float contradiction(const Footprint& fp, float lo, float hi, bool verbose = false,
-                      bool gable = false) const {
+  float contradiction(const Footprint& fp, float lo, float hi, bool verbose = false, bool gable = false) const {
     if (!f_.canProject()) return 0.0f;
     const Eigen::Vector3f up = table_.normal;
     auto at = [&](float du, float dv, float h) {
@@ -930,7 +923,7 @@ class Reader {
       if (dbg) std::fprintf(stderr, "    look %.3f %.3f %.3f -> %d\n", x.x(), x.y(), x.z(), r);
     };
     constexpr int kGrid = 4;
-    const float inset = 0.7f;   // of each side: samples keep off the edges, where pixels mix
+    const float inset = 0.7f;  // of each side: samples keep off the edges, where pixels mix
     // A gable's walls end at the eaves; its two slopes rise from there to the ridge (along v).
     const float eave = gable ? lo + kEave * (hi - lo) : hi;
     for (int i = 0; i < kGrid; ++i)
@@ -946,13 +939,12 @@ class Reader {
     const float hs[3] = {lo + 0.2f * (eave - lo), lo + 0.5f * (eave - lo), lo + 0.8f * (eave - lo)};
     for (int wall = 0; wall < 4; ++wall) {
       const float sign = wall < 2 ? 1.0f : -1.0f;
-      const bool across_u = wall % 2 == 0;   // the wall's normal is +-u
+      const bool across_u = wall % 2 == 0;  // the wall's normal is +-u
       const Eigen::Vector2f n = (across_u ? fp.u() : fp.v()) * sign;
       const float half = 0.5f * (across_u ? fp.sx : fp.sy);
       // Walls seen at a grazing angle (or not at all) prove nothing: a pixel off and the camera
       // sees past them.
-      const Eigen::Vector3f mid = at(across_u ? sign * half : 0.0f, across_u ? 0.0f : sign * half,
-                                     0.5f * (lo + eave));
+      const Eigen::Vector3f mid = at(across_u ? sign * half : 0.0f, across_u ? 0.0f : sign * half, 0.5f * (lo + eave));
       const Eigen::Vector3f ray = (f_.viewpoint() - mid).normalized();
       if (Eigen::Vector3f(n.x(), n.y(), 0.0f).dot(ray) < kGrazing) continue;
       const float width = across_u ? fp.sy : fp.sx;
@@ -989,8 +981,7 @@ class Reader {
 
   // The best reading, the prior choosing among the nearly equal; what the prior says goes into
   // `note`.
-  Reading choose(std::vector<Reading>& readings, const std::vector<int>& expected,
-                 std::string* note) const {
+  Reading choose(std::vector<Reading>& readings, const std::vector<int>& expected, std::string* note) const {
     Reading none;
     std::sort(readings.begin(), readings.end(), [](const Reading& a, const Reading& b) {
       if (a.valid != b.valid) return a.valid;
@@ -1019,8 +1010,7 @@ class Reader {
 
   std::string names(const std::vector<int>& models) const {
     std::string out;
-    for (std::size_t k = 0; k < models.size(); ++k)
-      out += (k ? ", " : "") + models_[models[k]].name;
+    for (std::size_t k = 0; k < models.size(); ++k) out += (k ? ", " : "") + models_[models[k]].name;
     return out.empty() ? "nothing" : out;
   }
 
@@ -1041,14 +1031,13 @@ class Reader {
   }
 
   // ---- results ------------------------------------------------------------------------------
-  void emit(Layer& object, const std::string& seen, Reading& reading, float bottom,
-            const std::string& prior_note, const std::vector<int>& expected) {
+  void emit(Layer& object, const std::string& seen, Reading& reading, float bottom, const std::string& prior_note,
+            const std::vector<int>& expected) {
     (void)expected;
     const ObjectModel& m = models_[object.model];
     for (const auto& l : reading.layers)
       for (const int i : l.pts) avail_[i] = 0;
-    std::string text = m.name + ": " + seen + " fits a " + m.name + " within " + cm(object.err) +
-                       " cm";
+    std::string text = m.name + ": " + seen + " fits a " + m.name + " within " + cm(object.err) + " cm";
     const bool carried = reading.valid;
     int below = -1;
     if (carried) {
@@ -1063,9 +1052,8 @@ class Reader {
                   models_[j + 1 < reading.layers.size() ? reading.layers[j + 1].model : object.model].name +
                   " above it is a " + lm.name + "'s height";
         } else {
-          note += "the faces seen from " + cm(l.bottom) + " to " + cm(l.top) + " cm (" +
-                  cm(l.seen_u) + " x " + cm(l.seen_v) + " cm) fit a " + lm.name + " within " +
-                  cm(l.err) + " cm";
+          note += "the faces seen from " + cm(l.bottom) + " to " + cm(l.top) + " cm (" + cm(l.seen_u) + " x " +
+                  cm(l.seen_v) + " cm) fit a " + lm.name + " within " + cm(l.err) + " cm";
         }
         note += " (stack " + stack + ")";
         if (j == 0) note += prior_note;
@@ -1119,9 +1107,9 @@ class Reader {
   const std::vector<ExpectedObject>* prior_;
   const TableModel& table_;
   float min_height_;
-  std::vector<char> avail_;   // not claimed by an object read
-  std::vector<char> skip_;    // examined, and no model explains it from its top
-  std::unordered_map<long long, std::vector<int>> grid_;   // 2 cm cells of the points
+  std::vector<char> avail_;                               // not claimed by an object read
+  std::vector<char> skip_;                                // examined, and no model explains it from its top
+  std::unordered_map<long long, std::vector<int>> grid_;  // 2 cm cells of the points
   mutable std::vector<char> mark_;
   mutable std::vector<float> scratch_a_, scratch_b_;
   const std::vector<int>* pile_ = nullptr;
@@ -1130,16 +1118,14 @@ class Reader {
 }  // namespace
 
 std::vector<DetectedObject> PileInterpreter::interpret(const Cloud& cloud, const pcl::Indices& points,
-                                                       const TableModel& table,
-                                                       const Eigen::Vector3f& viewpoint,
+                                                       const TableModel& table, const Eigen::Vector3f& viewpoint,
                                                        pcl::Indices* unexplained) const {
   if (models_.empty() || !cloud.isOrganized() || points.empty()) {
     if (unexplained) *unexplained = points;
     return {};
   }
   const Frame frame(cloud, points, table, viewpoint, connect_, connect_pixels_);
-  Reader reader(frame, models_, height_tol_, footprint_tol_, color_threshold_, min_points_, snap_,
-                prior_, table);
+  Reader reader(frame, models_, height_tol_, footprint_tol_, color_threshold_, min_points_, snap_, prior_, table);
   reader.run();
   if (unexplained) {
     unexplained->clear();

@@ -5,8 +5,7 @@
 namespace iropro {
 namespace perception {
 
-SegmentationResult toMessage(const SegmentationOutput& out, const std::string& frame,
-                             const ros::Time& stamp) {
+SegmentationResult toMessage(const SegmentationOutput& out, const std::string& frame, const ros::Time& stamp) {
   SegmentationResult msg;
   msg.header.frame_id = frame;
   msg.header.stamp = stamp;
@@ -14,8 +13,8 @@ SegmentationResult toMessage(const SegmentationOutput& out, const std::string& f
   msg.message = out.message;
   msg.seconds = out.seconds;
   if (out.has_table) {
-    msg.table = makeLandmark("table", Landmark::KIND_POSITION, "position", out.table.extent, frame,
-                             0.6f, 0.6f, 0.6f, static_cast<std::uint32_t>(out.table.inlier_count));
+    msg.table = makeLandmark("table", Landmark::KIND_POSITION, "position", out.table.extent, frame, 0.6f, 0.6f, 0.6f,
+                             static_cast<std::uint32_t>(out.table.inlier_count));
   } else {
     msg.table.name = "table";
     msg.table.kind = Landmark::KIND_POSITION;
@@ -26,10 +25,9 @@ SegmentationResult toMessage(const SegmentationOutput& out, const std::string& f
   msg.table.pose.header.stamp = stamp;
   for (std::size_t k = 0; k < out.objects.size(); ++k) {
     const DetectedObject& o = out.objects[k];
-    Landmark lm = makeLandmark("obj" + std::to_string(k + 1), Landmark::KIND_OBJECT,
-                               o.type.empty() ? "unknown" : o.type,
-                               o.box, frame, o.r, o.g, o.b,
-                               static_cast<std::uint32_t>(o.indices.size()));
+    Landmark lm =
+        makeLandmark("obj" + std::to_string(k + 1), Landmark::KIND_OBJECT, o.type.empty() ? "unknown" : o.type, o.box,
+                     frame, o.r, o.g, o.b, static_cast<std::uint32_t>(o.indices.size()));
     lm.pose.header.stamp = stamp;
     msg.objects.push_back(lm);
     msg.supported_by.push_back(o.supported_by);
@@ -78,16 +76,16 @@ visualization_msgs::MarkerArray toMarkers(const SegmentationResult& result) {
     box.color.a = 0.7f;
     array.markers.push_back(box);
 
-    visualization_msgs::Marker label = base("labels", static_cast<int>(k),
-                                            visualization_msgs::Marker::TEXT_VIEW_FACING);
+    visualization_msgs::Marker label =
+        base("labels", static_cast<int>(k), visualization_msgs::Marker::TEXT_VIEW_FACING);
     label.pose.position = o.pose.pose.position;
     label.pose.position.z += 0.5 * o.size.z + 0.03;
     label.scale.z = 0.03;
     label.color.r = label.color.g = label.color.b = 1.0f;
     label.color.a = 1.0f;
     char text[96];
-    std::snprintf(text, sizeof(text), "%s %.1fx%.1fx%.1f cm", o.name.c_str(), o.size.x * 100,
-                  o.size.y * 100, o.size.z * 100);
+    std::snprintf(text, sizeof(text), "%s %.1fx%.1fx%.1f cm", o.name.c_str(), o.size.x * 100, o.size.y * 100,
+                  o.size.z * 100);
     label.text = text;
     array.markers.push_back(label);
   }

@@ -19,9 +19,9 @@
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
+#include <yaml-cpp/yaml.h>
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "iropro/perception/labelled_objects.h"
 #include "iropro/perception/params_file.h"

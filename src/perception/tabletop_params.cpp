@@ -87,16 +87,12 @@ const std::vector<ParamInfo>& tabletopParamList() {
           "gap between a top and the bottom resting on it, metres"),
       boolean("support_grow_hidden", &P::support_grow_hidden,
               "a supporter seen as a sliver reaches under what it carries"),
-      text("object_models", &P::object_models,
-           "known object types 'name sx sy sz [box|gable]; ...' ('' = none)"),
-      dbl("model_height_tolerance", &P::model_height_tolerance,
-          "a stack's heights against its pile's, metres"),
-      dbl("model_footprint_tolerance", &P::model_footprint_tolerance,
-          "faces seen against a type's sides, metres"),
+      text("object_models", &P::object_models, "known object types 'name sx sy sz [box|gable]; ...' ('' = none)"),
+      dbl("model_height_tolerance", &P::model_height_tolerance, "a stack's heights against its pile's, metres"),
+      dbl("model_footprint_tolerance", &P::model_footprint_tolerance, "faces seen against a type's sides, metres"),
       dbl("model_connect_distance", &P::model_connect_distance,
           "neighbouring pixels farther apart (plus the pixel term) are not one surface, metres"),
-      dbl("model_connect_pixels", &P::model_connect_pixels,
-          "pixel spacings added to model_connect_distance"),
+      dbl("model_connect_pixels", &P::model_connect_pixels, "pixel spacings added to model_connect_distance"),
   };
   return list;
 }
@@ -173,8 +169,7 @@ bool validateTabletopParams(const TabletopParams& p, std::string* error) {
       positive("cluster_tolerance", p.cluster_tolerance) && atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
       atLeast("k_factor", p.k_factor, 0) && atLeast("min_segment_patches", p.min_segment_patches, 0) &&
       atLeast("box_trim_fraction", p.box_trim_fraction, 0) && atLeast("reference_width", p.reference_width, 0) &&
-      positive("patch_cell_size", p.patch_cell_size) &&
-      positive("model_height_tolerance", p.model_height_tolerance) &&
+      positive("patch_cell_size", p.patch_cell_size) && positive("model_height_tolerance", p.model_height_tolerance) &&
       positive("model_footprint_tolerance", p.model_footprint_tolerance) &&
       positive("model_connect_distance", p.model_connect_distance) &&
       atLeast("model_connect_pixels", p.model_connect_pixels, 0) &&

@@ -184,16 +184,15 @@ class TabletopSegmentationNode {
   }
 
   // The request's expected objects (the robot's world model) in the target frame.
-  bool expectedObjects(const std::vector<Landmark>& in, std::vector<ExpectedObject>* out,
-                       std::string* why) {
+  bool expectedObjects(const std::vector<Landmark>& in, std::vector<ExpectedObject>* out, std::string* why) {
     for (const auto& lm : in) {
       if (lm.kind != Landmark::KIND_OBJECT) continue;
       Eigen::Isometry3d to_target = Eigen::Isometry3d::Identity();
       const std::string& frame = lm.pose.header.frame_id;
       if (!frame.empty() && frame != target_frame_) {
         try {
-          to_target = tf2::transformToEigen(tf_buffer_.lookupTransform(
-              target_frame_, frame, ros::Time(0), ros::Duration(tf_timeout_)));
+          to_target = tf2::transformToEigen(
+              tf_buffer_.lookupTransform(target_frame_, frame, ros::Time(0), ros::Duration(tf_timeout_)));
         } catch (const tf2::TransformException& e) {
           *why = "cannot transform expected object '" + lm.name + "' from '" + frame + "': " + e.what();
           return false;
@@ -205,9 +204,8 @@ class TabletopSegmentationNode {
         *why = "expected object '" + lm.name + "' has no orientation";
         return false;
       }
-      const Eigen::Vector3d c = to_target * Eigen::Vector3d(lm.pose.pose.position.x,
-                                                            lm.pose.pose.position.y,
-                                                            lm.pose.pose.position.z);
+      const Eigen::Vector3d c =
+          to_target * Eigen::Vector3d(lm.pose.pose.position.x, lm.pose.pose.position.y, lm.pose.pose.position.z);
       const Eigen::Vector3d x = to_target.linear() * (rot.normalized() * Eigen::Vector3d::UnitX());
       ExpectedObject e;
       e.name = lm.name;
@@ -224,8 +222,7 @@ class TabletopSegmentationNode {
     return true;
   }
 
-  SegmentationResult process(const sensor_msgs::PointCloud2& msg,
-                             const std::vector<ExpectedObject>* prior = nullptr) {
+  SegmentationResult process(const sensor_msgs::PointCloud2& msg, const std::vector<ExpectedObject>* prior = nullptr) {
     std::lock_guard<std::mutex> lock(process_mutex_);
     SegmentationOutput out;
     auto fail = [&](Status status, const std::string& why) {

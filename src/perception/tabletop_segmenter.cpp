@@ -78,8 +78,7 @@ void TabletopSegmenter::setParams(const TabletopParams& params) {
   parseObjectModels(params.object_models, &models_, &error);
 }
 
-SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
-                                              bool has_color,
+SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base, bool has_color,
                                               const std::vector<ExpectedObject>* prior) const {
   // Point counts, the patch size and the range term of the neighbour distance are set for a
   // frame `reference_width` wide; an organized cloud of another size (a 320x240 simulated
@@ -178,8 +177,7 @@ SegmentationOutput TabletopSegmenter::segment(Cloud& cloud, const Eigen::Isometr
     piles.setModels(models_);
     piles.setHeightTolerance(static_cast<float>(p.model_height_tolerance));
     piles.setFootprintTolerance(static_cast<float>(p.model_footprint_tolerance));
-    piles.setConnectDistance(static_cast<float>(p.model_connect_distance),
-                             static_cast<float>(p.model_connect_pixels));
+    piles.setConnectDistance(static_cast<float>(p.model_connect_distance), static_cast<float>(p.model_connect_pixels));
     piles.setColorThreshold(has_color ? static_cast<float>(p.color_threshold) : 0.0f);
     piles.setMinPoints(static_cast<std::size_t>(p.cluster_min_points));
     piles.setTableSnapHeight(static_cast<float>(p.table_snap_height));

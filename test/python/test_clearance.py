@@ -88,8 +88,8 @@ def test_a_motion_that_would_sweep_through_a_tower_goes_over_it():
     arms = RecordingArms(start=[0.85, 0.25, top - 0.03, 0, 0, 0, 0])
     ex = _executor(kin, arms)
     approach = tool_above(k, 0.10)
-    kf = Keyframe("left", KEYFRAME_POSE, "k", *geometry.relative(geometry.landmark_frame(k),
-                                                                   approach))
+    rel = geometry.relative(geometry.landmark_frame(k), approach)
+    kf = Keyframe("left", KEYFRAME_POSE, "k", *rel)
     action = ActionModel("reach", keyframes=[kf], arm="left")
     model = MentalModel(state)
     motions = ex.plan_step(action, {}, model.copy(), {}, [])
@@ -148,8 +148,8 @@ def test_no_way_over_within_reach_goes_straight_with_a_note():
     arms = RecordingArms(start=[0.85, 0.25, top - 0.03, 0, 0, 0, 0])
     ex = _executor(kin, arms)
     approach = tool_above(k, 0.10)
-    kf = Keyframe("left", KEYFRAME_POSE, "k", *geometry.relative(geometry.landmark_frame(k),
-                                                                   approach))
+    rel = geometry.relative(geometry.landmark_frame(k), approach)
+    kf = Keyframe("left", KEYFRAME_POSE, "k", *rel)
     motions = ex.plan_step(ActionModel("reach", keyframes=[kf], arm="left"), {},
                            MentalModel(WorldState(tower + [k])), {}, [])
     assert len(motions) == 1

@@ -35,8 +35,7 @@ struct ObjectModel {
 // "cube 0.066 0.066 0.05 box; base 0.04 0.11 0.04 box; roof 0.04 0.067 0.05 gable"
 // (";"-separated; the shape word is optional, box by default). An empty text is no models.
 // False with a message naming the entry on bad input.
-bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models,
-                       std::string* error);
+bool parseObjectModels(const std::string& text, std::vector<ObjectModel>* models, std::string* error);
 
 // An object the robot expects, with its type and box in base (the prior).
 struct ExpectedObject {
@@ -70,9 +69,8 @@ class PileInterpreter {
   // Objects read from the piles of `points` (base-frame, organized `cloud`): typed boxes of
   // their models' size, `supported_by` within the returned list, a note each saying why.
   // Points of piles (or parts) that no model explains go to `unexplained`.
-  std::vector<DetectedObject> interpret(const Cloud& cloud, const pcl::Indices& points,
-                                        const TableModel& table, const Eigen::Vector3f& viewpoint,
-                                        pcl::Indices* unexplained) const;
+  std::vector<DetectedObject> interpret(const Cloud& cloud, const pcl::Indices& points, const TableModel& table,
+                                        const Eigen::Vector3f& viewpoint, pcl::Indices* unexplained) const;
 
   // Why a box of the generic grouping is no known type: "9.5 x 4.0 x 4.0 cm: fits no type
   // (nearest: base 4.0 x 11.0 x 4.0 cm, 1.5 cm off)".

@@ -51,8 +51,8 @@ struct TabletopParams {
   bool smoothness_check = false;
   double smoothness_threshold = 0.1;
   bool sanity_check = false;
-  int k_factor = 0;                // PCL LCCP only
-  bool use_pcl_lccp = false;       // PCL's LCCPSegmentation instead of the same criteria inline
+  int k_factor = 0;           // PCL LCCP only
+  bool use_pcl_lccp = false;  // PCL's LCCPSegmentation instead of the same criteria inline
   int min_segment_patches = 2;
   // Chromaticity difference that separates touching patches (0 = colour unused): the work
   // cell's blocks are plain red, blue and green; printed boxes would fall apart with it.
@@ -82,8 +82,7 @@ struct TabletopParams {
   bool support_grow_hidden = true;
   // Known object types (PileInterpreter): "name sx sy sz [box|gable]; ...", the work cell's
   // (config/workcell.yaml object_types) by default; "" reads every cluster as an unknown box.
-  std::string object_models =
-      "cube 0.066 0.066 0.05 box; base 0.04 0.11 0.04 box; roof 0.04 0.067 0.05 gable";
+  std::string object_models = "cube 0.066 0.066 0.05 box; base 0.04 0.11 0.04 box; roof 0.04 0.067 0.05 gable";
   double model_height_tolerance = 0.008;
   double model_footprint_tolerance = 0.012;
   double model_connect_distance = 0.004;
@@ -104,8 +103,7 @@ struct ParamInfo {
 const std::vector<ParamInfo>& tabletopParamList();
 // Sets one parameter from text ("0.02", "true", "convex"). False with a message saying what is
 // wrong with which name on bad input.
-bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value,
-                      std::string* error);
+bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value, std::string* error);
 // Checks ranges and relations (min < max, known clustering); the message names the parameter.
 bool validateTabletopParams(const TabletopParams& params, std::string* error);
 
@@ -120,8 +118,7 @@ class TabletopSegmenter {
   // is not duplicated), then segments it. cloud.sensor_origin_ (cloud frame) is the viewpoint.
   // `prior`: the objects the robot expects (in base), a prior the points confirm or refute
   // (PileInterpreter); null or empty for none.
-  SegmentationOutput segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base,
-                             bool has_color = true,
+  SegmentationOutput segment(Cloud& cloud, const Eigen::Isometry3f& cloud_to_base, bool has_color = true,
                              const std::vector<ExpectedObject>* prior = nullptr) const;
 
  private:

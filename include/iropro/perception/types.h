@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include <Eigen/Core>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/types.h>
+#include <Eigen/Core>
 
 #include "iropro/common/landmark.h"
 
@@ -48,20 +48,18 @@ struct TableModel {
 
   float heightOf(const Eigen::Vector3f& p) const { return normal.dot(p) + offset; }
   // Height of the table surface (base z) below an x-y location.
-  float surfaceZ(float x, float y) const {
-    return -(normal.x() * x + normal.y() * y + offset) / normal.z();
-  }
+  float surfaceZ(float x, float y) const { return -(normal.x() * x + normal.y() * y + offset) / normal.z(); }
 };
 
 // One object on the table, in the base frame.
 struct DetectedObject {
-  UprightBox box;                // centre, extents (x, y about its yaw; z = own height), yaw
-  float top_height = 0.0f;       // its top above the table surface
-  float bottom_height = 0.0f;    // its bottom above the table (0 unless it rests on another object)
-  int supported_by = -1;         // index of the object it rests on, -1 for the table
+  UprightBox box;              // centre, extents (x, y about its yaw; z = own height), yaw
+  float top_height = 0.0f;     // its top above the table surface
+  float bottom_height = 0.0f;  // its bottom above the table (0 unless it rests on another object)
+  int supported_by = -1;       // index of the object it rests on, -1 for the table
   bool has_color = false;
   float r = 0.5f, g = 0.5f, b = 0.5f;  // mean colour, 0..1
-  pcl::Indices indices;          // its points, as indices into the segmented cloud
+  pcl::Indices indices;                // its points, as indices into the segmented cloud
   // With object models (PileInterpreter): the model's name, or "unknown"; empty without them.
   // A typed object's box is the model's, placed on what was seen; `note` says why.
   std::string type;
@@ -77,10 +75,10 @@ struct SegmentationOutput {
   std::string message;
   bool has_table = false;
   TableModel table;
-  pcl::Indices table_indices;    // the table plane's points (for pictures and debugging)
+  pcl::Indices table_indices;  // the table plane's points (for pictures and debugging)
   std::vector<DetectedObject> objects;
-  double seconds = 0.0;       // wall clock
-  double cpu_seconds = 0.0;   // this thread's CPU time: what a shared machine cannot inflate
+  double seconds = 0.0;      // wall clock
+  double cpu_seconds = 0.0;  // this thread's CPU time: what a shared machine cannot inflate
   StageTimes stages;
 };
 
