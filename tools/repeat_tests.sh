@@ -24,7 +24,10 @@ source "$ROOT/tools/env.sh"
 RESULTS="$IROPRO_WS/build/test_results"
 OUT="${IROPRO_REPEAT_DIR:-$(mktemp -d /tmp/iropro-repeat.XXXXXX)}"
 mkdir -p "$OUT"
-if [ -n "$PATTERN" ] && ! (cd "$IROPRO_WS/build" && ctest -N -R "$PATTERN" | grep -q "Test *#"); then
+# the list first, then grep (grep -q stops reading early; under pipefail ctest's SIGPIPE made the
+# test fail now and then although the pattern matched)
+if [ -n "$PATTERN" ] && ! (cd "$IROPRO_WS/build" && ctest -N -R "$PATTERN") 2>/dev/null \
+    | grep "Test *#" >/dev/null; then
   echo "repeat_tests: no registered test matches '$PATTERN' (see ctest -N in $IROPRO_WS/build)" >&2
   exit 2
 fi
