@@ -35,6 +35,8 @@ constexpr int kMaxLayers = 4;                 // objects under a pile's top obje
 constexpr int kMaxColumns = 64;               // tops tried in one pile, at most
 constexpr float kEave = 0.5f;                 // a gable's walls: this part of its height
 constexpr float kGrazing = 0.25f;             // a wall seen at a smaller cosine tells nothing
+constexpr float kWallEnd = 0.01f;              // wall samples keep this far from a wall's ends
+constexpr float kWallStep = 0.015f;            // and lie at most this far apart along it
 constexpr float kCell = 0.02f;                // grid cell for finding points in a footprint
 constexpr float kContradictionScale = 0.04f;  // all of a placement's surface contradicted: 4 cm
 
@@ -947,10 +949,14 @@ class Reader {
       const Eigen::Vector3f mid = at(across_u ? sign * half : 0.0f, across_u ? 0.0f : sign * half, 0.5f * (lo + eave));
       const Eigen::Vector3f ray = (f_.viewpoint() - mid).normalized();
       if (Eigen::Vector3f(n.x(), n.y(), 0.0f).dot(ray) < kGrazing) continue;
+      // Columns along the whole wall, up to a centimetre from its ends: a long wall (a base's
+      // 11 cm) placed over the 6.6 cm a cube's wall shows must be caught where it runs on.
       const float width = across_u ? fp.sy : fp.sx;
-      for (int i = 0; i < kGrid; ++i)
+      const float reach = std::max(0.0f, 0.5f * width - kWallEnd);
+      const int columns = std::max(kGrid, static_cast<int>(std::ceil(2.0f * reach / kWallStep)) + 1);
+      for (int i = 0; i < columns; ++i)
         for (const float h : hs) {
-          const float t = inset * width * ((i + 0.5f) / kGrid - 0.5f);
+          const float t = -reach + 2.0f * reach * static_cast<float>(i) / static_cast<float>(columns - 1);
           const float du = across_u ? sign * half : t, dv = across_u ? t : sign * half;
           test(at(du, dv, h));
         }
