@@ -105,25 +105,36 @@ class ArmChain:
             raise ValueError(f"{urdf_path}: the chain to {tool_link} has joints {names}, "
                              f"expected {list(joint_names)}")
         self._tool = fixed
+        self._before_R = np.array([m[:3, :3] for m in self._before])
+        self._before_t = np.array([m[:3, 3] for m in self._before])
 
     def frames(self, q: np.ndarray):
         """(tool rotations B x 3 x 3, tool positions B x 3, joint origins B x 7 x 3, joint z axes
         B x 7 x 3)."""
-        q = np.asarray(q, dtype=float).reshape(-1, len(self._before))
+        n = len(self._before)
+        q = np.asarray(q, dtype=float).reshape(-1, n)
         b = q.shape[0]
-        R = np.broadcast_to(np.eye(3), (b, 3, 3))
-        t = np.zeros((b, 3))
-        origins = np.empty((b, len(self._before), 3))
-        axes = np.empty_like(origins)
-        c, s = np.cos(q), np.sin(q)
-        for k, before in enumerate(self._before):
-            t = t + R @ before[:3, 3]
-            R = R @ before[:3, :3]
+        # Per joint its fixed transform's rotation times the turn about z, for every item at
+        # once (the turn mixes the first two columns), so the walk down the chain is one matmul
+        # and one matvec per joint: the IK loop calls this every iteration and pays numpy's
+        # per-call cost, not the maths.
+        c, s = np.cos(q.T)[:, :, None], np.sin(q.T)[:, :, None]
+        bx, by = self._before_R[:, None, :, 0], self._before_R[:, None, :, 1]
+        M = np.empty((n, b, 3, 3))                 # per joint a contiguous B x 3 x 3
+        M[:, :, :, 0] = bx * c + by * s
+        M[:, :, :, 1] = by * c - bx * s
+        M[:, :, :, 2] = self._before_R[:, None, :, 2]
+        origins = np.empty((b, n, 3))
+        axes = np.empty((b, n, 3))
+        origins[:, 0] = self._before_t[0]
+        R = M[0]
+        t = origins[:, 0]
+        axes[:, 0] = R[:, :, 2]
+        for k in range(1, n):
+            t = t + R @ self._before_t[k]
             origins[:, k] = t
-            axes[:, k] = R[:, :, 2]
-            x, y = R[:, :, 0], R[:, :, 1]
-            ck, sk = c[:, k:k + 1], s[:, k:k + 1]
-            R = np.stack([x * ck + y * sk, y * ck - x * sk, R[:, :, 2]], axis=2)
+            R = R @ M[k]
+            axes[:, k] = R[:, :, 2]                 # a turn about z leaves the z axis
         t = t + R @ self._tool[:3, 3]
         R = R @ self._tool[:3, :3]
         return R, t, origins, axes
@@ -137,10 +148,13 @@ class ArmChain:
 def _rotation_errors(R_target: np.ndarray, R: np.ndarray):
     """Per batch item: the rotation still to do (axis * sin(angle), in base) and its angle."""
     E = R_target @ np.swapaxes(R, 1, 2)
-    vee = 0.5 * np.stack([E[:, 2, 1] - E[:, 1, 2], E[:, 0, 2] - E[:, 2, 0],
-                          E[:, 1, 0] - E[:, 0, 1]], axis=1)
-    s = np.linalg.norm(vee, axis=1)
-    c = 0.5 * (E[:, 0, 0] + E[:, 1, 1] + E[:, 2, 2] - 1.0)
+    vee = np.empty((len(E), 3))
+    np.subtract(E[:, 2, 1], E[:, 1, 2], out=vee[:, 0])
+    np.subtract(E[:, 0, 2], E[:, 2, 0], out=vee[:, 1])
+    np.subtract(E[:, 1, 0], E[:, 0, 1], out=vee[:, 2])
+    vee *= 0.5
+    s = np.sqrt(np.einsum("ij,ij->i", vee, vee))
+    c = 0.5 * (np.trace(E, axis1=1, axis2=2) - 1.0)
     return vee, s, np.arctan2(s, c)
 
 
@@ -301,14 +315,18 @@ class ArmKinematics:
 
     def solve_batch(self, positions, orientations, starts, pos_tol=0.002, rot_tol=0.02,
                     clamp=True, iterations=150, patience=0, rotations=None,
-                    min_gain=0.01) -> List[SolveResult]:
+                    min_gain=0.01, groups=None) -> List[SolveResult]:
         """Damped least squares for many (target, start) pairs at once; item i solves target i
         from start i. Each item runs exactly the iterations ik() runs for it alone: it stops
         once within a fifth of the tolerances, each step is at most 0.3 rad on any joint and,
         with clamp, kept within the joint limits. patience > 0 also stops an item whose error
         has not shrunk by the fraction min_gain in that many iterations (a local minimum at a
         joint limit; the reach analysis uses it, ik() does not). rotations (N x 3 x 3) may
-        stand in for the orientations. Returns the final joints and errors per item."""
+        stand in for the orientations. groups (N ints) ties items that try one target from
+        several starts, in order: once an item stops within the tolerances, the items after it
+        in its group stop too (for a caller that takes the first start that solves a target,
+        the answer is the same, without iterating the starts that can no longer matter).
+        Returns the final joints and errors per item."""
         P = np.asarray(positions, dtype=float).reshape(-1, 3)
         q = np.array(starts, dtype=float).reshape(-1, 7)
         n = len(q)
@@ -319,48 +337,82 @@ class ArmKinematics:
             R_t = np.array([rotation_matrix(x) for x in Q]).reshape(-1, 3, 3)
         if not (len(P) == len(R_t) == n):
             raise ValueError("solve_batch: one target position, orientation and start per item")
-        active = np.ones(n, dtype=bool)
-        best = np.full(n, np.inf)
-        since = np.zeros(n, dtype=int)
+        lower, upper = self.lower, self.upper
         damping2 = 0.05 ** 2
         eye = np.eye(6)
+        # The items still iterating, packed (their index into the batch in `idx`): an item
+        # leaves the packed arrays when it stops and its joints go back to q.
+        idx = np.arange(n)
+        qa, Pa, Ra = q.copy(), P.copy(), R_t.copy()
+        best = np.full(n, np.inf)
+        since = np.zeros(n, dtype=int)
+        if groups is not None:
+            grp = np.asarray(groups, dtype=int).reshape(-1)
+            if len(grp) != n:
+                raise ValueError("solve_batch: one group per item")
+            cut = np.full(int(grp.max()) + 1 if n else 0, n)   # per group: its first solved item
         for _ in range(iterations):
-            idx = np.flatnonzero(active)
             if idx.size == 0:
                 break
-            R, p, origins, axes = self.chain.frames(q[idx])
-            e_p = P[idx] - p
-            vee, s, dr = _rotation_errors(R_t[idx], R)
-            dp = np.linalg.norm(e_p, axis=1)
+            R, p, origins, axes = self.chain.frames(qa)
+            e_p = Pa - p
+            vee, s, dr = _rotation_errors(Ra, R)
+            dp = np.sqrt(np.einsum("ij,ij->i", e_p, e_p))
             done = (dp <= 0.2 * pos_tol) & (dr <= 0.2 * rot_tol)
             if patience:
                 err = dp + 0.1 * dr
-                better = err < (1.0 - min_gain) * best[idx]
-                best[idx] = np.where(better, err, best[idx])
-                since[idx] = np.where(better, 0, since[idx] + 1)
-                done |= since[idx] >= patience
-            active[idx[done]] = False
-            keep = ~done
-            if not keep.any():
-                break
-            idx, p, e_p, vee, s, dr = idx[keep], p[keep], e_p[keep], vee[keep], s[keep], dr[keep]
-            origins, axes = origins[keep], axes[keep]
+                better = err < (1.0 - min_gain) * best
+                best = np.where(better, err, best)
+                since = np.where(better, 0, since + 1)
+                done |= since >= patience
+            if groups is not None and done.any():
+                solved = done & (dp <= pos_tol) & (dr <= rot_tol)
+                if solved.any():
+                    np.minimum.at(cut, grp[idx[solved]], idx[solved])
+                    done |= idx > cut[grp[idx]]
+            if done.any():
+                q[idx[done]] = qa[done]
+                keep = ~done
+                if not keep.any():
+                    idx = idx[:0]
+                    break
+                idx, qa, Pa, Ra = idx[keep], qa[keep], Pa[keep], Ra[keep]
+                best, since = best[keep], since[keep]
+                p, e_p, vee, s, dr = p[keep], e_p[keep], vee[keep], s[keep], dr[keep]
+                origins, axes = origins[keep], axes[keep]
+            m = len(idx)
+            e = np.empty((m, 6, 1))
             # sin(angle) axis is a poor direction near 180 deg; fall back to a big fixed step
-            safe = np.where(s > 1e-9, s, 1.0)
-            e_r = np.where((s > 1e-9)[:, None], vee / safe[:, None] * dr[:, None],
-                           np.stack([np.zeros_like(dr), np.zeros_like(dr), dr], axis=1))
-            e = np.concatenate([np.clip(e_p, -0.1, 0.1), np.clip(e_r, -0.5, 0.5)], axis=1)
-            J = np.empty((len(idx), 6, 7))
-            J[:, :3] = np.swapaxes(np.cross(axes, p[:, None, :] - origins), 1, 2)
-            J[:, 3:] = np.swapaxes(axes, 1, 2)
-            JJt = J @ np.swapaxes(J, 1, 2) + damping2 * eye
-            dq = (np.swapaxes(J, 1, 2) @ np.linalg.solve(JJt, e[:, :, None]))[:, :, 0]
-            step = np.max(np.abs(dq), axis=1)
-            dq *= np.where(step > 0.3, 0.3 / np.maximum(step, 1e-12), 1.0)[:, None]
-            qn = q[idx] + dq
+            turned = s > 1e-9
+            if turned.all():
+                e_r = vee * (dr / s)[:, None]
+            else:
+                safe = np.where(turned, s, 1.0)
+                e_r = np.where(turned[:, None], vee * (dr / safe)[:, None],
+                               np.stack([np.zeros_like(dr), np.zeros_like(dr), dr], axis=1))
+            np.minimum(np.maximum(e_p, -0.1), 0.1, out=e[:, :3, 0])
+            np.minimum(np.maximum(e_r, -0.5), 0.5, out=e[:, 3:, 0])
+            # Jacobian columns: z axis x (tool - joint origin) over z axis, per joint
+            d = p[:, None, :] - origins
+            J = np.empty((m, 6, 7))
+            ax, ay, az = axes[:, :, 0], axes[:, :, 1], axes[:, :, 2]
+            J[:, 0] = ay * d[:, :, 2] - az * d[:, :, 1]
+            J[:, 1] = az * d[:, :, 0] - ax * d[:, :, 2]
+            J[:, 2] = ax * d[:, :, 1] - ay * d[:, :, 0]
+            J[:, 3], J[:, 4], J[:, 5] = ax, ay, az
+            Jt = np.swapaxes(J, 1, 2)
+            JJt = J @ Jt
+            JJt += damping2 * eye
+            dq = (Jt @ np.linalg.solve(JJt, e))[:, :, 0]
+            step = np.abs(dq).max(axis=1)
+            big = step > 0.3
+            if big.any():
+                dq[big] *= (0.3 / step[big])[:, None]
+            qa = qa + dq
             if clamp:
-                qn = np.clip(qn, self.lower, self.upper)
-            q[idx] = qn
+                qa = np.minimum(np.maximum(qa, lower), upper)
+        if idx.size:
+            q[idx] = qa
         R, t = self.chain.tool(q)
         dp = np.linalg.norm(P - t, axis=1)
         _, _, dr = _rotation_errors(R_t, R)

@@ -519,6 +519,17 @@ class _Context:
     statics: Dict[str, Landmark]
     static: frozenset = frozenset()       # predicates no action changes
     max_level: Dict[str, int] = field(default_factory=dict)   # object -> highest level it can have
+    boxes: Dict[str, tuple] = field(default_factory=dict)     # landmark -> (centre, yaw, size)
+
+    def box(self, name: str) -> tuple:
+        """The landmark as a box (centre, yaw, size); worked out once per analysis, as every
+        scene of every check asks again."""
+        hit = self.boxes.get(name)
+        if hit is None:
+            lm = self.statics[name] if name in self.statics else self.problem.landmarks[name]
+            hit = (tuple(lm.position), geometry.yaw_of(lm.orientation), tuple(lm.size))
+            self.boxes[name] = hit
+        return hit
 
 
 class ReachAnalysis:
@@ -883,12 +894,12 @@ class ReachAnalysis:
                 x, y = self._xy(col, ctx)
                 for v, n in zip(reversed(chain), reversed(names)):
                     if v == chain[-1] and pos_bottom:
-                        pad = ctx.statics.get(col)
-                        boxes[v] = (tuple(pad.position), geometry.yaw_of(pad.orientation),
-                                    tuple(pad.size))
+                        boxes[v] = ctx.box(col)
                         continue
-                    size = tuple(lms[n].size) if n is not None else self.default_size
-                    yaw = geometry.yaw_of(lms[n].orientation) if n is not None else 0.0
+                    if n is not None:
+                        _, yaw, size = ctx.box(n)
+                    else:
+                        yaw, size = 0.0, self.default_size
                     boxes[v] = ((x, y, z + size[2] / 2.0), yaw, size)
                     z += size[2]
                 variants.append(boxes)
@@ -899,16 +910,13 @@ class ReachAnalysis:
                     ctx.places[n].level == top - i for i, _, n in objs):
                 detected = dict(variants[0])          # the bound objects where they were seen
                 for _, v, n in objs:
-                    lm = lms[n]
-                    detected[v] = (tuple(lm.position), geometry.yaw_of(lm.orientation),
-                                   tuple(lm.size))
+                    detected[v] = ctx.box(n)
                 variants.append(detected)
             per_stack.append(variants)
         fixed = {}
         for v, n in bound.items():          # identities outside the situations: as detected
             if not any(v in prog.chain(a) for a in sits):
-                lm = lms[n]
-                fixed[v] = (tuple(lm.position), geometry.yaw_of(lm.orientation), tuple(lm.size))
+                fixed[v] = ctx.box(n)
         turns = [[(v, y) for y in ctx.yaws.get(n, [])] for v, n in bound.items()
                  if n in ctx.yaws]
         scenes = []
@@ -1038,8 +1046,9 @@ class ReachAnalysis:
                     final: Dict[str, Boxes] = {}
                     prog.run(boxes, {lm.name: lm for lm in self.cell.position_landmarks()},
                              len(rows), final)
-                    for yaw in final[x].yaw:
-                        c = canon(float(yaw), lms[n])
+                    sx, sy = lms[n].size[0], lms[n].size[1]
+                    for c in np.round(_canonical_yaw(final[x].yaw, sx, sy) / YAW_ROUND):
+                        c = float(c) * YAW_ROUND
                         if c not in out[n]:
                             out[n].add(c)
                             grew = True
@@ -1121,8 +1130,9 @@ class ReachAnalysis:
         lower, upper = np.asarray(kin.lower, float), np.asarray(kin.upper, float)
         neutral = np.asarray(kin.starts()[0], float)
         n = len(kin.joint_names)
-        first = np.array([np.clip(seed, lower, upper) if len(seed) == n else neutral
-                          for _, _, seed in items])
+        first = np.array([seed if len(seed) == n else neutral for _, _, seed in items],
+                         dtype=float)
+        first = np.minimum(np.maximum(first, lower), upper)
         res = kin.solve_batch(ms[:, :3, 3], None, first, *tol, patience=PATIENCE,
                               min_gain=MIN_GAIN, rotations=ms[:, :3, :3],
                               iterations=ITERATIONS[0] if search else ITERATIONS[2])
@@ -1159,9 +1169,12 @@ class ReachAnalysis:
         S = np.concatenate(starts)
         idx = np.tile(np.array(left), len(starts))
         found: Dict[tuple, np.ndarray] = {}
+        # the first start (in this order) that solves a target is taken: the starts after it
+        # stop as soon as it has (group: the target's place in `left`)
+        kw = {"groups": np.tile(np.arange(len(left)), len(starts))} if self._grouping(kin) else {}
         for i, r in zip(idx, kin.solve_batch(ms[idx, :3, 3], None, S, *tol, patience=PATIENCE,
                                              min_gain=MIN_GAIN, rotations=ms[idx, :3, :3],
-                                             iterations=ITERATIONS[1])):
+                                             iterations=ITERATIONS[1], **kw)):
             ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints
@@ -1173,6 +1186,15 @@ class ReachAnalysis:
                 self.cache.put(ck, m, found[ck])
             else:
                 self.cache.put(ck, m, edge.get(ck), 1)
+
+    @staticmethod
+    def _grouping(kin) -> bool:
+        """Does this arm model's solve_batch take groups (a stand-in's may not)?"""
+        import inspect
+        try:
+            return "groups" in inspect.signature(kin.solve_batch).parameters
+        except (TypeError, ValueError):
+            return False
 
     def _ik_each(self, kin, items) -> None:
         """Each target on its own with ik(): to its own tolerance, else (level 1) to what
