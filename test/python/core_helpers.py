@@ -126,15 +126,13 @@ def tool_above(lm, height, yaw=0.0):
 
 
 def breadth_first_planner(max_states=20000):
-    """A real (small) planner for tests: reads the PDDL text it is given with iropro.pddl,
-    grounds the actions over the typed objects and searches breadth first. Answers like
-    /planner/plan: PLAN_FOUND, EMPTY_PLAN, UNSOLVABLE, TIME_LIMIT (state budget) or PARSE_ERROR."""
-    import itertools
-    from collections import deque
-
+    """A real (small) planner for tests: reads the PDDL text it is given with iropro.pddl and
+    searches it breadth first with the product's brute force (iropro.core.brute_force, symbols
+    only: the PDDL already carries the reach facts). Answers like /planner/plan: PLAN_FOUND,
+    EMPTY_PLAN, UNSOLVABLE, TIME_LIMIT (state budget) or PARSE_ERROR."""
     from iropro import pddl
     from iropro.core import solving as S
-    from iropro.domain import WorldState
+    from iropro.core.brute_force import shortest_plan
 
     def plan(domain_pddl, problem_pddl, time_limit):
         try:
@@ -142,47 +140,17 @@ def breadth_first_planner(max_states=20000):
             prob, _ = pddl.read_problem(problem_pddl, "problem", dom)
         except pddl.PddlError as exc:
             return S.PlannerReply(S.REPLY_PARSE_ERROR, message=str(exc))
-        objs = prob.objects
-        ground = []
-        for a in dom.actions:
-            choices = [[o for o, t in objs.items() if dom.types.is_a(t, p.type)]
-                       for p in a.parameters]
-            for args in itertools.product(*choices):
-                pre, eff = a.ground(args)
-                ground.append((a.name, args, pre, eff))
-        start = frozenset(prob.init)
-
-        def holds(facts, lit):
-            return (lit.positive() in facts) != lit.negated
-
-        if all(holds(start, g) for g in prob.goal):
+        try:
+            steps, seen = shortest_plan(dom, prob, max_states=max_states)
+        except RuntimeError:
+            return S.PlannerReply(S.REPLY_TIME_LIMIT, message="state budget spent",
+                                  expanded_states=max_states + 1)
+        if steps is None:
+            return S.PlannerReply(S.REPLY_UNSOLVABLE, message="search space exhausted",
+                                  expanded_states=seen)
+        if not steps:
             return S.PlannerReply(S.REPLY_EMPTY_PLAN)
-        seen = {start: None}
-        queue = deque([start])
-        while queue:
-            s = queue.popleft()
-            for name, args, pre, eff in ground:
-                if not all(holds(s, p) for p in pre):
-                    continue
-                w = WorldState(facts=s)
-                w.apply(eff)
-                n = frozenset(w.facts)
-                if n in seen:
-                    continue
-                seen[n] = (s, (name, args))
-                if len(seen) > max_states:
-                    return S.PlannerReply(S.REPLY_TIME_LIMIT, message="state budget spent",
-                                          expanded_states=len(seen))
-                if all(holds(n, g) for g in prob.goal):
-                    steps = []
-                    while seen[n] is not None:
-                        n, step = seen[n]
-                        steps.append(step)
-                    return S.PlannerReply(S.REPLY_PLAN_FOUND, list(reversed(steps)),
-                                          expanded_states=len(seen))
-                queue.append(n)
-        return S.PlannerReply(S.REPLY_UNSOLVABLE, message="search space exhausted",
-                              expanded_states=len(seen))
+        return S.PlannerReply(S.REPLY_PLAN_FOUND, steps, expanded_states=seen)
 
     return plan
 

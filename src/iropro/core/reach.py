@@ -1171,10 +1171,10 @@ class ReachAnalysis:
         found: Dict[tuple, np.ndarray] = {}
         # the first start (in this order) that solves a target is taken: the starts after it
         # stop as soon as it has (group: the target's place in `left`)
-        kw = {"groups": np.tile(np.arange(len(left)), len(starts))} if self._grouping(kin) else {}
+        groups = np.tile(np.arange(len(left)), len(starts))
         for i, r in zip(idx, kin.solve_batch(ms[idx, :3, 3], None, S, *tol, patience=PATIENCE,
                                              min_gain=MIN_GAIN, rotations=ms[idx, :3, :3],
-                                             iterations=ITERATIONS[1], **kw)):
+                                             iterations=ITERATIONS[1], groups=groups)):
             ck = items[i][0]
             if ck not in found and r.within(*tol):
                 found[ck] = r.joints
@@ -1186,15 +1186,6 @@ class ReachAnalysis:
                 self.cache.put(ck, m, found[ck])
             else:
                 self.cache.put(ck, m, edge.get(ck), 1)
-
-    @staticmethod
-    def _grouping(kin) -> bool:
-        """Does this arm model's solve_batch take groups (a stand-in's may not)?"""
-        import inspect
-        try:
-            return "groups" in inspect.signature(kin.solve_batch).parameters
-        except (TypeError, ValueError):
-            return False
 
     def _ik_each(self, kin, items) -> None:
         """Each target on its own with ik(): to its own tolerance, else (level 1) to what
