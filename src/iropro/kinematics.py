@@ -153,7 +153,7 @@ def _rotation_errors(R_target: np.ndarray, R: np.ndarray):
     np.subtract(E[:, 0, 2], E[:, 2, 0], out=vee[:, 1])
     np.subtract(E[:, 1, 0], E[:, 0, 1], out=vee[:, 2])
     vee *= 0.5
-    s = np.sqrt(np.einsum("ij,ij->i", vee, vee))
+    s = np.sqrt((vee * vee).sum(axis=1))
     c = 0.5 * (np.trace(E, axis1=1, axis2=2) - 1.0)
     return vee, s, np.arctan2(s, c)
 
@@ -357,7 +357,7 @@ class ArmKinematics:
             R, p, origins, axes = self.chain.frames(qa)
             e_p = Pa - p
             vee, s, dr = _rotation_errors(Ra, R)
-            dp = np.sqrt(np.einsum("ij,ij->i", e_p, e_p))
+            dp = np.sqrt((e_p * e_p).sum(axis=1))
             done = (dp <= 0.2 * pos_tol) & (dr <= 0.2 * rot_tol)
             if patience:
                 err = dp + 0.1 * dr
