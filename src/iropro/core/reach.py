@@ -1024,16 +1024,23 @@ class ReachAnalysis:
             if x and y and x in prog.params:
                 movers.append((prog, x, y))
         pad = tuple(self.cell.pad_size)
+        tried: Dict[tuple, set] = {}      # (mover, object) -> the (turn, support turn) run
         for _ in range(3):
             grew = False
             supports = {0.0} | {v for n in objects for v in out[n]}
-            for prog, x, y in movers:
+            for j, (prog, x, y) in enumerate(movers):
                 t = prog.types.get(x, "")
                 for n in objects:
                     ot = problem.objects.get(n, "")
                     if t not in types or ot not in types or not types.is_a(ot, t):
                         continue
-                    rows = [(y0, ys) for y0 in sorted(out[n]) for ys in sorted(supports)]
+                    # a row's outcome depends on the row alone: each round runs only new ones
+                    done = tried.setdefault((j, n), set())
+                    rows = [(y0, ys) for y0 in sorted(out[n]) for ys in sorted(supports)
+                            if (y0, ys) not in done]
+                    if not rows:
+                        continue
+                    done.update(rows)
                     ref = self._reference_boxes(prog)
                     boxes = self._batch(ref, len(rows))
                     for i, (y0, ys) in enumerate(rows):
