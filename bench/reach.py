@@ -186,6 +186,14 @@ def main():
           f"{max(r[4] for r in rows):.0f} ms; "
           f"{sum(1 for r in rows if same_length(r[7], r[9]))} of {len(rows)} "
           f"tasks as short as brute force finds (or no plan where it finds none)")
+    for label, part in (("tuned on", [r for r in rows if r[1].endswith("(tuned)")]),
+                        ("held out", [r for r in rows if not r[1].endswith("(tuned)")])):
+        if part:
+            cpu = [r[10] for r in part]
+            print(f"{label}: {len(part)} tasks, cpu median {statistics.median(cpu):.0f} ms, "
+                  f"worst {max(cpu):.0f} ms, {sum(1 for c in cpu if c < TARGET_MS)} under "
+                  f"{TARGET_MS:.0f} ms; cold wall median "
+                  f"{statistics.median(r[3] for r in part):.0f} ms")
 
 
 if __name__ == "__main__":
