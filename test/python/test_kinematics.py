@@ -123,3 +123,37 @@ def test_bad_arguments_are_refused(kin):
         kin["left"].ik((0.6, 0.3, 0.0), (0, 0, 0, 0))
     with pytest.raises(ValueError, match="cannot load"):
         ArmKinematics("left", "/nonexistent/baxter.urdf")
+
+
+def test_solve_batch_groups_keep_the_first_solving_start_and_stop_the_later_ones(kin):
+    """Several starts per target in one batch, grouped by target (the reach analysis's second
+    search): the first start, in order, that solves a target gives the same joints with groups
+    as without, and the starts after it stop instead of iterating on."""
+    k = kin["left"]
+    rng = np.random.default_rng(3)
+    mid = (k.lower + k.upper) / 2.0
+    qs = mid + rng.uniform(-0.5, 0.5, (6, 7)) * (k.upper - k.lower) / 2.0
+    R, p = k.chain.tool(qs)                       # targets the arm reaches
+    starts = np.array(k.starts()[:4])
+    n, m = len(qs), len(starts)
+    P, Rs = np.tile(p, (m, 1)), np.tile(R, (m, 1, 1))
+    S = np.repeat(starts, n, axis=0)              # start-major: item s * n + target
+    groups = np.tile(np.arange(n), m)
+    kw = dict(rotations=Rs, iterations=100, patience=6, min_gain=0.05)
+    plain = k.solve_batch(P, None, S, **kw)
+    grouped = k.solve_batch(P, None, S, groups=groups, **kw)
+
+    def first(results):
+        out = {}
+        for i, r in enumerate(results):
+            if groups[i] not in out and r.within(0.002, 0.02):
+                out[groups[i]] = r.joints
+        return out
+    a, b = first(plain), first(grouped)
+    assert len(a) >= n - 1 and sorted(a) == sorted(b)
+    for g in a:
+        np.testing.assert_array_equal(a[g], b[g])
+    solved = [sum(r.within(0.002, 0.02) for r in res) for res in (plain, grouped)]
+    assert solved[1] < solved[0]                  # later starts stopped before solving
+    with pytest.raises(ValueError):
+        k.solve_batch(P, None, S, groups=groups[:-1], **kw)
