@@ -163,6 +163,7 @@ class RosCoreClient(CoreClient):
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
                                                   check_perception=check_perception,
+                                                  skip_perception_check=not check_perception,
                                                   on_failure=on_failure),
                                 done_cb=finished)
         return Reply(True, f"sent {problem}'s plan to the robot")
