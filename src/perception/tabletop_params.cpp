@@ -59,8 +59,7 @@ const std::vector<ParamInfo>& tabletopParamList() {
       integer("cluster_max_points", &P::cluster_max_points, "larger clusters are not objects"),
       integer("patch_block_pixels", &P::patch_block_pixels, "patch tile size, organized clouds"),
       dbl("patch_cell_size", &P::patch_cell_size, "patch cell size, unorganized clouds, metres"),
-      dbl("concavity_tolerance_deg", &P::concavity_tolerance_deg,
-          "concave connections flatter than this still join"),
+      dbl("concavity_tolerance_deg", &P::concavity_tolerance_deg, "concave connections flatter than this still join"),
       boolean("smoothness_check", &P::smoothness_check, "split patches offset along their normals"),
       dbl("smoothness_threshold", &P::smoothness_threshold, "slack of the smoothness check"),
       boolean("sanity_check", &P::sanity_check, "LCCP's sanity criterion"),
@@ -88,22 +87,17 @@ const std::vector<ParamInfo>& tabletopParamList() {
           "gap between a top and the bottom resting on it, metres"),
       boolean("support_grow_hidden", &P::support_grow_hidden,
               "a supporter seen as a sliver reaches under what it carries"),
-      text("object_models", &P::object_models,
-           "known object types 'name sx sy sz [box|gable]; ...' ('' = none)"),
-      dbl("model_height_tolerance", &P::model_height_tolerance,
-          "a stack's heights against its pile's, metres"),
-      dbl("model_footprint_tolerance", &P::model_footprint_tolerance,
-          "faces seen against a type's sides, metres"),
+      text("object_models", &P::object_models, "known object types 'name sx sy sz [box|gable]; ...' ('' = none)"),
+      dbl("model_height_tolerance", &P::model_height_tolerance, "a stack's heights against its pile's, metres"),
+      dbl("model_footprint_tolerance", &P::model_footprint_tolerance, "faces seen against a type's sides, metres"),
       dbl("model_connect_distance", &P::model_connect_distance,
           "neighbouring pixels farther apart (plus the pixel term) are not one surface, metres"),
-      dbl("model_connect_pixels", &P::model_connect_pixels,
-          "pixel spacings added to model_connect_distance"),
+      dbl("model_connect_pixels", &P::model_connect_pixels, "pixel spacings added to model_connect_distance"),
   };
   return list;
 }
 
-bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value,
-                      std::string* error) {
+bool setTabletopParam(TabletopParams& params, const std::string& name, const std::string& value, std::string* error) {
   for (const auto& info : tabletopParamList()) {
     if (name != info.name) continue;
     const char* begin = value.c_str();
@@ -136,9 +130,7 @@ bool setTabletopParam(TabletopParams& params, const std::string& name, const std
           return false;
         }
         return true;
-      case ParamInfo::STRING:
-        params.*info.s = value;
-        return true;
+      case ParamInfo::STRING: params.*info.s = value; return true;
     }
   }
   if (error) *error = name + ": no such parameter";
@@ -173,15 +165,11 @@ bool validateTabletopParams(const TabletopParams& p, std::string* error) {
       positive("plane_inlier_distance", p.plane_inlier_distance) &&
       positive("plane_refine_distance", p.plane_refine_distance) &&
       positive("plane_sample_stride", p.plane_sample_stride) &&
-      positive("plane_max_iterations", p.plane_max_iterations) &&
-      positive("table_min_points", p.table_min_points) &&
-      positive("cluster_tolerance", p.cluster_tolerance) &&
-      atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
+      positive("plane_max_iterations", p.plane_max_iterations) && positive("table_min_points", p.table_min_points) &&
+      positive("cluster_tolerance", p.cluster_tolerance) && atLeast("patch_block_pixels", p.patch_block_pixels, 2) &&
       atLeast("k_factor", p.k_factor, 0) && atLeast("min_segment_patches", p.min_segment_patches, 0) &&
-      atLeast("box_trim_fraction", p.box_trim_fraction, 0) &&
-      atLeast("reference_width", p.reference_width, 0) &&
-      positive("patch_cell_size", p.patch_cell_size) &&
-      positive("model_height_tolerance", p.model_height_tolerance) &&
+      atLeast("box_trim_fraction", p.box_trim_fraction, 0) && atLeast("reference_width", p.reference_width, 0) &&
+      positive("patch_cell_size", p.patch_cell_size) && positive("model_height_tolerance", p.model_height_tolerance) &&
       positive("model_footprint_tolerance", p.model_footprint_tolerance) &&
       positive("model_connect_distance", p.model_connect_distance) &&
       atLeast("model_connect_pixels", p.model_connect_pixels, 0) &&

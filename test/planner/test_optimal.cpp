@@ -162,9 +162,10 @@ std::string gripper(int n) {
 
 TEST(AdmissibleHeuristics, ValuesCheckedByHand) {
   // Corridor l0 - l1 - l2 - l3: three walks, and both heuristics see all three.
-  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3) (:init (at l0) "
-                               "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l3 l2)) "
-                               "(:goal (and (at l3))))";
+  const std::string corridor =
+      "(define (problem c) (:domain corridor) (:objects l0 l1 l2 l3) (:init (at l0) "
+      "(next l0 l1) (next l1 l0) (next l1 l2) (next l2 l1) (next l2 l3) (next l3 l2)) "
+      "(:goal (and (at l3))))";
   Grounded c = groundTexts(kCorridor, corridor);
   std::vector<StateWord> s = initialState(*c.task);
   EXPECT_EQ(HMaxHeuristic(*c.task).evaluate(s.data()), 3);
@@ -211,8 +212,8 @@ TEST(OptimalSearch, MatchesBreadthFirstOnGeneratedTabletopTasks) {
           spec.cubes_on_cubes = towers;
           spec.seed = seed * 1000u + uint32_t(objects * 10 + positions) + (towers ? 7u : 0u);
           const std::string problem = TabletopTask(spec).problem();
-          const int shortest =
-              expectOptimal(domain, problem, std::to_string(objects) + " objects, " + std::to_string(positions) +
+          const int shortest = expectOptimal(domain, problem,
+                                             std::to_string(objects) + " objects, " + std::to_string(positions) +
                                                  " positions" + (towers ? ", cubes on cubes" : "") + ", seed " +
                                                  std::to_string(spec.seed) + ":\n" + problem);
           longest = std::max(longest, shortest);
@@ -232,8 +233,8 @@ TEST(OptimalSearch, MatchesBreadthFirstOnSmallIpcTasks) {
                       {"hanoi/domain.pddl", "hanoi/pfile1.pddl"},
                       {"logistics00/domain.pddl", "logistics00/probLOGISTICS-4-0.pddl"},
                       {"miconic/domain.pddl", "miconic/s1-0.pddl"}})
-    EXPECT_GE(expectOptimal(readFile(dataPath(std::string("ipc/") + d)), readFile(dataPath(std::string("ipc/") + p)), p),
-              1);
+    EXPECT_GE(
+        expectOptimal(readFile(dataPath(std::string("ipc/") + d)), readFile(dataPath(std::string("ipc/") + p)), p), 1);
 }
 
 TEST(OptimalSearch, SameTaskTextSamePlan) {
@@ -298,8 +299,9 @@ TEST(OptimalSearch, FallsBackToTheSatisficingSearchWhenItsBudgetRunsOut) {
 }
 
 TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
-  const std::string done = "(define (problem c) (:domain corridor) (:objects l0 l1) (:init (at l0) (next l0 l1)) "
-                           "(:goal (and (at l0))))";
+  const std::string done =
+      "(define (problem c) (:domain corridor) (:objects l0 l1) (:init (at l0) (next l0 l1)) "
+      "(:goal (and (at l0))))";
   PlannerResult r = solveChecked(kCorridor, done, optimalOptions());
   EXPECT_EQ(r.outcome, PlanOutcome::kEmptyPlan);
   EXPECT_TRUE(r.optimal);
@@ -310,8 +312,9 @@ TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {
 
 TEST(PlanImprovement, RedundantStepsAreLeftOut) {
   // There and back again before walking on: the detour goes, the rest stays.
-  const std::string corridor = "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
-                               "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
+  const std::string corridor =
+      "(define (problem c) (:domain corridor) (:objects l0 l1 l2) (:init (at l0) "
+      "(next l0 l1) (next l1 l0) (next l1 l2)) (:goal (and (at l2))))";
   Grounded g = groundTexts(kCorridor, corridor);
   auto op = [&](const std::string& text) {
     for (int o = 0; o < g.task->numOperators(); ++o)
@@ -356,7 +359,8 @@ TEST(PlanImprovement, ImprovedPlansOfGeneratedTabletopTasksAreProvedShortest) {
       EXPECT_FALSE(first.optimal);
     }
   // Blocks with six blocks: FF's strategy finds 18 steps, the shortest plan has 12.
-  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")), bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
+  const std::string bd = readFile(dataPath("ipc/blocks/domain.pddl")),
+                    bp = readFile(dataPath("ipc/blocks/probBLOCKS-6-0.pddl"));
   Grounded g = groundTexts(bd, bp);
   const int shortest = breadthFirstDistance(*g.task, initialState(*g.task));
   PlannerResult first = solveChecked(bd, bp);
