@@ -35,8 +35,8 @@ constexpr int kMaxLayers = 4;                 // objects under a pile's top obje
 constexpr int kMaxColumns = 64;               // tops tried in one pile, at most
 constexpr float kEave = 0.5f;                 // a gable's walls: this part of its height
 constexpr float kGrazing = 0.25f;             // a wall seen at a smaller cosine tells nothing
-constexpr float kWallEnd = 0.01f;              // wall samples keep this far from a wall's ends
-constexpr float kWallStep = 0.015f;            // and lie at most this far apart along it
+constexpr float kWallEnd = 0.01f;             // wall samples keep this far from a wall's ends
+constexpr float kWallStep = 0.015f;           // and lie at most this far apart along it
 constexpr float kCell = 0.02f;                // grid cell for finding points in a footprint
 constexpr float kContradictionScale = 0.04f;  // all of a placement's surface contradicted: 4 cm
 
