@@ -6,26 +6,10 @@
 namespace iropro {
 namespace planner {
 
-namespace {
-/// fact -> operators lists from operator -> facts lists.
-IdLists invert(int num_facts, int num_ops, const IdLists& lists) {
-  IdLists out;
-  out.start.assign(size_t(num_facts) + 1, 0);
-  for (int o = 0; o < num_ops; ++o)
-    for (int f : lists[o]) ++out.start[size_t(f) + 1];
-  for (int f = 0; f < num_facts; ++f) out.start[size_t(f) + 1] += out.start[size_t(f)];
-  out.data.assign(size_t(out.start[size_t(num_facts)]), 0);
-  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
-  for (int o = 0; o < num_ops; ++o)
-    for (int f : lists[o]) out.data[size_t(fill[f]++)] = o;
-  return out;
-}
-}  // namespace
-
 FFHeuristic::FFHeuristic(const GroundTask& task) : task_(task), words_(std::max(1, stateWords(task.numFacts()))) {
   const int nf = task.numFacts(), no = task.numOperators();
-  IdLists pre_of = invert(nf, no, task.pre);
-  add_of_ = invert(nf, no, task.add);
+  IdLists pre_of = invertIdLists(task.pre, nf);
+  add_of_ = invertIdLists(task.add, nf);
   users_ = pre_of.data;
   facts_.resize(size_t(nf));
   for (int f = 0; f < nf; ++f) facts_[f] = FactNode{0, 0, pre_of.start[f], pre_of.start[f + 1]};

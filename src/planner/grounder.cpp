@@ -627,7 +627,7 @@ GroundingResult GrounderImpl::run(std::shared_ptr<const LiftedTask> owner) {
   std::vector<char> op_reached(num_actions, 0);
   {
     std::vector<int> counter(num_actions);
-    IdLists pre_of = invertLists(num_facts, pre, [](int) { return true; });
+    IdLists pre_of = invertIdLists(pre, num_facts);
     std::vector<int> agenda;
     for (int o = 0; o < num_actions; ++o) counter[o] = pre[o].size();
     auto reach = [&](int f) {

@@ -5,21 +5,6 @@
 namespace iropro {
 namespace planner {
 
-namespace {
-IdLists invert(int num_facts, int num_ops, const IdLists& lists) {
-  IdLists out;
-  out.start.assign(size_t(num_facts) + 1, 0);
-  for (int o = 0; o < num_ops; ++o)
-    for (int f : lists[o]) ++out.start[size_t(f) + 1];
-  for (int f = 0; f < num_facts; ++f) out.start[size_t(f) + 1] += out.start[size_t(f)];
-  out.data.assign(size_t(out.start[size_t(num_facts)]), 0);
-  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
-  for (int o = 0; o < num_ops; ++o)
-    for (int f : lists[o]) out.data[size_t(fill[size_t(f)]++)] = o;
-  return out;
-}
-}  // namespace
-
 int LandmarkGraph::add(int fact, bool goal) {
   int& lm = landmark_of_[size_t(fact)];
   if (lm >= 0) {
@@ -78,8 +63,8 @@ void LandmarkGraph::reachableWithout(int fact, std::vector<char>& reached) {
 LandmarkGraph::LandmarkGraph(const GroundTask& task, SearchLimits* limits) : task_(task), limits_(limits) {
   const int nf = task.numFacts(), no = task.numOperators();
   landmark_of_.assign(size_t(nf), -1);
-  achievers_ = invert(nf, no, task.add);
-  pre_of_ = invert(nf, no, task.pre);
+  achievers_ = invertIdLists(task.add, nf);
+  pre_of_ = invertIdLists(task.pre, nf);
   counter_.assign(size_t(no), 0);
   std::vector<char> initially(size_t(nf), 0);
   for (int f : task.initialFacts()) initially[size_t(f)] = 1;

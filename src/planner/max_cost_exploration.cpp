@@ -5,28 +5,13 @@
 namespace iropro {
 namespace planner {
 
-namespace {
-IdLists invert(int num_facts, const IdLists& lists) {
-  IdLists out;
-  out.start.assign(size_t(num_facts) + 1, 0);
-  for (int o = 0; o < lists.size(); ++o)
-    for (int f : lists[o]) ++out.start[size_t(f) + 1];
-  for (int f = 0; f < num_facts; ++f) out.start[size_t(f) + 1] += out.start[size_t(f)];
-  out.data.assign(size_t(out.start[size_t(num_facts)]), 0);
-  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
-  for (int o = 0; o < lists.size(); ++o)
-    for (int f : lists[o]) out.data[size_t(fill[size_t(f)]++)] = o;
-  return out;
-}
-}  // namespace
-
 MaxCostExploration::MaxCostExploration(const GroundTask& task)
     : task_(task), num_facts_(task.numFacts() + 2), num_ops_(task.numOperators() + 1) {
   add_.reserve(size_t(num_ops_), task.add.data.size() + 1);
   for (int o = 0; o < task.numOperators(); ++o) add_.add(task.adds(o).begin(), task.adds(o).end());
   const int goal = goalFact();
   add_.add(&goal, &goal + 1);
-  achievers_ = invert(num_facts_, add_);
+  achievers_ = invertIdLists(add_, num_facts_);
   fact_cost_.assign(size_t(num_facts_), kUnreached);
   unsatisfied_.assign(size_t(num_ops_), 0);
   supporter_.assign(size_t(num_ops_), -1);
@@ -48,7 +33,7 @@ void MaxCostExploration::setGoal(const std::vector<int>& goal_facts) {
   for (int o = 0; o < task_.numOperators(); ++o)
     add_unique(task_.preconditions(o).begin(), task_.preconditions(o).end());
   add_unique(goal_facts.data(), goal_facts.data() + goal_facts.size());
-  pre_of_ = invert(num_facts_, pre_);
+  pre_of_ = invertIdLists(pre_, num_facts_);
 }
 
 void MaxCostExploration::push(int fact, int cost) {

@@ -60,9 +60,7 @@ std::string ms(double seconds) {
 }  // namespace
 
 bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, PlannerResult& r) const {
-  double budget = options_.optimal_time_limit_s;
-  if (options_.time_limit_s > 0 && (budget <= 0 || budget > options_.time_limit_s / 2))
-    budget = options_.time_limit_s / 2;
+  const double budget = options_.optimalBudgetSeconds();
   // Half of the memory too: what A* leaves behind must not starve the fallback.
   const std::size_t memory = options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0;
   SearchLimits optimal_limits(budget, memory);

@@ -58,6 +58,23 @@ const char* kRoomsProblem = R"((define (problem p) (:domain rooms)
 
 }  // namespace
 
+TEST(IdLists, InvertedListsNameEveryListThatHoldsAnItem) {
+  IdLists ops;  // operator -> facts, as GroundTask::pre/add hold them
+  ops.add({2, 0});
+  ops.add({});
+  ops.add({0, 3});
+  ops.add({2});
+  IdLists facts = invertIdLists(ops, 5);  // fact -> operators
+  ASSERT_EQ(facts.size(), 5);
+  auto list = [&](int f) { return std::vector<int>(facts[f].begin(), facts[f].end()); };
+  EXPECT_EQ(list(0), (std::vector<int>{0, 2}));
+  EXPECT_TRUE(list(1).empty());
+  EXPECT_EQ(list(2), (std::vector<int>{0, 3}));
+  EXPECT_EQ(list(3), (std::vector<int>{2}));
+  EXPECT_TRUE(list(4).empty());                      // an item no list holds
+  EXPECT_EQ(invertIdLists(IdLists(), 2).size(), 2);  // no lists at all
+}
+
 TEST(Grounder, CountsOfASmallTaskCheckedByHand) {
   GroundingResult r = ground(kRoomsDomain, kRoomsProblem);
   ASSERT_TRUE(r.task);

@@ -278,24 +278,23 @@ TEST(OptimalSearch, FallsBackToTheSatisficingSearchWhenItsBudgetRunsOut) {
   EXPECT_EQ(r.warnings[0].rfind("no shortest plan proved: A* with LM-cut used up its time budget of 0.05 s", 0), 0u)
       << r.warnings[0];
   EXPECT_NE(r.warnings[0].find("may be longer than necessary"), std::string::npos);
+}
 
-  // Without a budget of its own, the optimal search gets half of the time limit. The half
-  // left to the fallback search must be ample on a loaded machine: FF's search needs a few
-  // milliseconds here, but 0.2 s of wall clock was not always enough at a load of 20.
+TEST(OptimalSearch, BudgetIsAtMostHalfOfTheTimeLimit) {
+  // The split itself, without running a search: a run against the wall clock would measure
+  // the machine's load as much as the planner (the fallback's share was once too short at a
+  // load of 20). The run above shows the budget is applied and the fallback answers.
   PlannerOptions opt = optimalOptions(0);
   opt.time_limit_s = 2.0;
-  r = solveChecked(domain, gripper(40), opt);
-  ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
-  EXPECT_FALSE(r.optimal);
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
-
-  // A budget larger than half of the time limit is cut down to it.
+  EXPECT_DOUBLE_EQ(opt.optimalBudgetSeconds(), 1.0);  // no budget of its own: half the limit
   opt.optimal_time_limit_s = 30;
-  r = solveChecked(domain, gripper(40), opt);
-  ASSERT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
-  ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("time budget of 1 s"), std::string::npos) << r.warnings[0];
+  EXPECT_DOUBLE_EQ(opt.optimalBudgetSeconds(), 1.0);  // larger than half: cut down to it
+  opt.optimal_time_limit_s = 0.25;
+  EXPECT_DOUBLE_EQ(opt.optimalBudgetSeconds(), 0.25);  // within half: kept
+  opt.time_limit_s = 0;
+  EXPECT_DOUBLE_EQ(opt.optimalBudgetSeconds(), 0.25);  // no time limit: its own budget
+  opt.optimal_time_limit_s = 0;
+  EXPECT_LE(opt.optimalBudgetSeconds(), 0.0);  // neither: the optimal search runs unbounded
 }
 
 TEST(OptimalSearch, EmptyPlanIsOptimalAndSatisficingPlansAreNot) {

@@ -222,7 +222,9 @@ TEST(Search, EnforcedHillClimbingGivesUpWhereOnlyTheCompleteSearchKnows) {
 
 TEST(Planner, PlanFoundOnEveryFixtureDomain) {
   // The fixture's first problem of each shared domain that FF-style search solves in well under a
-  // second (tidybot and barman need longer and are left to the benchmark).
+  // second (tidybot and barman need longer and are left to the benchmark). The limit only
+  // stops a runaway search: how fast is bench/'s question, and a loaded CI machine (childsnack
+  // took over 20 s of wall clock at a load of 30) must not turn a solved task into a failure.
   for (const char* dp :
        {"blocks/probBLOCKS-4-0", "childsnack-sat14-strips/child-snack_pfile05", "depot/p01", "driverlog/p01",
         "freecell/p01", "gripper/prob01", "hanoi/pfile4", "logistics00/probLOGISTICS-4-0", "logistics98/prob01",
@@ -230,7 +232,7 @@ TEST(Planner, PlanFoundOnEveryFixtureDomain) {
     SCOPED_TRACE(dp);
     const std::string dir = std::string(dp).substr(0, std::string(dp).find('/'));
     PlannerOptions opt;
-    opt.time_limit_s = 20;
+    opt.time_limit_s = 600;
     PlannerResult r = solveFiles("ipc/" + dir + "/domain.pddl", "ipc/" + std::string(dp) + ".pddl", opt);
     EXPECT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
     EXPECT_FALSE(r.steps.empty());

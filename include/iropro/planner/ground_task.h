@@ -46,6 +46,11 @@ struct IdLists {
   }
 };
 
+/// The transpose of `lists` (list o holds items < num_items): list i of the result holds, in
+/// increasing order, every o whose list holds i. The heuristics and the landmark graph all need
+/// "which operators add / need fact f" from the task's "which facts operator o adds / needs".
+IdLists invertIdLists(const IdLists& lists, int num_items);
+
 class GroundTask {
  public:
   int numFacts() const { return int(fact_predicate.size()); }

@@ -72,6 +72,15 @@ struct PlannerOptions {
   double improve_time_s = 0;
   enum class OptimalHeuristic { kLmCut, kHMax };
   OptimalHeuristic optimal_heuristic = OptimalHeuristic::kLmCut;
+
+  /// The optimal search's time budget in seconds (<= 0: none): optimal_time_limit_s, cut down
+  /// to half of time_limit_s when there is a time limit (and taking that half when
+  /// optimal_time_limit_s has no budget of its own).
+  double optimalBudgetSeconds() const {
+    double budget = optimal_time_limit_s;
+    if (time_limit_s > 0 && (budget <= 0 || budget > time_limit_s / 2)) budget = time_limit_s / 2;
+    return budget;
+  }
 };
 
 struct PlannerResult {
