@@ -7,7 +7,8 @@
   <arg name="search" default="ehc-lama+bfws"/>
   <node pkg="iropro" type="planner_node" name="planner" output="screen" respawn="true"
         respawn_delay="1">
-    <!-- seconds per request when the request's own time_limit is 0 -->
+    <!-- CPU seconds per request when the request's own time_limit is 0 (every planner limit
+         counts CPU time, as FF does, so a busy machine does not change the search) -->
     <param name="time_limit" value="$(arg time_limit)"/>
     <!-- resident-memory budget of the node while it plans (MB, 0 = none) -->
     <param name="memory_limit_mb" value="$(arg memory_limit_mb)"/>

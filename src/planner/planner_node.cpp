@@ -3,7 +3,7 @@
 // in; outcome, steps, message, warnings and hint material out.
 //
 // Private parameters (defaults in launch/planner.launch):
-//   ~time_limit       seconds per request when the request says 0
+//   ~time_limit       CPU seconds per request when the request says 0 (all limits are CPU time)
 //   ~memory_limit_mb  resident-memory budget of this process while planning
 //   ~optimal_time_limit  seconds for the optimal search of a request that asks for a shortest
 //                        plan and says 0 (then the satisficing search answers, with a warning)

@@ -4,16 +4,21 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <ctime>
 
 namespace iropro {
 namespace planner {
 
 SearchLimits::SearchLimits(double time_limit_s, std::size_t memory_limit_mb)
-    : start_(std::chrono::steady_clock::now()), time_limit_s_(time_limit_s), memory_limit_mb_(memory_limit_mb) {}
+    : start_(threadCpuSeconds()), time_limit_s_(time_limit_s), memory_limit_mb_(memory_limit_mb) {}
 
-double SearchLimits::elapsedSeconds() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+double SearchLimits::threadCpuSeconds() {
+  timespec ts{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0;
+  return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
 }
+
+double SearchLimits::elapsedSeconds() const { return threadCpuSeconds() - start_; }
 
 void SearchLimits::checkTime() {
   if (time_limit_s_ > 0 && elapsedSeconds() > time_limit_s_) throw LimitExceeded(LimitExceeded::kTime);

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 #include "iropro/planner/enforced_hill_climbing.h"
 #include "iropro/planner/ff_heuristic.h"
@@ -291,11 +293,35 @@ TEST(Planner, UnsolvableProvedByRelaxedReachabilityCarriesHints) {
 TEST(Planner, TimeLimit) {
   PlannerOptions opt;
   opt.time_limit_s = 0.3;
+  const double cpu0 = SearchLimits::threadCpuSeconds();
   PlannerResult r = solveChecked(readFile(dataPath("ipc/hanoi/domain.pddl")), hanoi(18), opt);
   EXPECT_EQ(r.outcome, PlanOutcome::kTimeLimit) << r.message;
-  EXPECT_LT(r.seconds, 2.0);
+  EXPECT_LT(SearchLimits::threadCpuSeconds() - cpu0, 2.0);  // stopped soon after the limit
   EXPECT_EQ(r.message.rfind("time limit of 0.3 s reached", 0), 0u);
   EXPECT_GT(r.search.evaluated, 0u);  // the counts survive the time-out
+}
+
+TEST(SearchLimits, TimeIsTheThreadsCpuTimeNotTheWallClock) {
+  SearchLimits limits(0.05);
+  // Waiting uses no CPU: a machine busy with other work does not use up the budget.
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_NO_THROW(limits.checkNow());
+  EXPECT_LT(limits.elapsedSeconds(), 0.05);
+  // Working does; the wall-clock guard only keeps a broken clock from hanging the test.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  volatile double sink = 0;
+  bool stopped = false;
+  while (!stopped && std::chrono::steady_clock::now() < give_up) {
+    for (int i = 0; i < 10000; ++i) sink = sink + 1e-9 * i;
+    try {
+      limits.checkNow();
+    } catch (const LimitExceeded& e) {
+      EXPECT_EQ(e.kind(), LimitExceeded::kTime);
+      stopped = true;
+    }
+  }
+  EXPECT_TRUE(stopped);
+  EXPECT_GE(limits.elapsedSeconds(), 0.05);
 }
 
 TEST(Planner, MemoryLimit) {

@@ -133,7 +133,9 @@ class PlannerServiceTest(unittest.TestCase):
         resp = self.plan(PlanRequest(domain_pddl=HANOI_DOMAIN, problem_pddl=hanoi(18),
                                      time_limit=0.3))
         self.assertEqual(resp.outcome, PlanResponse.TIME_LIMIT, resp.message)
-        self.assertLess(resp.seconds, 3.0)
+        self.assertTrue(resp.message.startswith("time limit of 0.3 s reached"), resp.message)
+        # The limit is CPU time (SearchLimits): how soon it stops after 0.3 s of it is the
+        # gtest Planner.TimeLimit's check; here the wall clock would measure the machine's load.
         # The node is still there afterwards.
         resp = self.plan(PlanRequest(domain_pddl=read("domain.pddl"),
                                      problem_pddl=read("house.pddl")))

@@ -2,7 +2,10 @@
 // Time and memory budgets shared by grounding and search. Checking is cheap enough for inner loops
 // (the clock is read every 64 calls, the resident set size every 4096); running out throws
 // LimitExceeded, which the Planner turns into the TIME_LIMIT or MEMORY_LIMIT outcome.
-#include <chrono>
+//
+// Time is the CPU time of the thread that plans, as FF and Fast Downward count it, not the wall
+// clock: the same problem gets the same search whatever else the machine is doing (on a loaded
+// CI machine a wall-clock budget of 60 s once ran out on a search that needs 3 s alone).
 #include <cstddef>
 #include <exception>
 
@@ -38,7 +41,10 @@ class SearchLimits {
   }
   void checkTime();
   void checkMemory();
+  /// CPU seconds this thread has used since the limits were made.
   double elapsedSeconds() const;
+  /// CPU seconds the calling thread has used so far.
+  static double threadCpuSeconds();
   double timeLimitSeconds() const { return time_limit_s_; }
   std::size_t memoryLimitMb() const { return memory_limit_mb_; }
 
@@ -48,7 +54,7 @@ class SearchLimits {
   static double peakResidentMb();
 
  private:
-  std::chrono::steady_clock::time_point start_;
+  double start_;
   double time_limit_s_;
   std::size_t memory_limit_mb_;
   unsigned calls_ = 0;
