@@ -286,3 +286,67 @@ def test_what_stands_on_a_carried_object_rides_along_in_the_model():
     assert model.release("left", lifted) == "k1"
     assert model.state.landmarks["k1"].position == pytest.approx((cx, cy, k_z))
     assert model.state.landmarks["r1"].position == pytest.approx((cx, cy, r_z))
+
+
+def test_what_is_set_down_on_a_position_rests_as_far_below_its_top_as_perceived_ones_stood():
+    """The simulator's positions are tape on the table: a cube perceived on posM stands on the
+    table, 5 mm below the cell's nominal pad top. Set down on posC, the model must put it there
+    too (a suction cup taught on perceived boxes seals only within 3 mm), and a roof that
+    started on the cube, set down on a position, stands as the others did (their median)."""
+    from iropro.domain import KIND_OBJECT, Landmark, WorldState
+    cube = CELL.object_types["cube"].size
+    roof = CELL.object_types["roof"].size
+    table = CELL.table.height
+    mx, my = CELL.positions["posM"]
+    cx, cy = CELL.positions["posC"]
+    bx, by = CELL.positions["posB"]
+    k_z = table + cube[2] / 2.0
+    r_z = table + cube[2] + roof[2] / 2.0
+    state = WorldState([Landmark("k1", KIND_OBJECT, "cube", (mx, my, k_z), (0, 0, 0, 1), cube),
+                        Landmark("r1", KIND_OBJECT, "roof", (mx, my, r_z), (0, 0, 0, 1), roof)]
+                       + list(CELL.position_landmarks()),
+                       [P("on", ("k1", "posM")), P("on", ("r1", "k1"))])
+    model = MentalModel(state)
+    assert model.floors == {"k1": pytest.approx(table - PAD_TOP)}
+    grip = ((mx, my, r_z), (0.0, 0.0, 0.0, 1.0))
+    assert model.grasp("right", grip) == "r1"
+    model.carry("right", ((bx, by, r_z + 0.03), (0.0, 0.0, 0.0, 1.0)))
+    assert model.release("right", ((bx, by, r_z + 0.03), (0, 0, 0, 1)), "posB") == "r1"
+    assert model.state.landmarks["r1"].position[2] == pytest.approx(table + roof[2] / 2.0)
+    copy = model.copy()
+    assert copy.grasp("left", ((mx, my, k_z), (0.0, 0.0, 0.0, 1.0))) == "k1"
+    assert copy.release("left", ((cx, cy, k_z + 0.01), (0, 0, 0, 1)), "posC") == "k1"
+    assert copy.state.landmarks["k1"].position == pytest.approx((cx, cy, k_z))
+    # a position higher than the others (a step on the table): as far below its own top
+    raised = copy.copy()
+    raised.state.landmarks["posB"].position = tuple(
+        np.add(raised.state.landmarks["posB"].position, (0.0, 0.0, 0.04)))
+    assert raised.grasp("left", ((cx, cy, k_z), (0.0, 0.0, 0.0, 1.0))) == "k1"
+    assert raised.release("left", ((bx, by, k_z + 0.06), (0, 0, 0, 1)), "posB") == "k1"
+    assert raised.state.landmarks["k1"].position[2] == pytest.approx(k_z + 0.04)
+    # nothing perceived on a position yet: on the position's own top
+    alone = WorldState([Landmark("r1", KIND_OBJECT, "roof", (mx, my, 0.1), (0, 0, 0, 1), roof)]
+                       + list(CELL.position_landmarks()), [])
+    m = MentalModel(alone)
+    assert m.floors == {}
+    assert m.grasp("right", ((mx, my, 0.1), (0, 0, 0, 1))) == "r1"
+    m.release("right", ((cx, cy, 0.1), (0, 0, 0, 1)), "posC")
+    assert m.state.landmarks["r1"].position[2] == pytest.approx(PAD_TOP + roof[2] / 2.0)
+
+
+def test_a_matching_check_updates_how_an_object_stands_on_its_position():
+    """After a check that agrees, the perceived bottom of an object on a position is what the
+    model sets it down by next time (the model keeps no stale floor from the first detection)."""
+    from iropro.domain import KIND_OBJECT, Landmark, WorldState
+    cube = CELL.object_types["cube"].size
+    mx, my = CELL.positions["posM"]
+    z = PAD_TOP + cube[2] / 2.0
+    state = WorldState([Landmark("k1", KIND_OBJECT, "cube", (mx, my, z), (0, 0, 0, 1), cube)]
+                       + list(CELL.position_landmarks()), [P("on", ("k1", "posM"))])
+    model = MentalModel(state)
+    assert model.floors["k1"] == pytest.approx(0.0)
+    seen = state.copy()
+    seen.landmarks["k1"].position = (mx, my, z - 0.004)
+    PlanExecutor._adopt_poses(model, seen)
+    assert model.state.landmarks["k1"].position[2] == pytest.approx(z - 0.004)
+    assert model.floors["k1"] == pytest.approx(-0.004)

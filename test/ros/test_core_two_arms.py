@@ -12,6 +12,8 @@ Then, with perception on the simulated camera and the planner as launched:
 2. the three cubes on posA, posM, posC each one place on, posB free: four moves, both arms.
 3. a person moves a cube while the plan runs: after the step the core sees it elsewhere,
    detects the scene, plans again from there and still reaches the goal.
+4. the hand-over again without perception checks between the steps: the model alone knows
+   where the cube stands after the claw set it down, and the cup picks it first time.
 Every goal is judged on the simulator's ground truth.
 """
 import math
@@ -136,6 +138,7 @@ class TwoArmsOnTheSimulator(unittest.TestCase):
             feedback.append(f)
             on_feedback(f)
         self.client.send_goal(ExecutePlanGoal(problem=name, check_perception=check_perception,
+                                              skip_perception_check=not check_perception,
                                               on_failure="replan"), feedback_cb=got)
         self.assertTrue(self.client.wait_for_result(rospy.Duration(600)), "execution timed out")
         res = self.client.get_result()
@@ -205,6 +208,19 @@ class TwoArmsOnTheSimulator(unittest.TestCase):
         self.assertIn("recovering", [f.state for f in feedback])
         self.assertEqual(res.steps_done, 2)
         self.assert_on(goal)
+
+    def test_4_without_perception_checks_the_model_sets_cubes_down_where_they_stand(self):
+        # no detection between the steps: the cup's grasp of the cube the claw set down on
+        # posB rests on where the model believes it stands. The simulator's positions are tape
+        # on the table, 5 mm below the cell's nominal pads; the model puts what it sets down on
+        # a position as far below the position's top as the detected objects stood (before,
+        # 5 mm high: the cup closed on nothing and the step needed a re-plan)
+        names, plan = self.pose("hand-over-unchecked", [("k1", "posC")], [("k1", "posA")])
+        self.assertEqual(self.arms(plan), ["left", "right"], [s.text for s in plan.steps])
+        res, _ = self.run_plan("hand-over-unchecked", check_perception=False)
+        self.assertEqual(res.steps_done, 2)
+        self.assertEqual(list(res.recoveries), [])
+        self.assert_on([("k1", "posA")])
 
 
 if __name__ == "__main__":

@@ -30,9 +30,9 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, ActionModel,
-                      Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
-                      WorldState)
+from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, KIND_POSITION,
+                      ActionModel, Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate,
+                      Vocabulary, WorldState)
 from . import geometry
 from .clearance import SweepCheck, box_corners_in as clearance_corners
 from .demonstration import BASE, point_to_box_distance
@@ -104,9 +104,42 @@ class MentalModel:
         # per arm: what stands on the held object (transitively), with its offset to the tool;
         # a side grasp carries a whole pile, and the model must carry it too
         self.riders: Dict[str, List[Tuple[str, np.ndarray]]] = {}
+        # how far below (or above) its position's top each object standing on a position was
+        # perceived: what is set down on a position rests there, as perception will see it (a
+        # position may be a tape mark on the table, not a pad of the cell's nominal thickness,
+        # and the keyframes were taught relative to perceived boxes). Without it, an execution
+        # that does not check perception after each step believed a cube set down on a
+        # position 5 mm higher than it stood, and a suction cup taught on perceived boxes (it
+        # seals within 3 mm) closed on nothing
+        self.floors: Dict[str, float] = {}
+        for lm in self.state.landmarks.values():
+            if lm.kind == KIND_OBJECT:
+                self.note_floor(lm.name, self.state)
+
+    def note_floor(self, name: str, state: WorldState) -> None:
+        """Remember how object `name` stands on the position `state` says it is on, if any."""
+        lm = state.landmarks.get(name)
+        for f in state.facts:
+            if f.name == "on" and not f.negated and len(f.args) == 2 and f.args[0] == name:
+                pos = state.landmarks.get(f.args[1])
+                if lm is not None and pos is not None and pos.kind == KIND_POSITION:
+                    self.floors[name] = (lm.position[2] - lm.size[2] / 2.0) - \
+                        (pos.position[2] + pos.size[2] / 2.0)
+                return
+
+    def floor(self, name: str, top: float) -> float:
+        """The height an object set down on a position whose top is `top` rests at: as far
+        from the top as it stood on a position when perceived, else as the others did
+        (median), else on the top."""
+        if name in self.floors:
+            return top + self.floors[name]
+        if self.floors:
+            return top + float(np.median(list(self.floors.values())))
+        return top
 
     def copy(self) -> "MentalModel":
         m = MentalModel(self.state, self.grasp_distance)
+        m.floors = dict(self.floors)
         m.held = {a: (n, o.copy()) for a, (n, o) in self.held.items()}
         m.riders = {a: [(n, o.copy()) for n, o in r] for a, r in self.riders.items()}
         return m
@@ -165,6 +198,8 @@ class MentalModel:
         below = self.state.landmarks.get(support) if support else self._under(lm, riding)
         if below is not None:
             top = below.position[2] + below.size[2] / 2.0
+            if below.kind == KIND_POSITION:
+                top = self.floor(name, top)
             dz = top + lm.size[2] / 2.0 - lm.position[2]
             for o in [lm] + riders:       # what rides on it settles by as much as it does
                 o.position = (o.position[0], o.position[1], o.position[2] + dz)
@@ -681,3 +716,4 @@ class PlanExecutor:
             top = lm.position[2] + lm.size[2] / 2.0
             mine.position = (lm.position[0], lm.position[1], top - mine.size[2] / 2.0)
             mine.orientation = lm.orientation
+            model.note_floor(n, seen)
