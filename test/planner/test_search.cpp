@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 #include "iropro/planner/enforced_hill_climbing.h"
 #include "iropro/planner/ff_heuristic.h"
@@ -222,7 +224,9 @@ TEST(Search, EnforcedHillClimbingGivesUpWhereOnlyTheCompleteSearchKnows) {
 
 TEST(Planner, PlanFoundOnEveryFixtureDomain) {
   // The fixture's first problem of each shared domain that FF-style search solves in well under a
-  // second (tidybot and barman need longer and are left to the benchmark).
+  // second (tidybot and barman need longer and are left to the benchmark). The limit only
+  // stops a runaway search: how fast is bench/'s question, and a loaded CI machine (childsnack
+  // took over 20 s of wall clock at a load of 30) must not turn a solved task into a failure.
   for (const char* dp :
        {"blocks/probBLOCKS-4-0", "childsnack-sat14-strips/child-snack_pfile05", "depot/p01", "driverlog/p01",
         "freecell/p01", "gripper/prob01", "hanoi/pfile4", "logistics00/probLOGISTICS-4-0", "logistics98/prob01",
@@ -230,7 +234,7 @@ TEST(Planner, PlanFoundOnEveryFixtureDomain) {
     SCOPED_TRACE(dp);
     const std::string dir = std::string(dp).substr(0, std::string(dp).find('/'));
     PlannerOptions opt;
-    opt.time_limit_s = 20;
+    opt.time_limit_s = 600;
     PlannerResult r = solveFiles("ipc/" + dir + "/domain.pddl", "ipc/" + std::string(dp) + ".pddl", opt);
     EXPECT_EQ(r.outcome, PlanOutcome::kPlanFound) << r.message;
     EXPECT_FALSE(r.steps.empty());
@@ -289,11 +293,35 @@ TEST(Planner, UnsolvableProvedByRelaxedReachabilityCarriesHints) {
 TEST(Planner, TimeLimit) {
   PlannerOptions opt;
   opt.time_limit_s = 0.3;
+  const double cpu0 = SearchLimits::threadCpuSeconds();
   PlannerResult r = solveChecked(readFile(dataPath("ipc/hanoi/domain.pddl")), hanoi(18), opt);
   EXPECT_EQ(r.outcome, PlanOutcome::kTimeLimit) << r.message;
-  EXPECT_LT(r.seconds, 2.0);
+  EXPECT_LT(SearchLimits::threadCpuSeconds() - cpu0, 2.0);  // stopped soon after the limit
   EXPECT_EQ(r.message.rfind("time limit of 0.3 s reached", 0), 0u);
   EXPECT_GT(r.search.evaluated, 0u);  // the counts survive the time-out
+}
+
+TEST(SearchLimits, TimeIsTheThreadsCpuTimeNotTheWallClock) {
+  SearchLimits limits(0.05);
+  // Waiting uses no CPU: a machine busy with other work does not use up the budget.
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  EXPECT_NO_THROW(limits.checkNow());
+  EXPECT_LT(limits.elapsedSeconds(), 0.05);
+  // Working does; the wall-clock guard only keeps a broken clock from hanging the test.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  volatile double sink = 0;
+  bool stopped = false;
+  while (!stopped && std::chrono::steady_clock::now() < give_up) {
+    for (int i = 0; i < 10000; ++i) sink = sink + 1e-9 * i;
+    try {
+      limits.checkNow();
+    } catch (const LimitExceeded& e) {
+      EXPECT_EQ(e.kind(), LimitExceeded::kTime);
+      stopped = true;
+    }
+  }
+  EXPECT_TRUE(stopped);
+  EXPECT_GE(limits.elapsedSeconds(), 0.05);
 }
 
 TEST(Planner, MemoryLimit) {
