@@ -29,6 +29,8 @@ APT_PKGS=(
   rviz python3-interactive-markers libinteractive-markers-dev
   # python side
   python3-venv python3-dev python3-numpy python3-yaml python3-matplotlib
+  # the core's random-use test (Hypothesis stateful testing: test/python/test_core_random_use.py)
+  python3-hypothesis
   # headless screenshots of rviz and the simulator
   xvfb imagemagick xdotool x11-utils mesa-utils
   # the simulator's camera: off-screen OpenGL through EGL (Mesa's llvmpipe without a GPU)

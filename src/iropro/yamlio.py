@@ -82,20 +82,44 @@ def load_text(text, source="<string>"):
     """Parse YAML text into a YamlDoc; syntax errors become InputError with the line."""
     try:
         node = yaml.compose(text, Loader=_Loader)
+        lines = {}
+        data = {} if node is None else _convert(node, "", lines, source)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = mark.line + 1 if mark is not None else None
         problem = getattr(exc, "problem", None) or str(exc)
         raise InputError(source, line, "", f"YAML syntax error: {problem}") from None
-    lines = {}
-    data = {} if node is None else _convert(node, "", lines, source)
+    except RecursionError:
+        raise InputError(source, None, "", "nested too deeply to be a hand-written file") from None
     return YamlDoc(data, lines, source)
 
 
-def load_file(path):
+MAX_TEXT_BYTES = 64 * 1024 * 1024
+
+
+def read_text(path, max_bytes=MAX_TEXT_BYTES):
+    """A whole text file as str, or an InputError that says why not: missing, unreadable, a
+    folder, larger than max_bytes, or not UTF-8 text (a binary file given by mistake, with the
+    line of the first bad byte)."""
     try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+        with open(path, "rb") as f:
+            raw = f.read(max_bytes + 1)
     except OSError as exc:
         raise InputError(path, None, "", f"cannot read: {exc.strerror}") from None
-    return load_text(text, path)
+    if len(raw) > max_bytes:
+        raise InputError(path, None, "", f"larger than {max_bytes // (1024 * 1024)} MB: "
+                                         f"not a file iropro reads")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        raise InputError(path, line, "", f"not UTF-8 text (byte {exc.start}): a binary file?") \
+            from None
+    if "\0" in text:
+        line = text.count("\n", 0, text.index("\0")) + 1
+        raise InputError(path, line, "", "contains NUL bytes: a binary file, not text")
+    return text
+
+
+def load_file(path):
+    return load_text(read_text(path), path)

@@ -307,3 +307,55 @@ def make_core(path, world):
         return PlanExecutor(domain, vocabulary, {"left": kin, "right": kin},
                             TableWorldArms(world, kin), world, SPEED_FRACTION)
     return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
+
+
+def ff_binary(name="iropro_ff"):
+    """The built planner (or its plan validator) in the workspace's devel space, or None."""
+    import shutil
+    ws = os.environ.get("IROPRO_WS", os.path.join(ROOT, "ws"))
+    for path in (os.path.join(ws, "devel", "lib", "iropro", name), shutil.which(name)):
+        if path and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def ff_cli_planner(binary):
+    """The real planner (iropro_ff, the binary planner_node wraps) as the core's planner
+    callable: PDDL text to files, the CLI's exit code and plan file back to a PlannerReply."""
+    import subprocess
+    import tempfile
+
+    from iropro.core import solving as S
+
+    def plan(domain_pddl, problem_pddl, time_limit):
+        with tempfile.TemporaryDirectory(prefix="iropro-ff-") as tmp:
+            paths = [os.path.join(tmp, n) for n in ("domain.pddl", "problem.pddl", "plan")]
+            for p, text in zip(paths, (domain_pddl, problem_pddl)):
+                with open(p, "w") as f:
+                    f.write(text)
+            run = subprocess.run([binary, "-o", paths[0], "-f", paths[1], "-t",
+                                  f"{time_limit:g}", "-m", "512", "--plan-file", paths[2], "-q"],
+                                 capture_output=True, text=True, timeout=time_limit + 30)
+            lines = (run.stdout + run.stderr).splitlines()
+            warnings = [ln for ln in lines if ": warning: " in ln]
+            errors = [ln for ln in lines if ": error: " in ln or ln.startswith("error")]
+            if run.returncode == 0:
+                steps = []
+                if os.path.exists(paths[2]):
+                    for ln in open(paths[2]):
+                        ln = ln.strip()
+                        if ln.startswith("(") and not ln.startswith(";"):
+                            words = ln.strip("()").split()
+                            steps.append((words[0], tuple(words[1:])))
+                outcome = S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN
+                return S.PlannerReply(outcome, steps, warnings=warnings)
+            if run.returncode == 2:
+                return S.PlannerReply(S.REPLY_UNSOLVABLE, message="proved unsolvable",
+                                      warnings=warnings)
+            if run.returncode == 3:
+                memory = any("memory" in ln for ln in lines)
+                return S.PlannerReply(S.REPLY_MEMORY_LIMIT if memory else S.REPLY_TIME_LIMIT,
+                                      message="; ".join(lines[-2:]), warnings=warnings)
+            return S.PlannerReply(S.REPLY_PARSE_ERROR,
+                                  message="; ".join(errors or lines[-3:]), warnings=warnings)
+    return plan

@@ -17,6 +17,7 @@ simulator, on hardware, or in unit tests.
 from __future__ import annotations
 
 import copy
+import math
 import threading
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -690,6 +691,7 @@ class TeachingCore:
 
     # ---- planning -----------------------------------------------------------------------------
     def solve(self, name: str = "", time_limit: float = 0.0) -> Reply:
+        check_time_limit(time_limit)
         with self._lock:
             p = self._problem(name or self.current_problem)
             domain = self.domain()
@@ -865,6 +867,22 @@ class TeachingCore:
                 r.problem = p
                 r.lines += language.describe_problem(self.vocabulary, p)
         return r
+
+
+MAX_TIME_LIMIT = 3600.0
+
+
+def check_time_limit(time_limit, field: str = "time_limit") -> None:
+    """A planning time limit from a request: 0 (the core's default) up to an hour. NaN, an
+    infinity or a negative number would reach the planner's command line and the call's own
+    deadline as they are (no deadline at all, or one in the past)."""
+    try:
+        t = float(time_limit)
+    except (TypeError, ValueError):
+        raise CoreError(f"{field} must be a number of seconds, got {time_limit!r}") from None
+    if not math.isfinite(t) or t < 0 or t > MAX_TIME_LIMIT:
+        raise CoreError(f"{field} must be from 0 (0: the core's ~planner_time_limit) to "
+                        f"{MAX_TIME_LIMIT:.0f} s, got {t:g}")
 
 
 def _no_planner(domain_pddl, problem_pddl, time_limit):

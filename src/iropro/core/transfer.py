@@ -51,10 +51,9 @@ def _write(path: str, text: str) -> None:
 
 def _read(path: str) -> str:
     try:
-        with open(path, encoding="utf-8") as f:
-            return f.read()
-    except OSError as exc:
-        raise CoreError(f"{path}: cannot read: {exc.strerror}") from None
+        return yamlio.read_text(path)
+    except yamlio.InputError as exc:
+        raise CoreError(str(exc)) from None
 
 
 # ---- PDDL -----------------------------------------------------------------------------------
