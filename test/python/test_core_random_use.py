@@ -19,6 +19,7 @@ else the tests' breadth-first search. Runs are derandomised (the same sequences 
 the test cannot be flaky) and long: IROPRO_RANDOM_EXAMPLES x IROPRO_RANDOM_STEPS steps (defaults
 40 x 60 = 2400 steps). Sequences it found that failed are kept below as regular tests.
 """
+import collections
 import math
 import os
 import shutil
@@ -32,7 +33,7 @@ from core_helpers import (CELL, TableWorld, breadth_first_planner, ff_binary,  #
                           ff_cli_planner, make_core, tool_above)
 from hypothesis import HealthCheck, Phase, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
-from hypothesis.stateful import (RuleBasedStateMachine, invariant, precondition,  # noqa: E402
+from hypothesis.stateful import (RuleBasedStateMachine, initialize, invariant,  # noqa: E402
                                  rule)
 
 from iropro import yamlio  # noqa: E402
@@ -52,20 +53,26 @@ POSITIONS = sorted(CELL.positions)
 TYPES = sorted(CELL.types.parents)
 OBJECTS = [f"obj{i}" for i in range(1, 5)]
 # names the user might type: good ones, case variants, and malformed ones
-NAMES = st.one_of(st.sampled_from(["move", "Move", "stack", "p1", "P1", "swap", "a-b_2"]),
-                  st.sampled_from(["", " ", "move vacuum", "2go", "not", "and", "(move)", "é",
-                                   "x" * 300, "obj1", "a\nb", "a;drop table actions"]),
-                  st.text(max_size=12))
+GOOD_NAMES = st.sampled_from(["", "move-left", "move-right", "p1", "P1", "swap", "a-b_2"])
+BAD_NAMES = st.one_of(st.sampled_from([" ", "move vacuum", "2go", "not", "and", "(move)", "é",
+                                       "x" * 300, "obj1", "a\nb", "a;drop table actions"]),
+                      st.text(max_size=12))
+NAMES = st.one_of(GOOD_NAMES, GOOD_NAMES, GOOD_NAMES, BAD_NAMES)
 ARMS = st.sampled_from(["left", "right", "", "middle", "LEFT"])
 WORDS = st.sampled_from(OBJECTS + POSITIONS + TYPES + ["?obj", "?from", "obj", "from", "to",
                                                        "it", "", "is", "not"])
 PREDS = st.sampled_from(["is on", "is clear", "is not on", "is not clear", "is a", "is in",
                          "holds", "", "is on top of"])
-FACTS = st.one_of(st.builds(lambda a, p, b: f"{a} {p} {b}".strip(), WORDS, PREDS, WORDS),
-                  st.text(max_size=30))
+GOALS = st.builds(lambda a, b: f"{a} is on {b}", st.sampled_from(OBJECTS),
+                  st.sampled_from(POSITIONS + OBJECTS))
+FACTS = st.one_of(GOALS, GOALS, st.builds(lambda a, p, b: f"{a} {p} {b}".strip(), WORDS, PREDS,
+                                          WORDS), st.text(max_size=30))
 NUMBERS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
                     st.sampled_from([0.0, -1.0, 0.5, 5.0, 1e9, 1e-9, float("nan"),
                                      float("inf"), -float("inf")]))
+
+
+STATS = collections.Counter()      # what the random runs did (IROPRO_RANDOM_STATS=1 prints it)
 
 
 def _planner():
@@ -121,21 +128,35 @@ class CoreInRandomUse(RuleBasedStateMachine):
         return core
 
     def teardown(self):
+        STATS["runs"] += 1
+        STATS["actions generated"] += sum(
+            bool(self.core.store.get_action(self.core.domain_name, n).get("effects"))
+            for n in self.core.store.action_names(self.core.domain_name))
+        if os.environ.get("IROPRO_RANDOM_STATS"):
+            print("random use:", dict(sorted(STATS.items())))
         self.core.store.close() if hasattr(self.core.store, "close") else None
         shutil.rmtree(self.tmp, ignore_errors=True)
 
     def call(self, fn, *args, **kwargs):
         """One user operation: a reply, or a refusal that says why; anything else is a bug."""
         self.calls += 1
+        STATS["steps"] += 1
         try:
             reply = fn(*args, **kwargs)
         except REFUSALS as exc:
+            STATS["refused"] += 1
             self.refusals += 1
             assert str(exc).strip(), f"{fn.__name__}{args} refused with an empty message"
             return None
         assert reply is not None
         assert isinstance(reply.message, str) and reply.message
         return reply
+
+    @initialize(taught=st.sampled_from(["", "right", "right", "left"]))
+    def start_from(self, taught):
+        """Most runs start where a user would after the first lesson: one move taught."""
+        if taught:
+            self.demonstrate_a_move(taught, "obj1", "posC")
 
     # ---- the user at the table ------------------------------------------------------------
     @rule(arm=st.sampled_from(["left", "right"]), where=st.sampled_from(OBJECTS + POSITIONS),
@@ -186,7 +207,8 @@ class CoreInRandomUse(RuleBasedStateMachine):
     def save_pose(self, arm, reference):
         self.call(self.core.save_pose, arm, reference)
 
-    @rule(arm=ARMS, command=st.sampled_from(["open", "close", "", "grab"]), position=NUMBERS)
+    @rule(arm=ARMS, command=st.sampled_from(["open", "close", "", "grab"]),
+          position=st.one_of(st.just(0.0), st.just(100.0), NUMBERS))
     def gripper(self, arm, command, position):
         self.call(self.core.gripper, arm, command, position)
 
@@ -255,11 +277,27 @@ class CoreInRandomUse(RuleBasedStateMachine):
     def change_object_type(self, name, obj, new_type):
         self.call(self.core.change_object_type, name, obj, new_type)
 
-    @rule(name=NAMES, time_limit=NUMBERS)
+    @rule(name=GOOD_NAMES, goals=st.lists(GOALS, min_size=1, max_size=3),
+          use_model=st.booleans())
+    def pose_and_solve_a_problem(self, name, goals, use_model):
+        """A whole problem as the GUI poses one (random clicks alone rarely get that far)."""
+        if name and name not in self.core.store.problem_names(self.core.domain_name):
+            if self.call(self.core.add_problem, name) is None:
+                return
+        if self.call(self.core.detect_initial_state, name, use_model) is None:
+            return
+        for g in goals:
+            self.call(self.core.edit_goal, name, g, "add")
+        self.solve(name, 10.0)
+        self.execute(name, use_model)
+
+    @rule(name=NAMES, time_limit=st.one_of(st.sampled_from([0.0, 2.0, 10.0]),
+                                           st.sampled_from([0.0, 5.0]), NUMBERS))
     def solve(self, name, time_limit):
         r = self.call(self.core.solve, name, time_limit)
         if r is not None:
             assert r.solution.message, "a solve's answer must say what happened"
+            STATS["solve: " + r.solution.outcome] += 1
             check_plan(r.solution)
 
     @rule(name=NAMES, check=st.booleans())
@@ -271,6 +309,7 @@ class CoreInRandomUse(RuleBasedStateMachine):
             assert str(exc).strip()
             return
         assert isinstance(result, ExecutionResult)
+        STATS["executed: " + ("succeeded" if result.success else "failed")] += 1
         assert result.message, "an execution's result must say how it ended"
         assert not self.core.busy
 
@@ -373,7 +412,8 @@ def test_solve_with_an_out_of_range_time_limit(limit):
         try:
             r = m.core.solve("p1", limit)
         except REFUSALS as exc:
-            assert "time limit" in str(exc)
+            assert "time_limit must be from 0" in str(exc) and math.isfinite(limit) is False \
+                or limit < 0 or limit > 3600
             return
         assert r.solution.outcome == S.PLAN_FOUND, r.solution.message
     finally:

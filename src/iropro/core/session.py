@@ -266,8 +266,7 @@ class TeachingCore:
         return Reply(f"{len(names)} actions", names=names)
 
     def add_action(self, name: str, arm: str = "left") -> Reply:
-        if arm not in ("left", "right"):
-            raise CoreError(f"arm must be left or right, got '{arm}'")
+        _check_arm(arm)
         with self._operation():
             name = self._new_name(name, "an action", self.store.action_names(self.domain_name))
             a = ActionModel(name, arm=arm)
@@ -388,7 +387,7 @@ class TeachingCore:
         with self._operation():
             self._refuse_if_busy("start a demonstration")
             a = self._action(name or self.current_action)
-            arm = arm or a.arm
+            arm = _check_arm(arm or a.arm)
             p = self._perceive()
             self.recorder.start(a.name, arm, p.state)
             self.world, self.world_notes = p.state, p.notes
@@ -405,7 +404,7 @@ class TeachingCore:
         with self._operation():
             if not self.recorder.active:
                 raise CoreError("no demonstration is running: start one first")
-            arm = arm or self.recorder.demo.arm
+            arm = _check_arm(arm or self.recorder.demo.arm)
             pose = self.robot.tool_pose(arm)
             joints = self.robot.joints(arm)
             kf = self.recorder.save_pose(arm, pose, joints, reference)
@@ -422,8 +421,12 @@ class TeachingCore:
                 if not self.recorder.active:
                     raise CoreError("say which arm's gripper (left or right)")
                 arm = self.recorder.demo.arm
+            _check_arm(arm)
             if command not in ("open", "close"):
                 raise CoreError(f"gripper command must be open or close, got '{command}'")
+            if not isinstance(position, (int, float)) or not 0.0 <= position <= 100.0:
+                raise CoreError(f"gripper position must be from 0 (closed) to 100 (open) %, "
+                                f"got {position!r}")
             if command == "open" and not position:
                 position = 100.0
             hint = self.robot.gripper(arm, command, position)
@@ -870,6 +873,12 @@ class TeachingCore:
 
 
 MAX_TIME_LIMIT = 3600.0
+
+
+def _check_arm(arm) -> str:
+    if arm not in ("left", "right"):
+        raise CoreError(f"arm must be left or right, got '{arm}'")
+    return arm
 
 
 def check_time_limit(time_limit, field: str = "time_limit") -> None:
