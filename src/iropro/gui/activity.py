@@ -55,12 +55,10 @@ class Interaction:
 
 
 def read_log(path: str) -> List[Event]:
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError as exc:
-        raise yamlio.InputError(path, None, "", f"cannot read: {exc.strerror}") from None
-    return parse_log(text, path)
+    events = parse_log(yamlio.read_text(path), path)
+    if not events:
+        raise yamlio.InputError(path, None, "", "no events: the log is empty")
+    return events
 
 
 def parse_log(text: str, source: str = "<log>") -> List[Event]:

@@ -15,6 +15,7 @@ the cup's lowest rim point when it first took hold. The height used is part of t
 from __future__ import annotations
 
 import csv
+import io
 import math
 import os
 import time as _time
@@ -25,7 +26,7 @@ import numpy as np
 
 from .. import workcell as workcell_mod
 from ..kinematics import JOINT_SUFFIXES, rotation_matrix
-from ..yamlio import InputError
+from ..yamlio import InputError, read_text
 from . import model, scene as scene_mod
 
 CLAW_CLOSED_BELOW = 50.0        # % open: the claw column says "closed" below this
@@ -63,13 +64,11 @@ class Event:
 
 def load_demo(path) -> Demo:
     """Read a recording; bad files raise InputError naming file, line and column."""
+    text = read_text(path)
     try:
-        with open(path, newline="", encoding="utf-8") as f:
-            rows = list(csv.reader(f))
-    except OSError as exc:
-        raise InputError(path, None, "", f"cannot read: {exc.strerror}") from None
-    except UnicodeDecodeError:
-        raise InputError(path, None, "", "not a text (CSV) file") from None
+        rows = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as exc:
+        raise InputError(path, None, "", f"not a CSV file: {exc}") from None
     if not rows:
         raise InputError(path, 1, "", "the file is empty")
     header = [h.strip() for h in rows[0]]
