@@ -370,7 +370,8 @@ class CoreInRandomUse(RuleBasedStateMachine):
 CoreInRandomUse.TestCase.settings = settings(
     max_examples=EXAMPLES, stateful_step_count=STEPS, derandomize=True, database=None,
     deadline=None, print_blob=True,
-    phases=[p for p in Phase if p != Phase.shrink or os.environ.get("IROPRO_RANDOM_SHRINK", "1") != "0"],
+    phases=[p for p in Phase
+            if p != Phase.shrink or os.environ.get("IROPRO_RANDOM_SHRINK", "1") != "0"],
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
                            HealthCheck.data_too_large])
 test_core_in_random_use = CoreInRandomUse.TestCase

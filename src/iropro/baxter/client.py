@@ -27,6 +27,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from .. import liveness
 from . import interface as bx
 
 
@@ -219,8 +220,11 @@ class Limb:
         goal.goal_tolerance = [JointTolerance(name=n, position=goal_tolerance)
                                for n in joint_names]
         goal.goal_time_tolerance = rospy.Duration.from_sec(goal_time_tolerance)
+        server = liveness.server_node(self.client)
+        watch = liveness.NodeWatch(server) if server else None
         self.client.send_goal(goal)
         deadline = time.monotonic() + points[-1].time + margin
+        next_check = time.monotonic() + 0.5
         while not rospy.is_shutdown():
             if self.client.wait_for_result(rospy.Duration(0.02)):
                 break
@@ -228,6 +232,14 @@ class Limb:
                 self.client.cancel_goal()
                 self.client.wait_for_result(rospy.Duration(2.0))
                 raise Cancelled()
+            if watch is not None and time.monotonic() > next_check:
+                next_check = time.monotonic() + 0.5
+                if watch.gone():
+                    raise RobotError(
+                        f"the {self.side} arm's trajectory server ({server}) went away during "
+                        f"the motion: the robot (or the simulator) stopped or restarted, so the "
+                        f"arm is where it was left. Check it is running, detect the scene and "
+                        f"plan again")
             if time.monotonic() > deadline:
                 self.client.cancel_goal()
                 raise RobotError(f"the {self.side} arm did not finish its motion in time")

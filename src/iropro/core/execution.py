@@ -269,8 +269,12 @@ class PlanExecutor:
         self.notes = []
         if check_perception and self.perceive is not None and steps:
             # the scene may have changed since its initial state was detected
-            perceived = self.perceive([lm for lm in model.state.landmarks.values()
-                                       if lm.kind == KIND_OBJECT])
+            try:
+                perceived = self.perceive([lm for lm in model.state.landmarks.values()
+                                           if lm.kind == KIND_OBJECT])
+            except CoreError as exc:
+                return ExecutionResult(False, 0, f"before step 1: cannot check the scene: {exc}",
+                                       model=model.state)
             mismatches, text = self.compare(model.state, perceived)
             if mismatches:
                 return ExecutionResult(False, 0, f"before step 1: {text}. The scene is not as "
@@ -305,7 +309,13 @@ class PlanExecutor:
             model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
             if check_perception and self.perceive is not None:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
-                perceived = self.perceive(objects)
+                try:
+                    perceived = self.perceive(objects)
+                except CoreError as exc:
+                    return ExecutionResult(False, i + 1, f"after {label}: the step was done but "
+                                                         f"the scene cannot be checked: {exc}. "
+                                                         f"Detect the scene before planning again",
+                                           model=model.state)
                 mismatches, text = self.compare(model.state, perceived)
                 if mismatches:
                     return ExecutionResult(False, i + 1, f"after {label}: {text}. Detect the "

@@ -3,6 +3,7 @@ shelf node's services. Converts replies to plain Python (iropro.rosmsg) for the 
 from __future__ import annotations
 
 import threading
+import time
 from typing import Callable, Dict, Tuple
 
 import actionlib
@@ -10,6 +11,7 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 from std_srvs.srv import Trigger
 
+from .. import liveness
 from .. import msg as M
 from .. import srv as S
 from .. import rosmsg
@@ -78,6 +80,7 @@ class RosCoreClient(CoreClient):
         self._lock = threading.Lock()
         self.executor = actionlib.SimpleActionClient(f"{self.core_ns}/execute",
                                                      M.ExecutePlanAction)
+        self.watch_period = 0.5         # s between checks that the executing core is alive
 
     def _proxy(self, name: str, srv_type):
         with self._lock:
@@ -152,14 +155,36 @@ class RosCoreClient(CoreClient):
             return Reply(False, f"the teaching core's {self.core_ns}/execute action is not "
                                 f"running")
 
+        once = threading.Lock()
+
+        def report(success: bool, message: str) -> None:
+            if once.acquire(blocking=False):      # the result or the watchdog, whichever first
+                done(success, message)
+
         def finished(status, result):
             message = result.message if result is not None else \
                 self.executor.get_goal_status_text()
-            done(status == GoalStatus.SUCCEEDED and bool(result and result.success), message)
+            report(status == GoalStatus.SUCCEEDED and bool(result and result.success), message)
+
+        server = liveness.server_node(self.executor)
+        watch = liveness.NodeWatch(server) if server else None
+
+        def watchdog():
+            """A core that dies mid-execution sends no result: say so instead of waiting."""
+            while not rospy.is_shutdown() and not once.locked():
+                time.sleep(self.watch_period)
+                if not once.locked() and watch.gone():
+                    report(False, f"the teaching core ({server}) went away during the "
+                                  f"execution; the robot finishes at most its current motion "
+                                  f"and holds still. When the core is back, detect the scene "
+                                  f"and plan again")
+                    return
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
                                                   check_perception=check_perception),
                                 done_cb=finished)
+        if watch is not None and watch.known:
+            threading.Thread(target=watchdog, daemon=True, name="execution watchdog").start()
         return Reply(True, f"sent {problem}'s plan to the robot")
 
     def cancel_execution(self) -> None:
