@@ -23,7 +23,9 @@
     <param name="publish_frequency" value="50.0"/>
   </node>
 
-  <node pkg="iropro" type="sim_node" name="sim" output="screen" required="true">
+  <!-- respawned when it dies (its clock resumes where it was: docs/RELIABILITY.md); the
+       scene starts again from ~scene, so detect the table before planning again -->
+  <node pkg="iropro" type="sim_node" name="sim" output="screen" respawn="true" respawn_delay="1">
     <param name="gui" value="$(arg gui)"/>
     <param name="camera_rate" value="$(arg camera_rate)"/>
     <param name="camera_width" value="$(arg camera_width)"/>

@@ -241,6 +241,28 @@ class PerceptionNodeTest(unittest.TestCase):
         self.assertEqual(result.status, SegmentationResult.NO_VALID_POINTS, result.message)
         self.assertIn("malformed", result.message)
 
+    def test_7b_wrong_fields(self):
+        # a cloud whose z is float64, and one without z: refused by name, never read
+        msg = make_cloud(*render(CELL, width=160, height=120))
+        msg.fields[2].datatype = PointField.FLOAT64
+        self.feed(msg)
+        result, _ = self.call()
+        self.assertEqual(result.status, SegmentationResult.NO_VALID_POINTS, result.message)
+        self.assertIn("no float32 field 'z'", result.message)
+        msg = make_cloud(*render(CELL, width=160, height=120))
+        msg.fields = [f for f in msg.fields if f.name != "z"]
+        self.feed(msg)
+        result, _ = self.call()
+        self.assertIn("no float32 field 'z'", result.message)
+
+    def test_7c_huge_cloud(self):
+        # four times a Kinect's 640 x 480 (1.2 M points): answered, within the call's deadline
+        self.feed(make_cloud(*render(CELL, width=1280, height=960)))
+        result, seconds = self.call(timeout=30.0)
+        self.assertEqual(result.status, SegmentationResult.OK, result.message)
+        self.assertEqual(len(result.objects), 3)
+        self.assertLess(seconds, 60.0)
+
     def test_8_still_answering(self):
         # After all that, a good cloud still gets a good answer.
         self.feed(make_cloud(*render(CELL)))

@@ -55,6 +55,8 @@ from .simulator import ARMS, Simulator
 from .trajectory import Goal, GoalRejected, INVALID_GOAL, INVALID_JOINTS, TrajectoryPoint
 
 CLOCK_PERIOD = 0.01          # s of sim time between /clock messages (100 Hz)
+CLOCK_SAVE_PERIOD = 0.25     # wall s between writes of ~clock_resume
+CLOCK_RESUME_MARGIN = 5.0    # s of sim time a respawned simulator starts ahead of the last write
 GRIPPER_STATE_PERIOD = 0.05  # 20 Hz
 ROBOT_STATE_PERIOD = 0.05    # 20 Hz
 FEEDBACK_PERIOD = 0.05       # 20 Hz
@@ -186,6 +188,14 @@ class SimNode:
         self.scene = scene_mod.load_file(scene_path, self.cell) if scene_path else None
         self.sim = Simulator(self.cell, scene=self.scene, gui=self.gui, camera_width=width,
                              camera_height=height, physics_rate=physics_rate)
+        # A respawned simulator continues the simulated clock (a little ahead) instead of
+        # starting again at 0: every node on sim time would see time go backwards (tf buffers
+        # cleared, rospy sleeps raising). ~clock_resume is written as the clock runs and
+        # outlives the process in the master; a new master starts at 0.
+        resume = float(rospy.get_param("~clock_resume", 0.0)) if self.publish_clock else 0.0
+        if resume > 0.0:
+            self.sim.world.time = resume + CLOCK_RESUME_MARGIN
+            rospy.logwarn("sim: restarted; the simulated clock resumes at %.1f s", self.sim.time)
         cam = self.cell.camera
         self.optical_frame = cam["optical_frame"]
         self.thread = SimThread(rospy.logerr)
@@ -293,7 +303,7 @@ class SimNode:
     def spin(self):
         sim = self.sim
         next_clock = next_joints = next_camera = next_gripper = next_feedback = next_truth = 0.0
-        next_state = 0.0
+        next_state = next_save = 0.0
         camera_period = 1.0 / self.camera_rate if self.camera_rate > 0 else float("inf")
         wall0, sim0 = time.monotonic(), sim.time
         report_wall, report_sim = wall0, sim0
@@ -304,6 +314,9 @@ class SimNode:
             if self.pub_clock is not None and t >= next_clock:
                 self.pub_clock.publish(Clock(clock=rospy.Time.from_sec(t)))
                 next_clock = t + CLOCK_PERIOD
+                if time.monotonic() >= next_save:
+                    rospy.set_param("~clock_resume", t)
+                    next_save = time.monotonic() + CLOCK_SAVE_PERIOD
             if t >= next_joints:
                 self._publish_joints()
                 next_joints = t + self.joint_state_period

@@ -1,0 +1,239 @@
+#!/usr/bin/env python3
+"""Node faults on the whole stack (issue 18), as faults.test launches it (every node with
+respawn). After teaching the thesis's first study task (scenario move-base, through the
+scenario runner as `make demo` does), each test poses a problem (the base to the other pad),
+starts its plan's execution, SIGKILLs one node while the arm moves, and checks:
+
+- the execution ends, with a message that names what went away when the step needed it (no
+  wait without a deadline: every wait here has one, and so do the core's and the GUI's);
+- the robot holds still;
+- roslaunch brings the node back, and the core's session and database are intact;
+- the user can re-detect, re-plan and finish (the next test's problem is posed on the scene the
+  last one left, so every test also proves the previous fault left the stack usable).
+
+Planner and GUI: execution does not use them, so it must finish; afterwards they answer again.
+Perception: the check after the step needs it; if it is back (respawned) by then the step
+succeeds, otherwise the execution stops saying perception is not running. Simulator: the arm's
+trajectory server goes away mid-motion; the execution stops naming it. Core: the GUI's client
+(what the user waits on) reports that the core went away. Last, the core dies during a
+demonstration: after the respawn the same demonstration continues and stops normally.
+"""
+import os
+import signal
+import threading
+import time
+import unittest
+
+import actionlib
+import rospy
+import rostest
+from sensor_msgs.msg import JointState
+
+from iropro import PACKAGE_ROOT, workcell
+from iropro.gui.ros_client import RosCoreClient
+from iropro.liveness import NodeWatch
+from iropro.msg import ExecutePlanAction, ExecutePlanGoal
+from iropro.scenario.format import load_catalog
+from iropro.scenario.ros_stack import RosStack
+from iropro.scenario.runner import ScenarioRunner
+
+CELL = workcell.load()
+TAUGHT = "move-base"
+ACTION = "move-vacuum"
+SCENE = "objects:\n  - {name: b1, type: base, at: posB}\n"
+DEADLINE = 120.0            # s (wall) for any one wait: an execution step on a loaded machine
+
+
+def wait_until(condition, timeout, what):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = condition()
+        if value:
+            return value
+        time.sleep(0.1)
+    raise AssertionError(f"{what}: not within {timeout:.0f} s")
+
+
+class Joints:
+    """The robot's joint velocities as its joint_states report them."""
+
+    def __init__(self):
+        self.msg = None
+        self.at = 0.0
+        rospy.Subscriber("/robot/joint_states", JointState, self._cb, queue_size=1)
+
+    def _cb(self, msg):
+        self.msg, self.at = msg, time.monotonic()
+
+    def still(self, speed=0.02):
+        fresh = self.msg is not None and time.monotonic() - self.at < 1.0
+        return fresh and max(abs(v) for v in (self.msg.velocity or [0.0])) < speed
+
+
+class FaultsTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_faults")
+        for name in ("/iropro_core/list_actions", "/sim/load_scene", "/planner/plan",
+                     "/tabletop_segmentation/segment"):
+            rospy.wait_for_service(name, timeout=180.0)
+        cls.stack = RosStack(CELL)
+        cls.stack.wait_ready(120.0)
+        cls.joints = Joints()
+        catalog = load_catalog(CELL, [os.path.join(PACKAGE_ROOT, "scenarios",
+                                                   "72-1-move-base.yaml")])
+        runner = ScenarioRunner(cls.stack, catalog, CELL, "", rospy.loginfo,
+                                step_pictures=False)
+        cls.taught = runner.run([TAUGHT])
+        cls.problems = []
+
+    # ---- helpers ------------------------------------------------------------------------------
+    def core(self, service, **request):
+        res = self.stack.core(service, timeout=DEADLINE, **request)
+        self.assertTrue(res.success, f"{service}: {res.message}")
+        return res
+
+    def pose(self, name):
+        """A problem on the scene as it is: the base to the pad it is not on; solved."""
+        self.core("add_problem", problem=name)
+        det = self.core("detect_initial_state", problem=name)
+        on = {f.args[0]: f.args[1] for f in det.problem.init if f.name == "on"}
+        bases = [o.name for o in det.problem.objects if o.type == "base"]
+        self.assertEqual(len(bases), 1, f"one base on the table, got {det.problem.objects}")
+        dest = "posM" if on.get(bases[0]) == "posB" else "posB"
+        self.core("add_goal", target=name, text=f"{bases[0]} is on {dest}")
+        sol = self.core("solve", problem=name)
+        self.assertEqual(sol.result.outcome, "plan found", sol.message)
+        self.problems.append(name)
+        return bases[0], dest
+
+    def start(self, problem):
+        client = actionlib.SimpleActionClient("/iropro_core/execute", ExecutePlanAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(60)), "no execute action")
+        feedback = []
+        client.send_goal(ExecutePlanGoal(problem=problem, check_perception=True),
+                         feedback_cb=feedback.append)
+        wait_until(lambda: any(f.keyframe >= 2 for f in feedback), DEADLINE,
+                   "the arm moving towards keyframe 2")
+        return client
+
+    def result(self, client):
+        wait_until(lambda: client.wait_for_result(rospy.Duration(0.05)), DEADLINE,
+                   "the execution's result")
+        return client.get_result()
+
+    def kill(self, node):
+        watch = NodeWatch(node)
+        self.assertTrue(watch.known, f"{node} is not running")
+        os.kill(watch.pid, signal.SIGKILL)
+        return watch
+
+    def respawned(self, node, watch):
+        wait_until(lambda: watch.gone() and NodeWatch(node).known, DEADLINE,
+                   f"{node} respawned")
+
+    def finish(self, name):
+        """Re-detect, re-plan and execute to the end."""
+        obj, dest = self.pose(name)
+        r = self.result(self.start(name))
+        self.assertTrue(r.success, r.message)
+        truth = {lm.name: lm for lm in self.stack.ground_truth()}
+        self.assertTrue(truth, "the simulator's ground truth is empty")
+        return obj, dest
+
+    # ---- faults -------------------------------------------------------------------------------
+    def test_0_taught(self):
+        (s,) = self.taught
+        self.assertTrue(all(t.ok for t in s.tasks), [t.reason for t in s.tasks])
+
+    def test_1_planner_killed_mid_execution(self):
+        self.pose("fault-planner")
+        client = self.start("fault-planner")
+        watch = self.kill("/planner")
+        r = self.result(client)
+        self.assertTrue(r.success, f"execution does not need the planner: {r.message}")
+        self.assertTrue(self.joints.still() or wait_until(self.joints.still, 30, "arm still"))
+        self.respawned("/planner", watch)
+        self.pose("after-planner")              # solves with the respawned planner
+
+    def test_2_gui_killed_mid_execution(self):
+        self.pose("fault-gui")
+        client = self.start("fault-gui")
+        watch = self.kill("/gui")
+        r = self.result(client)
+        self.assertTrue(r.success, f"execution does not need the GUI: {r.message}")
+        self.respawned("/gui", watch)
+        wait_until(lambda: any(t == "/iropro_gui/update" for t, _ in
+                               rospy.get_published_topics()), DEADLINE, "the GUI's markers")
+
+    def test_3_perception_killed_mid_execution(self):
+        self.pose("fault-perception")
+        client = self.start("fault-perception")
+        watch = self.kill("/tabletop_segmentation")
+        r = self.result(client)
+        if not r.success:
+            self.assertIn("perception", r.message)
+            self.assertIn("scene cannot be checked", r.message)
+        wait_until(self.joints.still, 30, "the arm still")
+        self.respawned("/tabletop_segmentation", watch)
+        self.finish("after-perception")
+
+    def test_4_simulator_killed_mid_execution(self):
+        self.pose("fault-sim")
+        client = self.start("fault-sim")
+        watch = self.kill("/sim")
+        r = self.result(client)
+        self.assertFalse(r.success)
+        self.assertIn("went away", r.message)
+        self.assertIn("/sim", r.message)
+        self.respawned("/sim", watch)
+        self.stack.wait_ready(DEADLINE)
+        wait_until(self.joints.still, 60, "the respawned robot still")
+        self.stack.load_scene(SCENE)             # the respawned simulator has its own scene
+        self.finish("after-sim")
+
+    def test_5_core_killed_mid_execution(self):
+        self.pose("fault-core")
+        before = self.core("list_actions").names
+        gui = RosCoreClient("/iropro_core")
+        ended = threading.Event()
+        said = []
+
+        def done(success, message):
+            said.append((success, message))
+            ended.set()
+        sent = gui.execute("fault-core", True, done)
+        self.assertTrue(sent.success, sent.message)
+        wait_until(lambda: not self.joints.still(0.05), DEADLINE, "the arm moving")
+        watch = self.kill("/iropro_core")
+        self.assertTrue(ended.wait(60), "the GUI's client still waits for a dead core")
+        success, message = said[0]
+        self.assertFalse(success)
+        self.assertIn("went away", message)
+        wait_until(self.joints.still, 60, "the arm still after the core died")
+        self.respawned("/iropro_core", watch)
+        rospy.wait_for_service("/iropro_core/list_problems", timeout=DEADLINE)
+        self.assertEqual(self.core("list_actions").names, before)
+        names = self.core("list_problems").names
+        for p in self.problems:
+            self.assertIn(p, names)
+        self.assertEqual(self.core("open_problem", problem="fault-core").plan.outcome,
+                         "plan found")
+        self.finish("after-core")
+
+    def test_6_core_killed_during_a_demonstration(self):
+        self.core("add_action", action="demo-fault", arm="right")
+        self.core("start_demo", action="demo-fault")
+        self.core("save_pose", arm="right")
+        self.core("save_pose", arm="right")
+        watch = self.kill("/iropro_core")
+        self.respawned("/iropro_core", watch)
+        rospy.wait_for_service("/iropro_core/save_pose", timeout=DEADLINE)
+        third = self.core("save_pose", arm="right")
+        self.assertIn("pose 3 saved", third.message)
+        stop = self.core("stop_demo")
+        self.assertIn("3 keyframes", stop.message)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("iropro", "faults", FaultsTest)
