@@ -39,13 +39,26 @@ class Cancelled(Exception):
     """A motion was stopped on request (the arm stopped where it was)."""
 
 
-def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
+def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02,
+          gone: Optional[Callable[[], None]] = None) -> bool:
+    """Until condition() or the timeout; gone() (raises when the other side died) is checked
+    every 0.5 s."""
     deadline = time.monotonic() + timeout
+    next_check = time.monotonic() + 0.5
     while not condition():
         if time.monotonic() > deadline or rospy.is_shutdown():
             return condition()
+        if gone is not None and time.monotonic() > next_check:
+            gone()
+            next_check = time.monotonic() + 0.5
         time.sleep(period)
     return True
+
+
+def went_away(who: str, what: str) -> str:
+    return (f"{who} went away during {what}: the robot (or the simulator) stopped or "
+            f"restarted, so the arm is where it was left. Check it is running, detect the scene "
+            f"and plan again")
 
 
 class BaxterRobot:
@@ -62,6 +75,7 @@ class BaxterRobot:
         self._positions: Dict[str, float] = {}
         self._velocities: Dict[str, float] = {}
         self._joint_stamp = None
+        self._driver = ""               # the node publishing the joint states (the driver)
         self._pub_enable = rospy.Publisher(self.names.enable(), Bool, queue_size=1)
         rospy.Subscriber(self.names.state(), AssemblyState, self._on_state, queue_size=1)
         rospy.Subscriber(self.names.joint_states(), JointState, self._on_joints, queue_size=5)
@@ -74,7 +88,9 @@ class BaxterRobot:
             self._state = msg
 
     def _on_joints(self, msg):
+        header = getattr(msg, "_connection_header", None) or {}
         with self._lock:
+            self._driver = header.get("callerid", self._driver)
             for n, p in zip(msg.name, msg.position):
                 self._positions[n] = p
             for n, v in zip(msg.name, msg.velocity):
@@ -84,6 +100,20 @@ class BaxterRobot:
     def state(self) -> Optional[AssemblyState]:
         with self._lock:
             return self._state
+
+    def driver_check(self, what: str) -> Optional[Callable[[], None]]:
+        """A check for long waits: raises RobotError once the robot's driver (the node that
+        publishes its joint states) has died or been restarted since this call."""
+        with self._lock:
+            name = self._driver
+        watch = liveness.NodeWatch(name) if name else None
+        if watch is None or not watch.known:
+            return None
+
+        def check():
+            if watch.gone():
+                raise RobotError(went_away(f"the robot's driver ({name})", what))
+        return check
 
     def joints(self, side: str) -> List[float]:
         """The side's seven joint angles (shoulder to wrist); RobotError before any state."""
@@ -235,11 +265,8 @@ class Limb:
             if watch is not None and time.monotonic() > next_check:
                 next_check = time.monotonic() + 0.5
                 if watch.gone():
-                    raise RobotError(
-                        f"the {self.side} arm's trajectory server ({server}) went away during "
-                        f"the motion: the robot (or the simulator) stopped or restarted, so the "
-                        f"arm is where it was left. Check it is running, detect the scene and "
-                        f"plan again")
+                    raise RobotError(went_away(f"the {self.side} arm's trajectory server "
+                                               f"({server})", "the motion"))
             if time.monotonic() > deadline:
                 self.client.cancel_goal()
                 raise RobotError(f"the {self.side} arm did not finish its motion in time")
@@ -304,6 +331,7 @@ class Gripper:
         if not _wait(lambda: self._pub.get_num_connections() > 0, 2.0):
             raise RobotError(f"nothing listens to the {self.side} gripper's commands "
                              f"({self._pub.resolved_name})")
+        gone = self.robot.driver_check(f"the {self.side} gripper's '{command}'")
         with self._lock:
             self._sequence += 1
             seq = self._sequence
@@ -315,16 +343,16 @@ class Gripper:
         def handled():
             s = self.state()
             return s.command_sequence == seq and s.command_sender == msg.sender
-        if self._echoes and not _wait(handled, 1.0):
+        if self._echoes and not _wait(handled, 1.0, gone=gone):
             self._pub.publish(msg)
-            if not _wait(handled, 1.0):
+            if not _wait(handled, 1.0, gone=gone):
                 # a gripper that does not echo commands: settle on its state alone from now on
                 self._echoes = False
                 rospy.logwarn("the %s gripper does not echo command sequences; waiting on its "
                               "state only", self.side)
         if not self._echoes:
             time.sleep(0.2)
-        if not _wait(lambda: done(self.state()), self.timeout):
+        if not _wait(lambda: done(self.state()), self.timeout, gone=gone):
             s = self.state()
             raise RobotError(f"the {self.side} gripper did not finish '{command}' in "
                              f"{self.timeout:.0f} s (position {s.position:.0f} %, "
