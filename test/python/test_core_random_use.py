@@ -419,3 +419,28 @@ def test_solve_with_an_out_of_range_time_limit(limit):
         assert r.solution.outcome == S.PLAN_FOUND, r.solution.message
     finally:
         m.teardown()
+
+
+def test_found_a_gripper_on_an_unknown_arm():
+    """Found by the random test: gripper(arm='middle') reached the robot (KeyError there)."""
+    m = CoreInRandomUse()
+    try:
+        for call in (lambda: m.core.gripper("middle", "close"),
+                     lambda: m.core.add_action("x", "LEFT"),
+                     lambda: m.core.gripper("left", "close", float("nan")),
+                     lambda: m.core.gripper("left", "open", 250.0)):
+            with pytest.raises(CoreError, match="arm must be left or right|gripper position"):
+                call()
+    finally:
+        m.teardown()
+
+
+def test_found_import_of_a_binary_file():
+    """Found by the random test: importing /bin/sh raised UnicodeDecodeError."""
+    m = CoreInRandomUse()
+    try:
+        for fmt in ("", "json", "pddl"):
+            with pytest.raises(CoreError, match=r"/bin/sh:\d+: not UTF-8 text|NUL bytes"):
+                m.core.import_(["/bin/sh"], fmt)
+    finally:
+        m.teardown()
