@@ -21,6 +21,7 @@ from __future__ import annotations
 import argparse
 import csv
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -163,9 +164,15 @@ def soak(args, master_uri, launch) -> int:
             break
         round_no += 1
         t0 = time.monotonic()
-        runner = ScenarioRunner(stack, catalog, cell, "", lambda line: None,
+        # a report folder as `make demo` has: scenarios that continue from another start from
+        # its exported session (and each task's picture is taken, as in the demo)
+        report = tempfile.mkdtemp(prefix=f"iropro-soak-round{round_no}-")
+        runner = ScenarioRunner(stack, catalog, cell, report, lambda line: None,
                                 step_pictures=False)
-        results = runner.run(catalog.wanted)
+        try:
+            results = runner.run(catalog.wanted)
+        finally:
+            shutil.rmtree(report, ignore_errors=True)
         seconds = time.monotonic() - t0
         tasks = [t for s in results for t in s.tasks]
         good = sum(t.ok for t in tasks)

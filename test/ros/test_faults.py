@@ -32,7 +32,7 @@ from sensor_msgs.msg import JointState
 from iropro import PACKAGE_ROOT, workcell
 from iropro.gui.ros_client import RosCoreClient
 from iropro.liveness import NodeWatch
-from iropro.msg import ExecutePlanAction, ExecutePlanGoal
+from iropro.msg import ExecutePlanAction, ExecutePlanActionFeedback, ExecutePlanGoal
 from iropro.scenario.format import load_catalog
 from iropro.scenario.ros_stack import RosStack
 from iropro.scenario.runner import ScenarioRunner
@@ -195,6 +195,9 @@ class FaultsTest(unittest.TestCase):
     def test_5_core_killed_mid_execution(self):
         self.pose("fault-core")
         before = self.core("list_actions").names
+        feedback = []
+        sub = rospy.Subscriber("/iropro_core/execute/feedback", ExecutePlanActionFeedback,
+                               lambda m: feedback.append(m.feedback.keyframe))
         gui = RosCoreClient("/iropro_core")
         ended = threading.Event()
         said = []
@@ -204,7 +207,10 @@ class FaultsTest(unittest.TestCase):
             ended.set()
         sent = gui.execute("fault-core", True, done)
         self.assertTrue(sent.success, sent.message)
-        wait_until(lambda: not self.joints.still(0.05), DEADLINE, "the arm moving")
+        # killed on the way to the first keyframe, before anything is held
+        wait_until(lambda: feedback and feedback[-1] == 0 and not self.joints.still(0.05),
+                   DEADLINE,
+                   "the arm moving to keyframe 1")
         watch = self.kill("/iropro_core")
         self.assertTrue(ended.wait(60), "the GUI's client still waits for a dead core")
         success, message = said[0]
@@ -219,6 +225,9 @@ class FaultsTest(unittest.TestCase):
             self.assertIn(p, names)
         self.assertEqual(self.core("open_problem", problem="fault-core").plan.outcome,
                          "plan found")
+        sub.unregister()
+        # the arm stopped where the dead core's last motion (towards the base) ended, nothing
+        # held: the base is where it was; re-detect, re-plan and finish
         self.finish("after-core")
 
     def test_6_core_killed_during_a_demonstration(self):
