@@ -18,6 +18,7 @@ trajectory server goes away mid-motion; the execution stops naming it. Core: the
 (what the user waits on) reports that the core went away. Last, the core dies during a
 demonstration: after the respawn the same demonstration continues and stops normally.
 """
+import math
 import os
 import signal
 import threading
@@ -27,11 +28,13 @@ import unittest
 import actionlib
 import rospy
 import rostest
+from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
 from iropro import PACKAGE_ROOT, workcell
 from iropro.gui.ros_client import RosCoreClient
 from iropro.liveness import NodeWatch
+from iropro.rosmsg import pose_msg
 from iropro.msg import ExecutePlanAction, ExecutePlanActionFeedback, ExecutePlanGoal
 from iropro.scenario.format import load_catalog
 from iropro.scenario.ros_stack import RosStack
@@ -86,6 +89,9 @@ class FaultsTest(unittest.TestCase):
                                 step_pictures=False)
         cls.taught = runner.run([TAUGHT])
         cls.problems = []
+        cls.home = cls.stack.tool_pose("right")      # where the taught motion ends
+        cls.target = rospy.Publisher("/iropro_core/gripper_target/right", PoseStamped,
+                                     queue_size=1, latch=True)
 
     # ---- helpers ------------------------------------------------------------------------------
     def core(self, service, **request):
@@ -131,6 +137,20 @@ class FaultsTest(unittest.TestCase):
     def respawned(self, node, watch):
         wait_until(lambda: watch.gone() and NodeWatch(node).known, DEADLINE,
                    f"{node} respawned")
+
+    def drag_home(self):
+        """The user drags the gripper marker (drag:=robot: the core moves the arm) back to
+        where the taught motion ends, out of the camera's way."""
+        msg = PoseStamped(pose=pose_msg(*self.home))
+        msg.header.frame_id = "base"
+        wait_until(lambda: self.target.get_num_connections() > 0, DEADLINE,
+                   "the core listening to gripper targets")
+        self.target.publish(msg)
+
+        def there():
+            (p, _), (h, _) = self.stack.tool_pose("right"), self.home
+            return math.dist(p, h) < 0.02 and self.joints.still()
+        wait_until(there, DEADLINE, "the gripper back at its home pose")
 
     def finish(self, name):
         """Re-detect, re-plan and execute to the end."""
@@ -227,7 +247,9 @@ class FaultsTest(unittest.TestCase):
                          "plan found")
         sub.unregister()
         # the arm stopped where the dead core's last motion (towards the base) ended, nothing
-        # held: the base is where it was; re-detect, re-plan and finish
+        # held, over the base: the user drags it out of the camera's view, then re-detects,
+        # re-plans and finishes
+        self.drag_home()
         self.finish("after-core")
 
     def test_6_core_killed_during_a_demonstration(self):
