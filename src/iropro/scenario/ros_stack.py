@@ -33,8 +33,10 @@ CORE_SERVICES = {}
 for _names, _type in (
         (("list_actions", "add_action", "open_action", "save_action", "quit_action",
           "rename_action", "copy_action", "delete_action", "detect_conditions",
-          "generate_action", "start_demo", "save_pose", "gripper", "stop_demo", "replay_demo"),
+          "generate_action", "start_demo", "save_pose", "gripper", "stop_demo", "replay_demo",
+          "list_recordings"),
          S.ActionCommand),
+        (("learn_demo",), S.LearnDemo),
         (("add_condition", "delete_condition", "negate_condition", "change_type",
           "add_initial_fact", "delete_initial_fact", "add_goal", "delete_goal",
           "change_object_type"), S.ModelEdit),
@@ -147,6 +149,13 @@ class RosStack(Stack):
         r = call_with_deadline("sim/load_scene", S.LoadScene, 30.0, scene_yaml=scene_yaml)
         if not r.success:
             raise StackError(f"the simulator refused the scene: {r.message}")
+
+    def reset_sim(self) -> None:
+        """sim/reset: both arms back at the start pose, grippers open, the last scene."""
+        from std_srvs.srv import Trigger
+        r = call_with_deadline("sim/reset", Trigger, 30.0)
+        if not r.success:
+            raise StackError(f"the simulator refused to reset: {r.message}")
 
     def ground_truth(self) -> List[Landmark]:
         r = call_with_deadline("sim/get_ground_truth", S.GetLandmarks, 15.0)
