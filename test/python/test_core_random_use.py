@@ -380,6 +380,7 @@ test_core_in_random_use = CoreInRandomUse.TestCase
 def test_the_machine_really_plans():
     """The random test is only worth its run if plans are found and checked: one scripted
     sequence through the same machine (a regular test of the rules themselves)."""
+    assert FF is None or VALIDATE is not None, "iropro_ff is built but its validator is not"
     m = CoreInRandomUse()
     try:
         m.detect_world()
