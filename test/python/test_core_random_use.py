@@ -445,3 +445,33 @@ def test_found_import_of_a_binary_file():
                 m.core.import_(["/bin/sh"], fmt)
     finally:
         m.teardown()
+
+
+@pytest.mark.parametrize("fail_at,expected", [(1, "before step 1: cannot check the scene"),
+                                              (2, "the scene cannot be checked")])
+def test_perception_dying_at_an_execution_check_ends_it_with_the_reason(fail_at, expected):
+    """What faults.test cannot force (perception usually respawns in time): the check before
+    or after a step finds perception gone; the execution ends saying so, not with an error."""
+    m = CoreInRandomUse()
+    try:
+        m.demonstrate_a_move("right", "obj1", "posC")
+        m.add_problem("p1")
+        m.detect_initial_state("p1", False)
+        m.edit_problem("edit_goal", "p1", "obj1 is on posM", "add")
+        assert m.core.solve("p1", 10.0).solution.outcome == S.PLAN_FOUND
+        real, calls = m.world.detect, []
+
+        def detect():
+            calls.append(1)
+            if len(calls) >= fail_at:
+                raise CoreError("perception is not running: no service /tabletop_segmentation")
+            return real()
+        m.world.detect = detect
+        result = m.core.execute("p1", check_perception=True)
+        assert not result.success
+        assert expected in result.message and "perception is not running" in result.message
+        assert not m.core.busy
+        m.world.detect = real
+        assert m.core.detect_world().state is not None      # and the user can go on
+    finally:
+        m.teardown()
