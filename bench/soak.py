@@ -5,7 +5,8 @@
   python3 bench/soak.py --minutes 60 [--scenario scenarios/] [--csv soak.csv]
 
 Starts its own ROS master on a free port and the demo's stack (launch/demo.launch run:=false:
-simulator, perception, planner, teaching core, workcell), then runs every scenario (the demo's order, each from a fresh session as `make demo`
+simulator, perception, planner, teaching core, workcell), then runs every scenario (the demo's
+order, each from a fresh session as `make demo`
 does) round after round until the time is up. Per round one line: the outcome (tasks as their
 scenario expects), the round's wall time, the machine's load, and each node's resident memory
 (VmRSS from /proc, the node's pid from its own XML-RPC getPid). At the end a table: per node the
@@ -187,7 +188,8 @@ def soak(args, master_uri, launch) -> int:
         rows.append({"round": round_no, "ok": good == len(tasks), "tasks": len(tasks),
                      "good": good, "seconds": seconds, "load": load1,
                      **{n: mem.get(n, 0.0) for n in nodes}})
-        print(f"[soak] {round_no:5d} | {good:2d}/{len(tasks):2d} {'yes' if good == len(tasks) else 'NO '}"
+        verdict = "yes" if good == len(tasks) else "NO "
+        print(f"[soak] {round_no:5d} | {good:2d}/{len(tasks):2d} {verdict}"
               f" | {seconds:7.1f} | {load1:5.1f} | " +
               " | ".join(f"{mem.get(n, 0.0):7.1f}" for n in nodes), flush=True)
         for f in failed:
