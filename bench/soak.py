@@ -159,7 +159,20 @@ def soak(args, master_uri, launch) -> int:
           f"{' '.join(f'{v:.1f}' for v in os.getloadavg())} on {os.cpu_count()} cores",
           flush=True)
     round_no = 0
-    while time.monotonic() < end and (not args.rounds or round_no < args.rounds):
+    stopping = []
+
+    def stop(signum, frame):
+        """First Ctrl-C / SIGTERM: finish this round, then the summary; second: stop now."""
+        if stopping:
+            raise SystemExit(1)
+        stopping.append(signum)
+        print("[soak] stopping after this round (again to stop now)", flush=True)
+    signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGTERM, stop)
+    out = open(args.csv, "w", newline="") if args.csv else None
+    writer = None
+    while time.monotonic() < end and (not args.rounds or round_no < args.rounds) \
+            and not stopping:
         if launch.poll() is not None:
             print(f"[soak] ERROR: roslaunch ended (exit {launch.returncode})")
             break
@@ -194,11 +207,14 @@ def soak(args, master_uri, launch) -> int:
               " | ".join(f"{mem.get(n, 0.0):7.1f}" for n in nodes), flush=True)
         for f in failed:
             print(f"[soak]       failed: {f}", flush=True)
-    if args.csv and rows:
-        with open(args.csv, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=list(rows[0]))
-            w.writeheader()
-            w.writerows(rows)
+        if out is not None:                 # row by row: a stopped soak keeps its figures
+            if writer is None:
+                writer = csv.DictWriter(out, fieldnames=list(rows[0]))
+                writer.writeheader()
+            writer.writerow(rows[-1])
+            out.flush()
+    if out is not None:
+        out.close()
     return summary(rows, nodes, args.memory_tolerance)
 
 
