@@ -79,6 +79,10 @@ def plan_result_msg(sol) -> M.PlanResult:
     m.hint_kinds = [h.kind for h in sol.hints]
     m.warnings = list(sol.warnings)
     m.seconds, m.expanded_states = float(sol.seconds), int(sol.expanded_states)
+    m.optimal_requested, m.optimal = bool(sol.optimal_requested), bool(sol.optimal)
+    m.reach_checked, m.reach_seconds = bool(sol.reach_checked), float(sol.reach_seconds)
+    m.at_edge = bool(getattr(sol, "at_edge", False))
+    m.planner_domain_pddl, m.planner_problem_pddl = sol.domain_pddl, sol.problem_pddl
     return m
 
 
@@ -133,6 +137,7 @@ class CoreNode:
                             float(p("goal_tolerance", 0.005)))
         self.speed_fraction = float(p("speed_fraction", self.cell.speed_fraction))
         self._kinematics = None      # loaded on first use (each holds a pybullet model)
+        self._kinematics_lock = threading.Lock()
         self._learning_kinematics = None   # the learner's own (models are not thread-safe)
         saved = p("recordings_dir", "") or os.path.join(
             os.environ.get("ROS_HOME", os.path.expanduser("~/.ros")), "iropro_recordings")
@@ -148,8 +153,11 @@ class CoreNode:
                                  self._executor, p("domain_name", "iropro"),
                                  float(p("planner_time_limit", 10.0)),
                                  float(p("grasp_distance", 0.03)),
-                                 kinematics=self._learning_models,
-                                 recordings_dirs=[saved] + list(library))
+                                 kinematics=self._arm_models,
+                                 optimal_time_limit=float(p("optimal_time_limit", 5.0)),
+                                 max_replans=int(p("max_replans", 3)),
+                                 recordings_dirs=[saved] + list(library),
+                                 learning_kinematics=self._learning_models)
         self._publishers()
         self._services()
         self._targets = GripperTargets(self.robot, self.arms, self._arm_model,
@@ -178,11 +186,17 @@ class CoreNode:
                             f"{self.robot.joint_names(arm)}")
         return k
 
+    def _arm_models(self):
+        """Both arms' models, loaded on first use; shared by execution and the core's reach
+        analysis (their IK is pure numpy, thread-safe)."""
+        with self._kinematics_lock:
+            if self._kinematics is None:
+                self._kinematics = {a: self._arm_model(a) for a in ARMS}
+            return self._kinematics
+
     def kinematics(self, arm):
-        """Execution's arm models, loaded on first use."""
-        if self._kinematics is None:
-            self._kinematics = {a: self._arm_model(a) for a in ARMS}
-        return self._kinematics[arm]
+        """Execution's model of one arm, loaded on first use."""
+        return self._arm_models()[arm]
 
     def _learning_models(self):
         """Arm models for turning recordings into poses: a set of their own, since learning
@@ -192,7 +206,7 @@ class CoreNode:
         return self._learning_kinematics
 
     def _executor(self, domain):
-        kins = {a: self.kinematics(a) for a in ARMS}
+        kins = self._arm_models()
         self.robot.hold_all()        # a relaxed (teaching) arm does not follow trajectories
         return PlanExecutor(domain, self.core.vocabulary, kins, self.arms,
                             self.robot, self.speed_fraction)
@@ -309,6 +323,7 @@ class CoreNode:
         rospy.Service("~describe", S.Describe, self._describe)
         rospy.Service("~stop", Trigger, lambda r: TriggerResponse(True, c.stop().message))
         rospy.Service("~relax_arm", S.SetRelaxed, self._relax)
+        rospy.Service("~execution_choice", S.ExecutionChoice, self._choose)
 
     def _learn_demo(self, req):
         res = S.LearnDemoResponse()
@@ -358,11 +373,14 @@ class CoreNode:
         def feedback(p):
             self._server.publish_feedback(M.ExecutePlanFeedback(
                 step=p.step, steps_total=p.steps_total, keyframe=p.keyframe,
-                keyframes_total=p.keyframes_total, text=p.text))
+                keyframes_total=p.keyframes_total, text=p.text, state=p.state,
+                failure=p.failure, choices=list(p.choices),
+                plan=[rosmsg.plan_step_to_msg(s) for s in p.plan]))
         steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
         try:
             out = self.core.execute(goal.problem, steps, goal.check_perception, feedback,
-                                    self._server.is_preempt_requested)
+                                    self._server.is_preempt_requested,
+                                    goal.on_failure or "replan", int(goal.max_replans))
         except (CoreError, DomainError) as exc:
             result.success, result.message = False, str(exc)
             rospy.logwarn("execute refused: %s", exc)
@@ -376,11 +394,22 @@ class CoreNode:
         result.success, result.steps_done, result.message = out.success, out.steps_done, \
             out.message
         result.mismatches = rosmsg.predicates_to_msg(out.mismatches)
+        result.recoveries = list(out.recoveries)
+        result.replans = int(out.replans)
         final = out.perceived if (out.mismatches and out.perceived) else out.model
         if final is not None:
             result.final_state = rosmsg.world_state_to_msg(final)
+        for r in out.recoveries:
+            rospy.loginfo("execute: recovery: %s", r)
         rospy.loginfo("execute: %s", out.message)
         end_goal(self._server, result, out)
+
+    def _choose(self, req):
+        try:
+            r = self.core.choose(req.choice)
+            return S.ExecutionChoiceResponse(True, r.message)
+        except CoreError as exc:
+            return S.ExecutionChoiceResponse(False, str(exc))
 
 
 def end_goal(server: actionlib.SimpleActionServer, result, out) -> None:

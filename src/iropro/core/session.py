@@ -12,7 +12,9 @@ The node (iropro.core.node) maps each method to a service; nothing here imports 
 
 The robot is reached through a Robot object (detect landmarks, tool pose, joints, gripper) and a
 planner callable; execution drivers come from an executor factory, so the same core runs on the
-simulator, on hardware, or in unit tests.
+simulator, on hardware, or in unit tests. With arm models (kinematics) the core knows what each
+action can reach (iropro.core.reach): it plans only steps the arms can do, says where each
+action reaches, and seeds execution's IK with the solutions it found.
 """
 from __future__ import annotations
 
@@ -38,6 +40,7 @@ from .hints import PLANNER, Hint, HintFinder
 from .inference import changed_facts, infer_action
 from .keyframe_extraction import KeyframeExtractor, action_name_for
 from .problems import ProblemEditor
+from .reach import ProblemReach, ReachAnalysis
 from .solving import (PLAN_FOUND, PlannerReply, PlannerUnavailable, Solution, Solver,
                       planning_problem)
 from .store import Store
@@ -45,6 +48,9 @@ from .world import ObjectTracker, Perception, WorldStateBuilder
 
 UPRIGHT_TOLERANCE = 0.006     # m: a learned object's perceived height vs its type's (upright)
 SECTION_BEFORE = ("precondition", "preconditions", "before", "pre")
+# what execution does when a step fails (ExecutePlan.on_failure) and the choices it offers
+REPLAN, ASK, STOP, RETRY, CONTINUE = "replan", "ask", "stop", "retry", "continue"
+CHOICES = (RETRY, CONTINUE, REPLAN, STOP)
 SECTION_AFTER = ("effect", "effects", "after", "eff")
 
 
@@ -107,7 +113,11 @@ class TeachingCore:
                  domain_name: str = "iropro", time_limit: float = 10.0,
                  grasp_distance: float = 0.03,
                  kinematics: Optional[Callable[[], Dict[str, object]]] = None,
-                 recordings_dirs: Sequence[str] = ()):
+                 optimal_time_limit: float = 5.0, max_replans: int = 3,
+                 recordings_dirs: Sequence[str] = (),
+                 learning_kinematics: Optional[Callable[[], Dict[str, object]]] = None):
+        """kinematics: both arms' models (reach analysis; learning too unless
+        learning_kinematics gives it models of its own)."""
         self.cell = cell
         self.store = store
         self.robot = robot or Robot()
@@ -117,10 +127,20 @@ class TeachingCore:
         self.builder = WorldStateBuilder(cell, self.tracker)
         self.editor = ActionEditor(self.vocabulary)
         self.problem_editor = ProblemEditor(self.vocabulary, cell.static_facts)
-        self.hint_finder = HintFinder(self.vocabulary)
-        self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit)
+        self.hint_finder = HintFinder(self.vocabulary,
+                                      {a: arm.gripper for a, arm in cell.arms.items()})
+        self.solver = Solver(planner or _no_planner, self.hint_finder, time_limit,
+                             optimal_time_limit=optimal_time_limit)
+        self._kinematics = kinematics
+        self._reach: Optional[ReachAnalysis] = None
+        self._reach_lock = threading.Lock()
+        self.grasp_distance = grasp_distance
+        self.max_replans = max_replans
+        self._choice_lock = threading.Lock()
+        self._waiting: Optional[threading.Event] = None
+        self._choice = ""
         self.executor_factory = executor_factory
-        self.kinematics = kinematics
+        self.kinematics = learning_kinematics or kinematics
         self.recordings_dirs = [d for d in recordings_dirs if d]
         self._learning = threading.Lock()
         self.recorder = DemonstrationRecorder(grasp_distance)
@@ -243,6 +263,7 @@ class TeachingCore:
         if bindings:
             lines.append("demonstrated with: " + ", ".join(
                 f"{language.strip(k)} = {v}" for k, v in bindings.items()))
+        lines += self.reach_lines(a, demo, bindings)
         return Reply(message, list(warnings), action=a, lines=lines,
                      names=self.store.action_names(self.domain_name),
                      keyframes=len(a.keyframes))
@@ -251,6 +272,44 @@ class TeachingCore:
         return Reply(message, list(warnings), problem=p,
                      lines=language.describe_problem(self.vocabulary, p),
                      names=self.store.problem_names(self.domain_name))
+
+    # ---- reach -------------------------------------------------------------------------------
+    def reach_analysis(self) -> Optional[ReachAnalysis]:
+        """The session's reach analysis, once arm models are there (None without them)."""
+        if self._reach is None and self._kinematics is not None:
+            try:
+                kin = self._kinematics()
+            except CoreError:
+                return None
+            if kin:
+                self._reach = ReachAnalysis(self.cell, kin, grasp_distance=self.grasp_distance)
+        return self._reach
+
+    def problem_reach(self, domain: Domain, problem: Problem) -> Optional[ProblemReach]:
+        """Reach of every action over a problem's landmarks (None: no geometry or no arms)."""
+        analysis = self.reach_analysis()
+        if analysis is None or not any(lm.kind == "object" for lm in problem.landmarks.values()):
+            return None
+        prob, _ = planning_problem(domain, problem)
+        prob.landmarks = problem.landmarks
+        with self._reach_lock:
+            return analysis.analyse(domain.actions, prob, self.cell.types)
+
+    def reach_lines(self, a: ActionModel, demo=None, bindings=None) -> List[str]:
+        """Where the action reaches, in English, for an object like its demonstrated one."""
+        analysis = self.reach_analysis()
+        if analysis is None or not a.keyframes:
+            return []
+        sample = None
+        if demo is not None and demo.before is not None and bindings:
+            obj = bindings.get("?obj") or next(iter(bindings.values()), "")
+            sample = demo.before.landmarks.get(obj)
+        phrase = self.hint_finder.gripper(a).split(" (")[0]
+        try:
+            with self._reach_lock:
+                return analysis.describe(a, sample, self.cell.types, phrase)
+        except Exception as exc:      # noqa: BLE001 - a panel line must not fail the operation
+            return [f"reach of {a.name} not known: {exc}"]
 
     def _refuse_if_busy(self, what: str) -> None:
         if self.busy:
@@ -265,7 +324,9 @@ class TeachingCore:
         """For execution checks: names follow the mental model, then a fresh detection."""
         with self._lock:
             self.tracker.follow(objects)
-            return self._perceive().state
+            # only the model's objects may lend their names: one a person moved keeps its own
+            # (not that of an object remembered from earlier near where it now is)
+            return self._perceive(among=[lm.name for lm in objects]).state
 
     # =========================================================================================
     # world
@@ -859,7 +920,21 @@ class TeachingCore:
         r = self._problem_reply(e.problem, e.message, warnings + e.warnings)
         r.state, r.notes = state, notes
         r.lines += language.describe_state(self.vocabulary, state, with_reasons=True)
+        r.lines += self._reach_summary(e.problem)
         return r
+
+    def _reach_summary(self, p: Problem) -> List[str]:
+        """Work out the new scene's reach now (the solve that follows finds it cached)."""
+        try:
+            reach = self.problem_reach(self.domain(), p)
+        except Exception as exc:      # noqa: BLE001 - detection itself worked
+            return [f"reach not worked out: {exc}"]
+        if reach is None:
+            return []
+        n = sum(len(r.holds.get(g.number, ())) for r in reach.actions.values() for g in r.groups)
+        return [f"reach: {len(reach.actions)} actions checked over {len(reach.columns)} "
+                f"positions and {reach.levels} levels ({n} reachable bindings, "
+                f"{reach.seconds * 1000:.0f} ms)"] + reach.warnings
 
     def edit_initial_state(self, name: str, given, op: str = "add") -> Reply:
         with self._operation():
@@ -872,7 +947,9 @@ class TeachingCore:
                 raise CoreError(f"unknown initial-state operation '{op}' (add, delete)")
             self._put_problem(e.problem)
         self.on_problem(e.problem)
-        return self._problem_reply(e.problem, e.message, e.warnings)
+        r = self._problem_reply(e.problem, e.message, e.warnings)
+        r.lines += self._reach_summary(e.problem)
+        return r
 
     def edit_goal(self, name: str, given, op: str = "add") -> Reply:
         with self._operation():
@@ -908,7 +985,9 @@ class TeachingCore:
                 self.world.landmarks[real].type = new_type
             self._put_problem(e.problem)
         self.on_problem(e.problem)
-        return self._problem_reply(e.problem, e.message, e.warnings)
+        r = self._problem_reply(e.problem, e.message, e.warnings)
+        r.lines += self._reach_summary(e.problem)
+        return r
 
     # ---- planning -----------------------------------------------------------------------------
     def solve(self, name: str = "", time_limit: float = 0.0) -> Reply:
@@ -916,7 +995,8 @@ class TeachingCore:
         with self._lock:
             p = self._problem(name or self.current_problem)
             domain = self.domain()
-        sol = self.solver.solve(domain, p, time_limit)     # no lock held while planning
+        reach = self.problem_reach(domain, p)             # no lock held while planning
+        sol = self.solver.solve(domain, p, time_limit, reach, self._reach)
         with self._operation():
             self._problem(p.name)          # still there?
             self.store.add_plan(self.domain_name, p.name, serialize.solution_to(sol))
@@ -934,7 +1014,8 @@ class TeachingCore:
             domain = self.domain()
             plan = self.store.latest_plan(self.domain_name, p.name)
         prob, warnings = planning_problem(domain, p)
-        hints = self.hint_finder.find(domain, prob)
+        reach = self.problem_reach(domain, p)
+        hints = self.hint_finder.find(domain, prob, reach=reach, analysis=self._reach)
         if plan:
             for h in plan.get("hints", []):
                 if h.get("kind") == PLANNER and h.get("text") not in [x.text for x in hints]:
@@ -956,6 +1037,10 @@ class TeachingCore:
         ex = self.executor_factory(self.domain())
         ex.perceive = self._perceive_following
         ex.should_stop = self._stop.is_set
+        analysis = self.reach_analysis()
+        if analysis is not None:
+            ex.seed_for = analysis.cache.seed_for
+            ex.unreachable = analysis.cache.veto
         self._stop.clear()
         return ex
 
@@ -968,7 +1053,18 @@ class TeachingCore:
     def execute(self, name: str = "", steps: Sequence[PlanStep] = (),
                 check_perception: bool = True,
                 feedback: Callable[[Progress], None] = lambda p: None,
-                should_stop: Callable[[], bool] = lambda: False) -> ExecutionResult:
+                should_stop: Callable[[], bool] = lambda: False,
+                on_failure: str = REPLAN, max_replans: int = 0) -> ExecutionResult:
+        """Run a plan. When a step fails (no IK after re-targeting, the gripper closed on
+        nothing, perception disagrees with the model), on_failure says what happens:
+        replan: detect the scene, take it as the problem's new initial state, plan again to
+        the same goal and go on (at most max_replans times, 0 = self.max_replans); ask: wait
+        for choose() (retry, continue, replan, stop); stop: end there. result.recoveries says
+        what was done about each failure."""
+        policy = (on_failure or REPLAN).strip().lower()
+        if policy not in (REPLAN, ASK, STOP):
+            raise CoreError(f"on_failure must be replan, ask or stop, got '{on_failure}'")
+        limit = int(max_replans) if max_replans else self.max_replans
         with self._operation():
             self._refuse_if_busy("execute")
             if self.recorder.active:
@@ -989,14 +1085,91 @@ class TeachingCore:
                                 f": solve it again")
             executor = self._executor()
             user_stop = executor.should_stop
-            executor.should_stop = lambda: user_stop() or should_stop()
-            executor.feedback = feedback
+            stop_now = lambda: user_stop() or should_stop()      # noqa: E731
+            executor.should_stop = stop_now
+            plan = list(steps)
+
+            def progress(pr: Progress) -> None:
+                pr.plan = plan
+                feedback(pr)
+            executor.feedback = progress
             self.busy = f"executing {p.name}"
+        model = MentalModel(p.initial_state())
+        start, done, replans, check_first = 0, 0, 0, True
+        recoveries: List[str] = []
         try:
-            result = executor.execute(list(steps), MentalModel(p.initial_state()),
-                                      check_perception)
+            while True:
+                result = executor.execute(plan, model, check_perception, start, check_first)
+                check_first = True
+                done += max(0, result.steps_done - start)
+                if result.success or result.cancelled:
+                    break
+                failure = result.message
+                at = result.steps_done            # the step to go on from
+                choice = policy
+                if policy == ASK:
+                    choice = self._wait_for_choice(failure, at, plan, progress, stop_now)
+                if choice == STOP:
+                    if policy == ASK:
+                        recoveries.append(f"{failure}: stopped, as chosen")
+                    break
+                trouble = executor.release_and_home(model)
+                if trouble:
+                    recoveries.append(f"{failure}: cannot recover, {trouble}")
+                    result.message = f"{failure}; {trouble}"
+                    break
+                if choice == RETRY:
+                    recoveries.append(f"{failure}: step {at + 1} tried again, as chosen")
+                    start = at
+                    continue
+                if choice == CONTINUE:
+                    start = self._skip_failed(result, model, plan, at, executor)
+                    recoveries.append(f"{failure}: step {at + 1} taken as done, as chosen; "
+                                      f"going on with step {start + 1}")
+                    continue
+                # replan
+                if replans >= limit:
+                    recoveries.append(f"{failure}: not planned again (already {replans} "
+                                      f"time{'s' if replans != 1 else ''}, the limit)")
+                    result.message = f"{failure}; gave up after {replans} re-plan" \
+                                     f"{'s' if replans != 1 else ''}"
+                    break
+                replans += 1
+                progress(Progress(at, len(plan), 0, 0, f"re-planning after: {failure}",
+                                  state="recovering", failure=failure))
+                sol, prob, seen = self._replan(p.name, model)
+                if sol.found:
+                    model = MentalModel(prob.initial_state())
+                if not sol.found:
+                    why = sol.message
+                    hints = "; ".join(h.text for h in sol.hints)
+                    recoveries.append(f"{failure}: detected the scene and planned again: "
+                                      f"{why}" + (f" ({hints})" if hints else ""))
+                    result.message = f"{failure}; planned again from what perception sees: " \
+                                     f"{why}"
+                    result.model = model.state
+                    break
+                if not sol.steps:
+                    recoveries.append(f"{failure}: detected the scene: the goal holds already")
+                    result = ExecutionResult(True, done, "done: the goal holds (seen after "
+                                                         "re-detecting the scene)",
+                                             model=model.state, perceived=seen)
+                    break
+                recoveries.append(f"{failure}: detected the scene and planned again from "
+                                  f"what is there: {len(sol.steps)} step"
+                                  f"{'s' if len(sol.steps) != 1 else ''} "
+                                  f"({'; '.join(s.text for s in sol.steps)})")
+                plan[:] = list(sol.steps)
+                start, check_first = 0, False
         finally:
             self.busy = ""
+            with self._choice_lock:
+                self._waiting = None
+        result.steps_done = done
+        result.recoveries, result.replans = recoveries, replans
+        if result.success and recoveries:
+            result.message += f" (after {len(recoveries)} recover" \
+                              f"{'ies' if len(recoveries) != 1 else 'y'})"
         with self._operation():
             self.world = result.perceived if (result.mismatches and result.perceived) \
                 else result.model
@@ -1006,6 +1179,88 @@ class TeachingCore:
         if self.world is not None:
             self.on_world(self.world)
         return result
+
+    # ---- recovery -----------------------------------------------------------------------------
+    def _replan(self, name: str, model: MentalModel):
+        """Detect the scene (names following the model), make it the problem's initial state,
+        plan again to its goal: (solution or None, problem, detected state or None)."""
+        try:
+            with self._operation():
+                p = self._problem(name)
+                objects = [lm for lm in model.state.landmarks.values() if lm.kind == "object"]
+                self.tracker.follow(objects)
+                # the objects keep the names the plan gave them, wherever a person put them
+                perc = self._perceive(among=[lm.name for lm in objects])
+                self.world, self.world_notes = perc.state, perc.notes
+                e = self.problem_editor.redetect(p, perc.state)
+                lost = sorted({a for g in p.goal for a in g.args} - set(e.problem.objects))
+                if lost:
+                    # the goal cannot be planned for without them: say so, change nothing
+                    return Solution(name, "no plan", f"perception no longer sees "
+                                                     f"{language.and_list(lost)}, which the "
+                                                     f"goal names"), p, perc.state
+                self._put_problem(e.problem)
+                domain = self.domain()
+        except CoreError as exc:
+            return Solution(name, "no plan", f"the scene could not be detected: {exc}"), \
+                self._problem(name), None
+        self.on_problem(e.problem)
+        reach = self.problem_reach(domain, e.problem)
+        sol = self.solver.solve(domain, e.problem, 0.0, reach, self._reach)
+        with self._operation():
+            self.store.add_plan(self.domain_name, name, serialize.solution_to(sol))
+        self.on_plan(sol)
+        return sol, e.problem, perc.state
+
+    def _skip_failed(self, result: ExecutionResult, model: MentalModel, plan, at: int,
+                     executor: PlanExecutor) -> int:
+        """'continue': the failed step counts as done. Its effects go into the model, and the
+        objects' poses come from perception when it answers. Returns where to go on."""
+        if result.failed_step is not None and not result.mismatches and at < len(plan):
+            step = plan[at]
+            try:
+                _, eff = self.domain().action(step.action).ground(step.args)
+                model.state.apply(eff, f"effect of {step.pddl()} (done by hand)")
+            except Exception:      # noqa: BLE001 - an unknown action: nothing to apply
+                pass
+            at += 1
+        try:
+            seen = self._perceive_following([lm for lm in model.state.landmarks.values()
+                                             if lm.kind == "object"])
+            executor._adopt_poses(model, seen)
+        except CoreError:
+            pass
+        return at
+
+    def _wait_for_choice(self, failure: str, at: int, plan, progress, stop_now) -> str:
+        with self._choice_lock:
+            self._waiting = threading.Event()
+            self._choice = ""
+            event = self._waiting
+        text = f"step {at + 1} failed: waiting for a choice ({', '.join(CHOICES)})"
+        progress(Progress(at, len(plan), 0, 0, text, state="waiting_for_choice",
+                          failure=failure, choices=list(CHOICES)))
+        while not event.wait(0.1):
+            if stop_now() or self._stop.is_set():
+                return STOP
+        with self._choice_lock:
+            choice, self._waiting = self._choice, None
+        if choice != STOP:
+            progress(Progress(at, len(plan), 0, 0, f"chosen: {choice}", state="recovering",
+                              failure=failure))
+        return choice
+
+    def choose(self, choice: str) -> Reply:
+        """Answer an execution that waits after a failed step (on_failure 'ask')."""
+        c = (choice or "").strip().lower()
+        with self._choice_lock:
+            if self._waiting is None:
+                raise CoreError("no execution is waiting for a choice")
+            if c not in CHOICES:
+                raise CoreError(f"choose one of {', '.join(CHOICES)}, not '{choice}'")
+            self._choice = c
+            self._waiting.set()
+        return Reply(f"execution: {c}")
 
     # =========================================================================================
     # transfer

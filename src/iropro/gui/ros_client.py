@@ -49,6 +49,7 @@ def service_types(core_ns: str) -> Dict[str, Tuple[str, type]]:
     out["learn_demo"] = (f"{core_ns}/learn_demo", S.LearnDemo)
     out["relax_arm"] = (f"{core_ns}/relax_arm", S.SetRelaxed)
     out["stop"] = (f"{core_ns}/stop", Trigger)
+    out["execution_choice"] = (f"{core_ns}/execution_choice", S.ExecutionChoice)
     return out
 
 
@@ -108,7 +109,8 @@ class RosCoreClient(CoreClient):
         return self._reply(service, res)
 
     def _reply(self, service: str, res) -> Reply:
-        r = Reply(bool(getattr(res, "success", True)), getattr(res, "message", ""))
+        r = Reply(bool(getattr(res, "success", getattr(res, "ok", True))),
+                  getattr(res, "message", ""))
         r.warnings = list(getattr(res, "warnings", []))
         r.description = list(getattr(res, "description", []))
         r.names = list(getattr(res, "names", []))
@@ -152,7 +154,7 @@ class RosCoreClient(CoreClient):
 
     # ---- execution ----------------------------------------------------------------------------
     def execute(self, problem: str, check_perception: bool,
-                done: Callable[[bool, str], None]) -> Reply:
+                done: Callable[[bool, str], None], on_failure: str = "replan") -> Reply:
         if not self.executor.wait_for_server(rospy.Duration(self.wait)):
             return Reply(False, f"the teaching core's {self.core_ns}/execute action is not "
                                 f"running")
@@ -183,7 +185,8 @@ class RosCoreClient(CoreClient):
                     return
 
         self.executor.send_goal(M.ExecutePlanGoal(problem=problem,
-                                                  check_perception=check_perception),
+                                                  check_perception=check_perception,
+                                                  on_failure=on_failure),
                                 done_cb=finished)
         if watch is not None and watch.known:
             threading.Thread(target=watchdog, daemon=True, name="execution watchdog").start()

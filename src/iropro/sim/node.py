@@ -45,9 +45,10 @@ from trajectory_msgs.msg import JointTrajectoryPoint
 
 from .. import workcell, yamlio
 from ..baxter import interface as bx
-from ..msg import LandmarkArray
+from ..msg import Landmark, LandmarkArray
 from ..rosmsg import landmark_to_msg
-from ..srv import GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse
+from ..srv import (GetLandmarks, GetLandmarksResponse, LoadScene, LoadSceneResponse,
+                   MoveObject, MoveObjectResponse)
 from . import baxter as robot_mod
 from . import camera as camera_mod
 from . import scene as scene_mod
@@ -259,6 +260,7 @@ class SimNode:
         rospy.Service("~load_scene", LoadScene, self.srv_load_scene)
         rospy.Service("~reset", Trigger, self.srv_reset)
         rospy.Service("~get_ground_truth", GetLandmarks, self.srv_ground_truth)
+        rospy.Service("~move_object", MoveObject, self.srv_move_object)
         rospy.Service("~callers", Trigger, self.srv_callers)
         for arm in ARMS:
             rospy.Subscriber(f"~teach_target/{arm}", PoseStamped, self.on_teach_target,
@@ -581,6 +583,17 @@ class SimNode:
         self.thread.call(reset)
         return TriggerResponse(True, f"reset: arms at the start pose, "
                                      f"{len(self.sim.scene)} objects")
+
+    def srv_move_object(self, req):
+        self._called("move_object", req)
+        try:
+            lm = self.thread.call(lambda: self.sim.move_object(req.name, req.x, req.y, req.yaw))
+        except ValueError as exc:
+            return MoveObjectResponse(False, str(exc), Landmark())
+        rospy.loginfo("sim: %s moved to (%.3f, %.3f)", req.name, req.x, req.y)
+        return MoveObjectResponse(True, f"{req.name} at ({lm.position[0]:.3f}, "
+                                        f"{lm.position[1]:.3f}, {lm.position[2]:.3f})",
+                                  landmark_to_msg(lm))
 
     def srv_ground_truth(self, req):
         self._called("get_ground_truth", req)
