@@ -71,6 +71,27 @@ class NodeWatch:
             return False
 
 
+def answers(uri: str, timeout: float = 1.0) -> bool:
+    """Whether a process listens at a node's address: one that answers (or is too busy to
+    answer within the timeout) is running; a refused connection means it has died."""
+    try:
+        return _pid(uri, timeout) is not None
+    except socket.timeout:
+        return True
+
+
+def running(node: str, master_uri: Optional[str] = None, timeout: float = 1.0) -> bool:
+    """Whether the node is running now: registered with the master and its process answering
+    there (a SIGKILLed node stays registered until it is respawned, so asking the master alone
+    is not enough)."""
+    import rosgraph
+    try:
+        uri = rosgraph.Master(CALLER, master_uri=master_uri).lookupNode(node)
+    except (rosgraph.MasterError, OSError, socket.timeout):
+        return False
+    return answers(uri, timeout)
+
+
 def server_node(simple_action_client) -> str:
     """The node serving a (connected) actionlib SimpleActionClient's action, or ''."""
     msg = getattr(simple_action_client.action_client, "last_status_msg", None)

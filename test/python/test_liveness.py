@@ -62,3 +62,19 @@ def test_a_busy_node_is_not_called_dead():
 def test_an_unknown_node_is_never_reported_gone():
     w = liveness.NodeWatch("/nobody", master_uri="http://127.0.0.1:9/")
     assert not w.known and not w.gone()
+
+
+def test_answers_while_alive_or_busy_not_once_killed():
+    busy = FakeNode(9, delay=0.6)
+    try:
+        assert liveness.answers(busy.uri, timeout=0.2)   # busy: given the benefit of the doubt
+    finally:
+        busy.kill()
+    node = FakeNode(10)
+    assert liveness.answers(node.uri, timeout=0.5)
+    node.kill()
+    assert not liveness.answers(node.uri, timeout=0.5)
+
+
+def test_a_node_the_master_does_not_know_is_not_running():
+    assert not liveness.running("/nobody", master_uri="http://127.0.0.1:9/")

@@ -16,7 +16,11 @@ Perception: the check after the step needs it; if it is back (respawned) by then
 succeeds, otherwise the execution stops saying perception is not running. Simulator: the arm's
 trajectory server goes away mid-motion; the execution stops naming it. Core: the GUI's client
 (what the user waits on) reports that the core went away. Last, the core dies during a
-demonstration: after the respawn the same demonstration continues and stops normally.
+demonstration: after the respawn the same demonstration continues and stops normally. Then
+each other node dies during a demonstration: planner and GUI are not needed by it (it goes
+on); perception is needed for the scene after it (stopping is refused saying so until it is
+back, the demonstration kept); the simulator is the arm (a pose is refused while its driver is
+dead, instead of saving its last transforms; after the respawn the demonstration goes on).
 """
 import math
 import os
@@ -31,7 +35,7 @@ import rostest
 from geometry_msgs.msg import PoseStamped
 from sensor_msgs.msg import JointState
 
-from iropro import PACKAGE_ROOT, workcell
+from iropro import PACKAGE_ROOT, liveness, workcell
 from iropro.gui.ros_client import RosCoreClient
 from iropro.liveness import NodeWatch
 from iropro.rosmsg import pose_msg
@@ -264,6 +268,70 @@ class FaultsTest(unittest.TestCase):
         self.assertIn("pose 3 saved", third.message)
         stop = self.core("stop_demo")
         self.assertIn("3 keyframes", stop.message)
+
+    # ---- the other nodes during a demonstration -------------------------------------------------
+    def demonstrate(self, action, poses):
+        self.core("add_action", action=action, arm="right")
+        self.core("start_demo", action=action)
+        for _ in range(poses):
+            self.core("save_pose", arm="right")
+
+    def dead(self, watch):
+        """Until the killed process no longer answers at its address (SIGKILL is asynchronous);
+        its respawn takes seconds longer (a new interpreter, imports, registration)."""
+        wait_until(lambda: not liveness.answers(watch.uri, 1.0), 30, f"{watch.node} dead")
+
+    def test_7_planner_killed_during_a_demonstration(self):
+        self.demonstrate("demo-planner", 1)
+        watch = self.kill("/planner")
+        self.dead(watch)
+        self.core("save_pose", arm="right")       # a demonstration does not use the planner
+        self.assertIn("2 keyframes", self.core("stop_demo").message)
+        self.respawned("/planner", watch)
+        self.pose("after-planner-demo")            # solves with the respawned planner
+
+    def test_8_gui_killed_during_a_demonstration(self):
+        self.demonstrate("demo-gui", 1)
+        watch = self.kill("/gui")
+        self.dead(watch)
+        self.respawned("/gui", watch)
+        wait_until(lambda: any(t == "/iropro_gui/update" for t, _ in
+                               rospy.get_published_topics()), DEADLINE, "the GUI's markers")
+        # the GUI keeps no state of its own: the demonstration goes on in the core
+        self.assertIn("pose 2 saved", self.core("save_pose", arm="right").message)
+        self.assertIn("2 keyframes", self.core("stop_demo").message)
+
+    def test_9a_perception_killed_during_a_demonstration(self):
+        self.demonstrate("demo-perception", 2)
+        watch = self.kill("/tabletop_segmentation")
+        self.dead(watch)
+        stop = self.stack.core("stop_demo", timeout=DEADLINE)   # the scene after needs it
+        if not stop.success:
+            # refused, saying why; the demonstration is kept for when perception is back
+            self.assertIn("perception", stop.message)
+            self.respawned("/tabletop_segmentation", watch)
+
+            def stopped():                       # once it is back and has its first cloud
+                r = self.stack.core("stop_demo", timeout=DEADLINE)
+                self.assertTrue(r.success or "perception" in r.message, r.message)
+                return r if r.success else None
+            stop = wait_until(stopped, DEADLINE, "stop_demo with perception back")
+        self.assertIn("2 keyframes", stop.message)
+        self.respawned("/tabletop_segmentation", watch)
+
+    def test_9b_simulator_killed_during_a_demonstration(self):
+        self.demonstrate("demo-sim", 1)
+        watch = self.kill("/sim")
+        self.dead(watch)
+        refused = self.stack.core("save_pose", timeout=DEADLINE, arm="right")
+        self.assertFalse(refused.success, "a pose saved from a dead simulator's last transforms: "
+                                          + refused.message)
+        self.assertIn("the robot's driver (/sim) is not running", refused.message)
+        self.respawned("/sim", watch)
+        wait_until(self.joints.still, 60, "the respawned robot reporting, still")
+        self.stack.load_scene(SCENE)             # the respawned simulator has its own scene
+        self.assertIn("pose 2 saved", self.core("save_pose", arm="right").message)
+        self.assertIn("2 keyframes", self.core("stop_demo").message)
 
 
 if __name__ == "__main__":

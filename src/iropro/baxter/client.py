@@ -75,6 +75,7 @@ class BaxterRobot:
         self._positions: Dict[str, float] = {}
         self._velocities: Dict[str, float] = {}
         self._joint_stamp = None
+        self._joint_count = 0           # joint-state messages heard so far
         self._driver = ""               # the node publishing the joint states (the driver)
         self._pub_enable = rospy.Publisher(self.names.enable(), Bool, queue_size=1)
         rospy.Subscriber(self.names.state(), AssemblyState, self._on_state, queue_size=1)
@@ -96,6 +97,7 @@ class BaxterRobot:
             for n, v in zip(msg.name, msg.velocity):
                 self._velocities[n] = v
             self._joint_stamp = msg.header.stamp
+            self._joint_count += 1
 
     def state(self) -> Optional[AssemblyState]:
         with self._lock:
@@ -114,6 +116,24 @@ class BaxterRobot:
             if watch.gone():
                 raise RobotError(went_away(f"the robot's driver ({name})", what))
         return check
+
+    def require_driver(self, what: str) -> None:
+        """RobotError unless the robot's driver (the node whose joint states we hear) is running
+        and has just reported: when it died or is still restarting, its last joint states and
+        transforms are stale, and what the caller is about to read from them (a pose to save)
+        would describe an arm nobody drives."""
+        with self._lock:
+            name, heard = self._driver, self._joint_count
+        if not name:
+            return                      # nothing heard yet: joints() says so
+        if not liveness.running(name):
+            raise RobotError(f"the robot's driver ({name}) is not running, so {what} is not "
+                             f"known: the robot (or the simulator) stopped or is restarting. "
+                             f"Check it is running and try again")
+        if not _wait(lambda: self._joint_count > heard, self.state_timeout):
+            raise RobotError(f"the robot's driver ({name}) has sent no joint states for "
+                             f"{self.state_timeout:.0f} s, so {what} is not known: it may be "
+                             f"restarting. Try again when the arm shows moving in rviz")
 
     def joints(self, side: str) -> List[float]:
         """The side's seven joint angles (shoulder to wrist); RobotError before any state."""

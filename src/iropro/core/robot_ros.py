@@ -79,7 +79,13 @@ class RosRobot(Robot, GripperDriver):
                             f"{self.cell.frame}: {exc}") from None
 
     def tool_pose(self, arm):
+        """Where the gripper is now (a pose to save). Transforms outlive the robot's driver: a
+        dead driver's last pose is refused, not saved as if the arm were there."""
         frame = self.cell.arms[arm].tool_frame
+        try:
+            self.baxter.require_driver(f"where the {arm} gripper is")
+        except RobotError as exc:
+            raise CoreError(str(exc)) from None
         try:
             t = self.tf.lookup_transform(self.cell.frame, frame, rospy.Time(0),
                                          rospy.Duration(1.0)).transform
