@@ -83,7 +83,7 @@ class RosRobot(Robot, GripperDriver):
         dead driver's last pose is refused, not saved as if the arm were there."""
         frame = self.cell.arms[arm].tool_frame
         try:
-            self.baxter.require_driver(f"where the {arm} gripper is")
+            self.baxter.require_driver(f"the {arm} gripper's pose")
         except RobotError as exc:
             raise CoreError(str(exc)) from None
         try:
