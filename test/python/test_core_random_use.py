@@ -36,7 +36,7 @@ from hypothesis import strategies as st  # noqa: E402
 from hypothesis.stateful import (RuleBasedStateMachine, initialize, invariant,  # noqa: E402
                                  rule)
 
-from iropro import yamlio  # noqa: E402
+from iropro import pddl, yamlio  # noqa: E402
 from iropro.core import serialize  # noqa: E402
 from iropro.core import solving as S  # noqa: E402
 from iropro.core.errors import CoreError  # noqa: E402
@@ -75,8 +75,38 @@ NUMBERS = st.one_of(st.floats(allow_nan=True, allow_infinity=True),
 STATS = collections.Counter()      # what the random runs did (IROPRO_RANDOM_STATS=1 prints it)
 
 
+class RecordingPlanner:
+    """The planner as the core calls it, keeping its last reply: the planner's own plan is in
+    the planning task's names (reach-aware, objects renamed: core/planning_task.py), the plan the
+    core offers in the user's; both are checked."""
+
+    def __init__(self, planner):
+        self.planner = planner
+        self.last = None
+
+    def __call__(self, domain_pddl, problem_pddl, time_limit, **options):
+        self.last = None
+        self.last = self.planner(domain_pddl, problem_pddl, time_limit, **options)
+        return self.last
+
+
 def _planner():
-    return ff_cli_planner(FF) if FF else breadth_first_planner(5000)
+    return RecordingPlanner(ff_cli_planner(FF) if FF else breadth_first_planner(5000))
+
+
+def _validate(domain_pddl, problem_pddl, steps, what):
+    tmp = tempfile.mkdtemp(prefix="iropro-validate-")
+    try:
+        paths = [os.path.join(tmp, n) for n in ("domain.pddl", "problem.pddl", "plan")]
+        plan = "".join(f"({a} {' '.join(args)})\n" for a, args in steps)
+        for p, text in zip(paths, (domain_pddl, problem_pddl, plan)):
+            with open(p, "w") as f:
+                f.write(text)
+        run = subprocess.run([VALIDATE] + paths, capture_output=True, text=True, timeout=60)
+        assert run.returncode == 0, f"{what} fails the plan check: {run.stdout}{run.stderr}\n" \
+                                    f"{plan}"
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
 
 
 def snapshot(core):
@@ -93,23 +123,17 @@ def snapshot(core):
     }
 
 
-def check_plan(sol):
-    """The independent validator accepts the plan the core offers for the PDDL it wrote."""
+def check_plan(core, name, sol):
+    """The independent validator accepts the planner's plan for the task the core gave it (the
+    reach facts included), and the plan the core offers for the user's own domain and problem."""
     if VALIDATE is None or sol.outcome != S.PLAN_FOUND:
         return
-    tmp = tempfile.mkdtemp(prefix="iropro-validate-")
-    try:
-        paths = [os.path.join(tmp, n) for n in ("domain.pddl", "problem.pddl", "plan")]
-        texts = (sol.domain_pddl, sol.problem_pddl,
-                 "".join(f"({s.action} {' '.join(s.args)})\n" for s in sol.steps))
-        for p, text in zip(paths, texts):
-            with open(p, "w") as f:
-                f.write(text)
-        run = subprocess.run([VALIDATE] + paths, capture_output=True, text=True, timeout=60)
-        assert run.returncode == 0, f"the plan the core offers fails the plan check: " \
-                                    f"{run.stdout}{run.stderr}\n{texts[2]}"
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    reply = core.solver.planner.last
+    assert reply is not None and reply.steps, "a plan found without the planner's reply"
+    _validate(sol.domain_pddl, sol.problem_pddl, reply.steps, "the planner's plan")
+    problem = core._problem(name or core.current_problem)
+    _validate(pddl.write_domain(core.domain()), pddl.write_problem(problem),
+              [(s.action, s.args) for s in sol.steps], "the plan the core offers")
 
 
 class CoreInRandomUse(RuleBasedStateMachine):
@@ -124,7 +148,9 @@ class CoreInRandomUse(RuleBasedStateMachine):
 
     def _open(self):
         core = make_core(self.path, self.world)
-        core.solver.planner = _planner()
+        old = core.solver           # the same settings, the real planner (optimal mode too)
+        core.solver = S.Solver(_planner(), old.hints, old.time_limit, old.optimal_objects,
+                               old.optimal_positions, old.optimal_time_limit)
         return core
 
     def teardown(self):
@@ -298,7 +324,7 @@ class CoreInRandomUse(RuleBasedStateMachine):
         if r is not None:
             assert r.solution.message, "a solve's answer must say what happened"
             STATS["solve: " + r.solution.outcome] += 1
-            check_plan(r.solution)
+            check_plan(self.core, name, r.solution)
 
     @rule(name=NAMES, check=st.booleans())
     def execute(self, name, check):
@@ -391,7 +417,7 @@ def test_the_machine_really_plans():
         m.edit_problem("edit_goal", "p1", "obj1 is on posM", "add")
         r = m.call(m.core.solve, "p1", 10.0)
         assert r.solution.outcome == S.PLAN_FOUND, r.solution.message
-        check_plan(r.solution)
+        check_plan(m.core, "p1", r.solution)
         m.execute("p1", True)
         m.export_and_reimport("json")
         m.export_and_reimport("pddl")
