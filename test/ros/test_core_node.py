@@ -132,13 +132,20 @@ class CoreNodeTest(unittest.TestCase):
                     except Exception:
                         return          # the node died under us
                     i += 1
+            before = len(acked)
             t = threading.Thread(target=writer, args=(1000 * round_,))
             t.start()
-            time.sleep(2.0 + random.random())
+            # a few saves acknowledged first (counted, not timed: on a loaded machine one save
+            # took over a second and a fixed 2-3 s wait saw a single one), then the kill lands
+            # at a random moment of the saves that follow
+            deadline = time.monotonic() + 120.0
+            while len(acked) - before < 4 and t.is_alive() and time.monotonic() < deadline:
+                time.sleep(0.05)
+            self.assertGreaterEqual(len(acked) - before, 4, "the core acknowledged no saves")
+            time.sleep(random.random())
             kill_core(self.proc)        # SIGKILL while the writer is saving
             stop.set()
             t.join(30)
-            self.assertGreater(len(acked), 3)
             db = sqlite3.connect(self.db)
             self.assertEqual(db.execute("PRAGMA integrity_check").fetchone()[0], "ok")
             db.close()
