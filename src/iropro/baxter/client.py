@@ -6,10 +6,19 @@ states, and per side a Limb (trajectories, zero-gravity teaching, holding) and a
 iropro.baxter.interface, relative to the robot's namespace, so a stack under a namespace finds
 its own robot.
 
-Every wait here is on the wall clock: the simulator's clock may run faster or slower than the
-wall, and a real robot has no other. The zero-g stream in particular is paced by the wall clock
-and the robot's command timeout is set (~zero_g_timeout) well above its period, so a busy
-machine does not drop the arm out of teaching mode.
+Waits for what the robot does (a trajectory to its end, a gripper to settle, the arm to come to
+rest) are on the robot's clock, ROS time: in simulation the simulator's /clock, on the real robot
+the wall clock. A trajectory of 8 s takes 8 s of the robot's time however slowly a loaded
+machine runs the simulator; with a wall-clock deadline (its length + 10 s), at a load average of
+27 core_sim reported a correct motion as "did not finish its motion in time". A robot clock
+that stops moving for STALLED_CLOCK wall seconds ends such a wait too, so a simulator that died
+never hangs its caller. Waits for connections and echoes, and the zero-g stream, are on the wall clock: the
+stream is paced by it and the robot's command timeout is set (~zero_g_timeout) well above its
+period, so a busy machine does not drop the arm out of teaching mode.
+
+A wait on another node also ends when that node dies (iropro.liveness): the trajectory wait
+when the arm's trajectory server goes away, the gripper's when the robot's driver (the
+publisher of joint states) does, each saying what went away, within 0.5 s.
 """
 from __future__ import annotations
 
@@ -39,10 +48,13 @@ class Cancelled(Exception):
     """A motion was stopped on request (the arm stopped where it was)."""
 
 
+STALLED_CLOCK = 20.0     # wall seconds without the robot's clock moving: the robot is not running
+
+
 def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02,
           gone: Optional[Callable[[], None]] = None) -> bool:
-    """Until condition() or the timeout; gone() (raises when the other side died) is checked
-    every 0.5 s."""
+    """Until condition() or `timeout` wall seconds (connections, echoes); gone() (raises when
+    the other side died) is checked every 0.5 s."""
     deadline = time.monotonic() + timeout
     next_check = time.monotonic() + 0.5
     while not condition():
@@ -59,6 +71,51 @@ def went_away(who: str, what: str) -> str:
     return (f"{who} went away during {what}: the robot (or the simulator) stopped or "
             f"restarted, so the arm is where it was left. Check it is running, detect the scene "
             f"and plan again")
+
+
+class RobotDeadline:
+    """`seconds` from now on the robot's clock (see the module docstring). passed() turns true
+    at the deadline, or when the clock has not moved for `stall` wall seconds (stalled)."""
+
+    def __init__(self, seconds: float, stall: float = STALLED_CLOCK):
+        self.start = rospy.get_time()
+        self.end = self.start + seconds
+        self.stall = stall
+        self._last = self.start
+        self._moved_at = time.monotonic()
+        self.stalled = False
+
+    def passed(self) -> bool:
+        now = rospy.get_time()
+        if now != self._last:
+            self._last, self._moved_at = now, time.monotonic()
+        elif time.monotonic() - self._moved_at > self.stall:
+            self.stalled = True
+            return True
+        return now >= self.end
+
+    def why(self) -> str:
+        """What ran out, in words, for an error message."""
+        if self.stalled:
+            return (f"the robot's clock stopped for {self.stall:.0f} s (is the robot or the "
+                    f"simulator running?)")
+        return f"in {self.end - self.start:.0f} s of the robot's time"
+
+
+def _wait_robot(condition: Callable[[], bool], timeout: float, period: float = 0.02,
+                gone: Optional[Callable[[], None]] = None) -> bool:
+    """Until condition() or `timeout` seconds of the robot's clock (RobotDeadline); gone() as
+    in _wait."""
+    deadline = RobotDeadline(timeout)
+    next_check = time.monotonic() + 0.5
+    while not condition():
+        if deadline.passed() or rospy.is_shutdown():
+            return condition()
+        if gone is not None and time.monotonic() > next_check:
+            gone()
+            next_check = time.monotonic() + 0.5
+        time.sleep(period)
+    return True
 
 
 class BaxterRobot:
@@ -121,7 +178,8 @@ class BaxterRobot:
         """RobotError unless the robot's driver (the node whose joint states we hear) is running
         and has just reported: when it died or is still restarting, its last joint states and
         transforms are stale, and what the caller is about to read from them (a pose to save)
-        would describe an arm nobody drives."""
+        would describe an arm nobody drives. The wait for a fresh message is on the wall clock
+        (a message's arrival, like a connection)."""
         with self._lock:
             name, heard = self._driver, self._joint_count
         if not name:
@@ -133,7 +191,7 @@ class BaxterRobot:
         if not _wait(lambda: self._joint_count > heard, self.state_timeout):
             raise RobotError(f"the robot's driver ({name}) has sent no joint states for "
                              f"{self.state_timeout:.0f} s, so {what} is not known: it may be "
-                             f"restarting. Try again when the arm shows moving in rviz")
+                             f"restarting. Check it is running and try again")
 
     def joints(self, side: str) -> List[float]:
         """The side's seven joint angles (shoulder to wrist); RobotError before any state."""
@@ -273,7 +331,7 @@ class Limb:
         server = liveness.server_node(self.client)
         watch = liveness.NodeWatch(server) if server else None
         self.client.send_goal(goal)
-        deadline = time.monotonic() + points[-1].time + margin
+        deadline = RobotDeadline(points[-1].time + margin)
         next_check = time.monotonic() + 0.5
         while not rospy.is_shutdown():
             if self.client.wait_for_result(rospy.Duration(0.02)):
@@ -287,9 +345,10 @@ class Limb:
                 if watch.gone():
                     raise RobotError(went_away(f"the {self.side} arm's trajectory server "
                                                f"({server})", "the motion"))
-            if time.monotonic() > deadline:
+            if deadline.passed():
                 self.client.cancel_goal()
-                raise RobotError(f"the {self.side} arm did not finish its motion in time")
+                raise RobotError(f"the {self.side} arm did not finish its motion "
+                                 f"({points[-1].time:.1f} s long) {deadline.why()}")
             time.sleep(0.02)
         res = self.client.get_result()
         if res is None:
@@ -302,7 +361,7 @@ class Limb:
     def wait_still(self, timeout: float = 1.5, speed: float = 0.02) -> None:
         """Until the arm's joints are (almost) at rest, so the next motion starts from where
         the arm really is."""
-        _wait(lambda: max(self.robot.speeds(self.side) or [0.0]) < speed, timeout)
+        _wait_robot(lambda: max(self.robot.speeds(self.side) or [0.0]) < speed, timeout)
 
 
 class Gripper:
@@ -372,10 +431,11 @@ class Gripper:
                               "state only", self.side)
         if not self._echoes:
             time.sleep(0.2)
-        if not _wait(lambda: done(self.state()), self.timeout, gone=gone):
+        if not _wait_robot(lambda: done(self.state()), self.timeout, gone=gone):
             s = self.state()
             raise RobotError(f"the {self.side} gripper did not finish '{command}' in "
-                             f"{self.timeout:.0f} s (position {s.position:.0f} %, "
+                             f"{self.timeout:.0f} s of the robot's time (position "
+                             f"{s.position:.0f} %, "
                              f"moving {s.moving == bx.STATE_TRUE})")
         s = self.state()
         if s.error == bx.STATE_TRUE:
