@@ -34,6 +34,7 @@ from ..domain import (GRIPPER_CLOSE, GRIPPER_OPEN, KEYFRAME_POSE, KIND_OBJECT, A
                       Domain, DomainError, Keyframe, Landmark, PlanStep, Predicate, Vocabulary,
                       WorldState)
 from . import geometry
+from .clearance import SweepCheck, box_corners_in as clearance_corners
 from .demonstration import BASE, point_to_box_distance
 from .errors import CoreError
 
@@ -269,11 +270,16 @@ class PlanExecutor:
         # After each step the arms that moved go back to the joints they started from (the
         # thesis's neutral pose), so the camera sees the table and not the arm.
         self.return_home = return_home
+        # motion is in joint space: a sweep that passes through an object goes round it from
+        # above (iropro.core.clearance); None: straight, as demonstrated
+        self.sweep: Optional[SweepCheck] = SweepCheck()
+        self.clearance = 0.02               # m between the hand and the tops it goes over
         self._home: Dict[str, List[float]] = {}
         self.notes: List[str] = []          # what was only approximately done
         self._label = ""
         self.feedback: Callable[[Progress], None] = lambda p: None
         self.should_stop: Callable[[], bool] = lambda: False
+        self._assumed: Dict[Predicate, bool] = {}
         # from the reach analysis (iropro.core.reach): the joints it solved a target with, tried
         # first; and where a target it thought reachable turned out not to be
         self.seed_for: Callable[[str, geometry.Pose], Optional[List[float]]] = lambda a, t: None
@@ -281,14 +287,20 @@ class PlanExecutor:
 
     # ---- public -------------------------------------------------------------------------------
     def execute(self, steps: Sequence[PlanStep], model: MentalModel,
-                check_perception: bool = False, start: int = 0,
-                check_first: bool = True) -> ExecutionResult:
+                check_perception: bool = True, start: int = 0,
+                check_first: bool = True,
+                assumed: Optional[Dict[Predicate, bool]] = None) -> ExecutionResult:
         """Run steps[start:]; steps_done counts from the plan's start. check_first: compare
-        perception with the model before the first step."""
+        perception with the model before the first step. assumed: facts the user set in the
+        initial state against what was detected (e.g. deleted 'posA is clear' to keep a
+        position out of plans), with the value the user gave them; while the model still gives
+        them that value, the perception check leaves them alone (the user's decision, not a
+        change of the scene)."""
         total = len(steps)
         perceived = None
         self._home = {}
         self.notes = []
+        self._assumed = dict(assumed or {})
         if check_perception and check_first and self.perceive is not None and \
                 steps[start:]:
             # the scene may have changed since its initial state was detected
@@ -332,7 +344,10 @@ class PlanExecutor:
                 return failed(f"cancelled during {label}; the arm stopped where it was: detect "
                               f"the scene before planning again", cancelled=True)
             except (CoreError, MotionError) as exc:
-                return failed(f"{label}: {exc}")
+                # how the motion differed from the demonstration (a way over a pile) may be why
+                went = [n[len(label) + 2:] for n in dict.fromkeys(self.notes)
+                        if n.startswith(f"{label}: ")]
+                return failed(f"{label}: {exc}" + (f" ({'; '.join(went)})" if went else ""))
             model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
             if check_perception and self.perceive is not None:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
@@ -452,6 +467,10 @@ class PlanExecutor:
             start = list(self.arms.joints(arm))
             if max(abs(a - b) for a, b in zip(start, home)) < 1e-3:
                 continue
+            for _, q in self.detour(arm, kin, start, home, None, model, -1):
+                pts = min_jerk_trajectory(start, q, kin.max_velocity, self.speed_fraction)
+                self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
+                start = q
             pts = min_jerk_trajectory(start, home, kin.max_velocity, self.speed_fraction)
             self.arms.follow(arm, kin.joint_names, pts, self.should_stop)
             if model.holding(arm):
@@ -483,19 +502,82 @@ class PlanExecutor:
                 seeds.append(known)
             if len(kf.joint_seed) == len(kin.joint_names):
                 seeds.append(list(kf.joint_seed))
-            if kf.arm in last:
-                seeds.append(last[kf.arm])
-            else:
-                seeds.append(list(self.arms.joints(kf.arm)))
+            start = list(last[kf.arm]) if kf.arm in last else list(self.arms.joints(kf.arm))
+            seeds.append(start)
             try:
                 joints = self.solve_ik(kin, target, seeds, k)
             except CoreError:
                 self.unreachable(kf.arm, target)
                 raise
+            for way, way_joints in self.detour(kf.arm, kin, start, joints, target, model, k):
+                motions.append(Motion(kf, way, way_joints))
+                model.carry(kf.arm, way)
             last[kf.arm] = joints
             motions.append(Motion(kf, target, joints))
             model.carry(kf.arm, target)
         return motions
+
+    def detour(self, arm: str, kin, start: Sequence[float], end: Sequence[float],
+               target: Optional[geometry.Pose], model: MentalModel,
+               k: int) -> List[Tuple[geometry.Pose, List[float]]]:
+        """Waypoints (pose, joints) that take the hand over the objects the straight joint-space
+        motion from start to end would sweep it through: up from where it is to above the
+        highest of them, across, and down onto the target (target None: only up, then the
+        motion goes on to `end`). [] when the motion is clear, or when no waypoint is reachable
+        (then it goes straight, as before, and a note says so), or when every way over would
+        sweep through something too (then it goes straight, as demonstrated)."""
+        if self.sweep is None or not hasattr(kin, "fk"):
+            return []
+        carried, names = [], set()
+        if arm in model.held:
+            for name, offset in [model.held[arm]] + model.riders.get(arm, []):
+                names.add(name)
+                carried.append(clearance_corners(offset, model.state.landmarks[name]))
+        boxes = [lm for lm in model.state.landmarks.values()
+                 if lm.kind == KIND_OBJECT and lm.name not in names]
+        points = self.sweep.hand_points(arm, carried)
+        hit = self.sweep.hits(kin.fk, start, end, points, boxes)
+        if not hit:
+            return []
+        top = max(lm.position[2] + lm.size[2] / 2.0 for lm in hit)
+        where = f"keyframe {k + 1}" if k >= 0 else "the way home"
+        p0 = kin.fk(list(start))
+        poses = [(tuple(float(v) for v in p0[0]), tuple(float(v) for v in p0[1]))]
+        if target is not None:
+            poses.append(target)
+        below = max(self.sweep.height_above(points, q) for _, q in poses)
+        ways: List[Tuple[geometry.Pose, List[float]]] = []
+        clear = False
+        for attempt in range(3):        # higher each time the way over still sweeps through
+            safe = top + below + self.clearance * (1 + 2 * attempt)
+            ways, seed = [], list(start)
+            for (x, y, z), quat in poses:
+                if z >= safe:
+                    continue
+                pose = ((x, y, safe), quat)
+                try:
+                    q = self.solve_ik(kin, pose, [seed, list(end)], k)
+                except CoreError:
+                    self.notes.append(f"{self._label}: {where} passes close to "
+                                      f"{', '.join(lm.name for lm in hit)} (no way over "
+                                      f"them within reach)")
+                    return []
+                ways.append((pose, q))
+                seed = q
+            legs = [list(start)] + [q for _, q in ways] + [list(end)]
+            if not any(self.sweep.hits(kin.fk, a, b, points, boxes)
+                       for a, b in zip(legs, legs[1:])):
+                clear = True
+                break
+        if not clear:
+            # no way over is clear either (e.g. a side grasp, whose target is beside the pile:
+            # coming down on it from above would go through the pile): as demonstrated
+            return []
+        if ways:
+            self.notes.append(f"{self._label}: {where} went over "
+                              f"{', '.join(sorted(lm.name for lm in hit))} (the straight "
+                              f"motion would have swept the {arm} hand through)")
+        return ways
 
     def target(self, kf: Keyframe, bindings: Dict[str, str], state: WorldState) -> geometry.Pose:
         """The absolute tool pose of a pose keyframe on this scene."""
@@ -565,10 +647,12 @@ class PlanExecutor:
         expects them: a positive literal the model holds and perception does not see, or a
         negated one the model holds false and perception sees true."""
         names = set(model.landmarks)
+        assumed = self._assumed
 
         def relevant(state):
             return {f for f in state.facts if f.name in self.compared and
-                    all(a in names for a in f.args)}
+                    all(a in names for a in f.args) and
+                    not (f in assumed and model.holds(f) == assumed[f])}
 
         expected, got = relevant(model), relevant(seen)
         missing = sorted(expected - got)
@@ -588,8 +672,22 @@ class PlanExecutor:
 
     @staticmethod
     def _adopt_poses(model: MentalModel, seen: WorldState) -> None:
-        """After a matching check, perception's poses are better than the model's estimates."""
+        """After a matching check, take from perception what the camera measures well and keep
+        the rest of the model. Taken: where each object is on the table (x, y), how it is turned
+        and the height of its top face (the simulator bench: within 1.7 mm at the 95th
+        percentile); the centre is put under that top by the model's own height of the object.
+        Kept: the sizes (the boxes perception fits to a pile's lower objects are partial, and
+        whole perceived boxes made the fourth cube of tower-of-four knock the tower), and
+        everything about an object something stands on (its top is hidden). Without the
+        measured top, a base let go above its pad stays as high in the model as it was let
+        go, and the suction cup no longer reaches it (move-base-anywhere, swap-bases)."""
+        covered = {f.args[1] for f in model.state.facts if f.name == "on" and len(f.args) == 2}
         for n, lm in seen.landmarks.items():
-            if n in model.state.landmarks and lm.kind == KIND_OBJECT:
-                mine = model.state.landmarks[n]
-                mine.position, mine.orientation, mine.size = lm.position, lm.orientation, lm.size
+            if n not in model.state.landmarks or lm.kind != KIND_OBJECT or n in covered:
+                continue
+            mine = model.state.landmarks[n]
+            if mine.kind != KIND_OBJECT:
+                continue
+            top = lm.position[2] + lm.size[2] / 2.0
+            mine.position = (lm.position[0], lm.position[1], top - mine.size[2] / 2.0)
+            mine.orientation = lm.orientation

@@ -378,7 +378,8 @@ class CoreNode:
                 plan=[rosmsg.plan_step_to_msg(s) for s in p.plan]))
         steps = [rosmsg.plan_step_from_msg(s) for s in goal.steps]
         try:
-            out = self.core.execute(goal.problem, steps, goal.check_perception, feedback,
+            check = goal.check_perception or not goal.skip_perception_check
+            out = self.core.execute(goal.problem, steps, check, feedback,
                                     self._server.is_preempt_requested,
                                     goal.on_failure or "replan", int(goal.max_replans))
         except (CoreError, DomainError) as exc:

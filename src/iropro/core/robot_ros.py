@@ -24,6 +24,7 @@ from ..baxter.client import BaxterRobot, Cancelled as RobotCancelled, RobotError
 from .errors import CoreError
 from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, min_jerk_trajectory
 from .session import Robot
+from .world import Detected
 
 ARMS = ("left", "right")
 
@@ -48,7 +49,8 @@ class RosRobot(Robot, GripperDriver):
         self.baxter.limbs[arm].wait_still(timeout, speed)
 
     # Robot
-    def detect(self):
+    def detect(self, expected=()):
+        """Segment the scene, with what the robot expects there as perception's prior."""
         name = self.segment_service
         try:
             rospy.wait_for_service(name, timeout=2.0)
@@ -56,17 +58,21 @@ class RosRobot(Robot, GripperDriver):
             raise CoreError(f"perception is not running: no service "
                             f"{rospy.resolve_name(name)}") from None
         try:
-            res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout).result
+            prior = [rosmsg.landmark_to_msg(lm) for lm in expected]
+            res = rospy.ServiceProxy(name, S.Segment)(timeout=self.segment_timeout,
+                                                      expected=prior).result
         except rospy.ServiceException as exc:
             raise CoreError(f"perception call {rospy.resolve_name(name)} failed: {exc}") from None
         if res.status not in (M.SegmentationResult.OK, M.SegmentationResult.NO_OBJECTS):
             raise CoreError(f"perception failed: {res.message}")
         out = []
-        for m in res.objects:
+        for k, m in enumerate(res.objects):
             frame = m.pose.header.frame_id or self.cell.frame
             if frame != self.cell.frame:
                 m.pose = self._to_base(m.pose)
-            out.append(rosmsg.landmark_from_msg(m))
+            out.append(Detected(rosmsg.landmark_from_msg(m),
+                                res.notes[k] if k < len(res.notes) else "",
+                                res.supported_by[k] if k < len(res.supported_by) else -1))
         return out
 
     def _to_base(self, pose_stamped):

@@ -26,8 +26,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Callable, Dict, List, Optional, Sequence
 
-from ..domain import (ActionModel, Domain, Landmark, PlanStep, Predicate, Problem,
-                      UNKNOWN_TYPE, WorldState)
+from ..domain import (KIND_OBJECT, ActionModel, Domain, Landmark, PlanStep, Predicate,
+                      Problem, UNKNOWN_TYPE, WorldState)
 from .. import pddl, recording
 from . import language, serialize, transfer
 from .demonstration import Demonstration, DemonstrationRecorder
@@ -62,7 +62,10 @@ class Robot:
 
     trusts_types = False
 
-    def detect(self) -> List[Landmark]:
+    def detect(self, expected: Sequence[Landmark] = ()) -> List:
+        """The objects on the table: Landmarks, or world.Detected (with perception's note and
+        support). expected: the objects the robot believes are there (a prior for perception,
+        which confirms or refutes it)."""
         raise CoreError("no perception is connected")
 
     def tool_pose(self, arm: str):
@@ -316,17 +319,26 @@ class TeachingCore:
             raise CoreError(f"cannot {what} while {self.busy}: wait for it or stop it")
 
     # ---- perception --------------------------------------------------------------------------
-    def _perceive(self, among=None) -> Perception:
-        boxes = self.robot.detect()
+    def _perceive(self, among=None, expected: Optional[Sequence[Landmark]] = None) -> Perception:
+        """A detection, typed and named. expected: what the robot believes is on the table (by
+        default its last world state), passed to perception as a prior."""
+        if expected is None:
+            expected = [lm for lm in (self.world.landmarks.values() if self.world else ())
+                        if lm.kind == KIND_OBJECT]
+        boxes = self.robot.detect(list(expected))
         return self.builder.build(boxes, trust_types=self.robot.trusts_types, among=among)
 
     def _perceive_following(self, objects: Sequence[Landmark]) -> WorldState:
-        """For execution checks: names follow the mental model, then a fresh detection."""
+        """For execution checks: names follow the mental model, then a fresh detection with
+        the model as perception's prior. Only the model's objects may lend their names: an
+        object remembered from an earlier scene, last seen where this plan has just put one of
+        its own, must not take the detection (demo_scenarios' build-house: the base set on posB
+        was named after a base an earlier scenario had left there, and the plan's base was
+        reported missing)."""
         with self._lock:
             self.tracker.follow(objects)
-            # only the model's objects may lend their names: one a person moved keeps its own
-            # (not that of an object remembered from earlier near where it now is)
-            return self._perceive(among=[lm.name for lm in objects]).state
+            return self._perceive(among=[lm.name for lm in objects],
+                                  expected=list(objects)).state
 
     # =========================================================================================
     # world
@@ -1096,10 +1108,12 @@ class TeachingCore:
             self.busy = f"executing {p.name}"
         model = MentalModel(p.initial_state())
         start, done, replans, check_first = 0, 0, 0, True
+        assumed = self._assumed_facts(p)
         recoveries: List[str] = []
         try:
             while True:
-                result = executor.execute(plan, model, check_perception, start, check_first)
+                result = executor.execute(plan, model, check_perception, start, check_first,
+                                          assumed=assumed)
                 check_first = True
                 done += max(0, result.steps_done - start)
                 if result.success or result.cancelled:
@@ -1140,6 +1154,7 @@ class TeachingCore:
                 sol, prob, seen = self._replan(p.name, model)
                 if sol.found:
                     model = MentalModel(prob.initial_state())
+                    assumed = self._assumed_facts(prob)
                 if not sol.found:
                     why = sol.message
                     hints = "; ".join(h.text for h in sol.hints)
@@ -1180,6 +1195,21 @@ class TeachingCore:
             self.on_world(self.world)
         return result
 
+    def _assumed_facts(self, p: Problem) -> Dict[Predicate, bool]:
+        """Facts about table positions alone that the problem's initial state gives otherwise
+        than its own geometry does: the user's edits (a deleted 'posA is clear' keeps posA out
+        of plans), with the user's value. The perception check leaves them alone."""
+        objects = [lm for lm in p.landmarks.values() if lm.kind == KIND_OBJECT]
+        derived = set(self.builder.build(objects, trust_types=True, keep_names=True).state.facts)
+        positions = {n for n, lm in p.landmarks.items() if lm.kind != KIND_OBJECT}
+        positions |= set(self.cell.positions)
+        init = set(p.init)
+        out: Dict[Predicate, bool] = {}
+        for f in derived ^ init:
+            if f.args and all(a in positions for a in f.args):
+                out[f] = f in init
+        return out
+
     # ---- recovery -----------------------------------------------------------------------------
     def _replan(self, name: str, model: MentalModel):
         """Detect the scene (names following the model), make it the problem's initial state,
@@ -1190,7 +1220,7 @@ class TeachingCore:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == "object"]
                 self.tracker.follow(objects)
                 # the objects keep the names the plan gave them, wherever a person put them
-                perc = self._perceive(among=[lm.name for lm in objects])
+                perc = self._perceive(among=[lm.name for lm in objects], expected=objects)
                 self.world, self.world_notes = perc.state, perc.notes
                 e = self.problem_editor.redetect(p, perc.state)
                 lost = sorted({a for g in p.goal for a in g.args} - set(e.problem.objects))
