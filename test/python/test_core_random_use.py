@@ -487,11 +487,11 @@ def test_perception_dying_at_an_execution_check_ends_it_with_the_reason(fail_at,
         assert m.core.solve("p1", 10.0).solution.outcome == S.PLAN_FOUND
         real, calls = m.world.detect, []
 
-        def detect():
+        def detect(expected=()):
             calls.append(1)
             if len(calls) >= fail_at:
                 raise CoreError("perception is not running: no service /tabletop_segmentation")
-            return real()
+            return real(expected)
         m.world.detect = detect
         result = m.core.execute("p1", check_perception=True)
         assert not result.success
