@@ -92,10 +92,8 @@ bool Planner::searchOptimal(const std::shared_ptr<const GroundTask>& task, Plann
       r.search.add(astar.statistics());
       r.search.initial_h = astar.statistics().initial_h;
       char what[160];
-      if (e.kind() == LimitExceeded::kTime)
-        std::snprintf(what, sizeof what, "its time budget of %.3g s", budget);
-      else
-        std::snprintf(what, sizeof what, "its memory budget of %zu MB", memory);
+      if (e.kind() == LimitExceeded::kTime) std::snprintf(what, sizeof what, "its time budget of %.3g s", budget);
+      else std::snprintf(what, sizeof what, "its memory budget of %zu MB", memory);
       stopped = "no shortest plan proved: " + astar.name() + " used up " + what + " after " +
                 std::to_string(astar.statistics().expanded) + " expansions (a shortest plan has at least " +
                 std::to_string(astar.lowerBound()) + " steps); the plan comes from the satisficing search " +
@@ -127,9 +125,10 @@ bool setSearchByName(const std::string& name, PlannerOptions& o) {
 
 std::string searchName(const PlannerOptions& o) {
   using CS = PlannerOptions::CompleteSearch;
-  const char* complete = o.complete_search == CS::kGreedyFF ? "gbfs"
+  const char* complete = o.complete_search == CS::kGreedyFF    ? "gbfs"
                          : o.complete_search == CS::kLandmarks ? "lama"
-                         : o.complete_search == CS::kWidth ? "bfws" : "lama+bfws";
+                         : o.complete_search == CS::kWidth     ? "bfws"
+                                                               : "lama+bfws";
   if (o.enforced_hill_climbing && o.complete_search == CS::kGreedyFF) return "ff";
   return std::string(o.enforced_hill_climbing ? "ehc-" : "") + complete;
 }
@@ -188,7 +187,8 @@ void Planner::improve(const std::shared_ptr<const GroundTask>& task, SearchLimit
   if (options_.time_limit_s > 0) budget = std::min(budget, options_.time_limit_s - limits.elapsedSeconds());
   if (budget <= 0.001) return;
   const std::size_t before = plan.size();
-  SearchLimits improve_limits(budget, options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0);
+  SearchLimits improve_limits(
+      budget, options_.memory_limit_mb > 0 ? std::max<std::size_t>(1, options_.memory_limit_mb / 2) : 0);
   try {
     for (int weight : {5, 3, 2, 1, 0}) {
       std::unique_ptr<Heuristic> h;
@@ -216,12 +216,11 @@ void Planner::improve(const std::shared_ptr<const GroundTask>& task, SearchLimit
     report(what);
   }
   malloc_trim(0);
-  if (plan.size() < before)
-    r.solved_by += ", improved from " + std::to_string(before) + " steps";
+  if (plan.size() < before) r.solved_by += ", improved from " + std::to_string(before) + " steps";
 }
 
-void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits,
-                                PlannerResult& r, std::vector<int>& plan) const {
+void Planner::searchSatisficing(const std::shared_ptr<const GroundTask>& task, SearchLimits& limits, PlannerResult& r,
+                                std::vector<int>& plan) const {
   FFHeuristic h(*task);
   auto finish = [&](const SearchEngine& engine) {
     r.search.add(engine.statistics());
@@ -421,7 +420,8 @@ PlannerResult Planner::solve(std::string_view domain_text, const std::string& do
     r.outcome = e.kind() == LimitExceeded::kTime ? PlanOutcome::kTimeLimit : PlanOutcome::kMemoryLimit;
     r.steps.clear();
     char limit[64];
-    if (e.kind() == LimitExceeded::kTime) std::snprintf(limit, sizeof limit, "time limit of %g s", options_.time_limit_s);
+    if (e.kind() == LimitExceeded::kTime)
+      std::snprintf(limit, sizeof limit, "time limit of %g s", options_.time_limit_s);
     else std::snprintf(limit, sizeof limit, "memory limit of %zu MB", options_.memory_limit_mb);
     r.message = std::string(limit) + " reached during " + stage;
   } catch (const std::bad_alloc&) {
