@@ -11,7 +11,7 @@ from core_helpers import (CELL, SPEED_FRACTION, GantryKinematics, TableWorld, Ta
 from test_core_session import teach_move
 
 from iropro.core.errors import CoreError
-from iropro.core.execution import PlanExecutor
+from iropro.core.execution import MotionError, PlanExecutor
 from iropro.core.session import TeachingCore
 from iropro.core.store import Store
 
@@ -22,10 +22,20 @@ class MeddlingArms(TableWorldArms):
     def __init__(self, world, kin, meddle):
         super().__init__(world, kin)
         self.meddle = meddle
+        self.restarted = ""       # the robot's driver, once it restarted (as RosArms says)
 
     def follow(self, arm, joint_names, points, should_stop):
+        if self.restarted:
+            raise MotionError(f"the robot's driver ({self.restarted}) went away during the "
+                              f"plan's execution")
         super().follow(arm, joint_names, points, should_stop)
         self.meddle(self.trajectories)
+
+    def watch_robot(self, on):
+        self.restarted = ""       # the driver as it is now is the one watched
+
+    def robot_restarted(self):
+        return self.restarted
 
 
 @pytest.fixture
@@ -36,6 +46,7 @@ def cell(tmp_path):
 
     def factory(domain):
         arms = MeddlingArms(world, kin, lambda n: hooks["meddle"](n))
+        hooks["arms"] = arms
         return PlanExecutor(domain, CELL.vocabulary(), {"left": kin, "right": kin}, arms,
                             world, SPEED_FRACTION)
     core = TeachingCore(CELL, Store(str(tmp_path / "iropro.db")), world,
@@ -116,6 +127,28 @@ def test_replanning_stops_at_its_limit(cell):
     assert "not planned again" in result.recoveries[-1]
 
 
+def restart_once(hooks, at):
+    """After the `at`-th trajectory the robot's driver restarts (a simulator respawned)."""
+    def meddle(n):
+        if n == at:
+            hooks["arms"].restarted = "/sim"
+    hooks["meddle"] = meddle
+
+
+def test_a_robot_restarted_mid_plan_is_not_recovered_from_by_itself(cell):
+    # what the grippers hold and what the arm did of its last command are not known after a
+    # restart: the core does not plan again and move by itself; the message says why
+    core, world, hooks = cell
+    restart_once(hooks, 1)
+    result = core.execute("p", check_perception=False)
+    assert not result.success
+    assert "the robot's driver (/sim) went away" in result.message
+    assert result.replans == 0 and len(result.recoveries) == 1
+    assert "not recovered by itself: the robot's driver (/sim) restarted" in \
+        result.recoveries[0]
+    assert world.where()["b0"][1] == "posA"
+
+
 def answer(core, feedback, choice, before=None, timeout=10.0):
     """The person: waits until the execution asks, then answers."""
     def person():
@@ -144,6 +177,21 @@ def test_ask_waits_and_retry_runs_the_step_again_once_the_person_put_things_righ
     waiting = [f for f in feedback if f.state == "waiting_for_choice"][0]
     assert waiting.choices == ["retry", "continue", "replan", "stop"]
     assert "closed on nothing" in waiting.failure
+    assert "tried again, as chosen" in result.recoveries[0]
+    assert world.where()["b0"][1] == "posB"
+
+
+def test_after_a_restart_the_person_may_retry_with_the_robot_as_it_is_now(cell):
+    core, world, hooks = cell
+    restart_once(hooks, 1)
+    feedback = []
+    person = answer(core, feedback, "retry")
+    result = core.execute("p", check_perception=False, feedback=feedback.append,
+                          on_failure="ask")
+    person.join()
+    assert result.success, result.message
+    waiting = [f for f in feedback if f.state == "waiting_for_choice"][0]
+    assert "(/sim) went away" in waiting.failure
     assert "tried again, as chosen" in result.recoveries[0]
     assert world.where()["b0"][1] == "posB"
 

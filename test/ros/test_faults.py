@@ -117,11 +117,12 @@ class FaultsTest(unittest.TestCase):
         self.problems.append(name)
         return bases[0], dest
 
-    def start(self, problem):
+    def start(self, problem, on_failure=""):
         client = actionlib.SimpleActionClient("/iropro_core/execute", ExecutePlanAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(60)), "no execute action")
         feedback = []
-        client.send_goal(ExecutePlanGoal(problem=problem, check_perception=True),
+        client.send_goal(ExecutePlanGoal(problem=problem, check_perception=True,
+                                         on_failure=on_failure),
                          feedback_cb=feedback.append)
         wait_until(lambda: any(f.keyframe >= 2 for f in feedback), DEADLINE,
                    "the arm moving towards keyframe 2")
@@ -203,18 +204,41 @@ class FaultsTest(unittest.TestCase):
         self.finish("after-perception")
 
     def test_4_simulator_killed_mid_execution(self):
+        # on_failure "stop": the execution ends at the failure (under the default "replan" the
+        # core goes on by itself once the simulator is back: test_4b)
         self.pose("fault-sim")
-        client = self.start("fault-sim")
+        client = self.start("fault-sim", on_failure="stop")
         watch = self.kill("/sim")
         r = self.result(client)
-        self.assertFalse(r.success)
+        self.assertFalse(r.success, r.message)
         self.assertIn("went away", r.message)
         self.assertIn("/sim", r.message)
+        self.assertEqual(list(r.recoveries), [])
         self.respawned("/sim", watch)
         self.stack.wait_ready(DEADLINE)
         wait_until(self.joints.still, 60, "the respawned robot still")
         self.stack.load_scene(SCENE)             # the respawned simulator has its own scene
         self.finish("after-sim")
+
+    def test_4b_simulator_killed_mid_execution_replan(self):
+        # on_failure "replan" (the default): after a restart of the robot the core does not
+        # plan again and move by itself (what the grippers hold and what the arm did of its
+        # last command are not known): it stops, saying so; the user re-detects and re-plans
+        self.pose("fault-sim-replan")
+        client = self.start("fault-sim-replan")
+        watch = self.kill("/sim")
+        r = self.result(client)
+        self.assertFalse(r.success, r.message)
+        self.assertIn("went away", r.message)
+        self.assertEqual(len(r.recoveries), 1, r.recoveries)
+        self.assertIn("not recovered by itself: the robot's driver (/sim) restarted",
+                      r.recoveries[0])
+        self.assertEqual(r.replans, 0)
+        self.respawned("/sim", watch)
+        self.stack.wait_ready(DEADLINE)
+        wait_until(self.joints.still, 60, "the respawned robot still")
+        self.stack.load_scene(SCENE)
+        self.finish("after-sim-replan")
 
     def test_5_core_killed_mid_execution(self):
         self.pose("fault-core")

@@ -160,6 +160,14 @@ class BaxterRobot:
         with self._lock:
             return self._state
 
+    def driver_watch(self) -> Optional[liveness.NodeWatch]:
+        """A watch on the robot's driver (the node that publishes its joint states) as it is
+        now; None before any joint state was heard or while the driver does not answer."""
+        with self._lock:
+            name = self._driver
+        watch = liveness.NodeWatch(name) if name else None
+        return watch if watch is not None and watch.known else None
+
     def driver_check(self, what: str) -> Optional[Callable[[], None]]:
         """A check for long waits: raises RobotError once the robot's driver (the node that
         publishes its joint states) has died or been restarted since this call."""

@@ -195,6 +195,17 @@ class ArmDriver:
         """Run a trajectory to its end; raise MotionError on failure, Cancelled when stopped."""
         raise NotImplementedError
 
+    def watch_robot(self, on: bool) -> None:
+        """While on (one execution of a plan), a restart of the robot (its driver) fails every
+        later motion and gripper command with a MotionError that names it: after a restart
+        what the grippers hold, and what the arm did of its last command, are not known to be
+        what the plan left. Off: no such check (teaching, dragging)."""
+
+    def robot_restarted(self) -> str:
+        """The robot's driver when it restarted since watch_robot(True) (e.g. "/sim"), else
+        ""."""
+        return ""
+
 
 class GripperDriver:
     def command(self, arm: str, command: str, position: float) -> None:

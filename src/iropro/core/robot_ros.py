@@ -20,7 +20,7 @@ from geometry_msgs.msg import PoseStamped
 from .. import msg as M
 from .. import rosmsg
 from .. import srv as S
-from ..baxter.client import BaxterRobot, Cancelled as RobotCancelled, RobotError
+from ..baxter.client import BaxterRobot, Cancelled as RobotCancelled, RobotError, went_away
 from .errors import CoreError
 from .execution import ArmDriver, Cancelled, GripperDriver, MotionError, min_jerk_trajectory
 from .session import Robot
@@ -40,6 +40,7 @@ class RosRobot(Robot, GripperDriver):
         self.tf = tf_buffer
         self._holding: Dict[str, Optional[bool]] = {}
         self.log = None          # a trajectory_log.TrajectoryLog when demonstrations are saved
+        self._driver_watch = None   # during an execution (watch_robot)
 
     def joint_names(self, arm):
         """The arm's joints in the order iropro.kinematics uses (left_s0 ... left_w2)."""
@@ -133,10 +134,29 @@ class RosRobot(Robot, GripperDriver):
 
     # GripperDriver (execution)
     def command(self, arm, command, position):
+        what = f"the {arm} gripper's '{command}'"
+        self.check_driver(what)
         try:
             self.gripper(arm, command, position)
         except CoreError as exc:
+            self.check_driver(what)
             raise MotionError(str(exc)) from None
+        self.check_driver(what)
+
+    # the robot's restarts during one execution (ArmDriver.watch_robot)
+    def watch_robot(self, on: bool) -> None:
+        self._driver_watch = self.baxter.driver_watch() if on else None
+
+    def robot_restarted(self) -> str:
+        watch = self._driver_watch
+        return watch.node if watch is not None and watch.gone() else ""
+
+    def check_driver(self, what: str) -> None:
+        """MotionError naming the robot's driver when it restarted since watch_robot(True)."""
+        driver = self.robot_restarted()
+        if driver:
+            raise MotionError(went_away(f"the robot's driver ({driver})",
+                                        f"the plan's execution ({what})"))
 
     # teaching
     def relax(self, arm: str, relaxed: bool) -> str:
@@ -174,13 +194,25 @@ class RosArms(ArmDriver):
 
     def follow(self, arm, joint_names, points, should_stop):
         limb = self.robot.baxter.limbs[arm]
+        what = f"the {arm} arm's motion"
+        self.robot.check_driver(what)
         try:
             limb.follow(joint_names, points, should_stop, self.margin, self.goal_tolerance)
         except RobotCancelled:
             raise Cancelled() from None
         except RobotError as exc:
+            # a motion that failed because the robot restarted says so (not, e.g., "ended
+            # without a result" or a deadline passed on the respawned robot's clock)
+            self.robot.check_driver(what)
             raise MotionError(str(exc)) from None
+        self.robot.check_driver(what)
         limb.wait_still()
+
+    def watch_robot(self, on: bool) -> None:
+        self.robot.watch_robot(on)
+
+    def robot_restarted(self) -> str:
+        return self.robot.robot_restarted()
 
 
 class GripperTargets:

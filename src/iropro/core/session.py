@@ -1110,6 +1110,7 @@ class TeachingCore:
         start, done, replans, check_first = 0, 0, 0, True
         assumed = self._assumed_facts(p)
         recoveries: List[str] = []
+        executor.arms.watch_robot(True)
         try:
             while True:
                 result = executor.execute(plan, model, check_perception, start, check_first,
@@ -1121,8 +1122,19 @@ class TeachingCore:
                 failure = result.message
                 at = result.steps_done            # the step to go on from
                 choice = policy
+                restarted = executor.arms.robot_restarted()
                 if policy == ASK:
                     choice = self._wait_for_choice(failure, at, plan, progress, stop_now)
+                    # the person has seen what happened: go on with the robot as it is now
+                    executor.arms.watch_robot(True)
+                elif restarted and choice == REPLAN:
+                    # what the grippers hold and what the arm did of its last command are not
+                    # known after a restart: the person checks the robot, then plans again
+                    why = (f"not recovered by itself: the robot's driver ({restarted}) restarted "
+                           f"during the execution")
+                    recoveries.append(f"{failure}: {why}")
+                    result.message = f"{failure}; {why}"
+                    break
                 if choice == STOP:
                     if policy == ASK:
                         recoveries.append(f"{failure}: stopped, as chosen")
@@ -1177,6 +1189,7 @@ class TeachingCore:
                 plan[:] = list(sol.steps)
                 start, check_first = 0, False
         finally:
+            executor.arms.watch_robot(False)
             self.busy = ""
             with self._choice_lock:
                 self._waiting = None
