@@ -277,49 +277,70 @@ def make_core(path, world):
     return TeachingCore(CELL, Store(str(path)), world, breadth_first_planner(), factory)
 
 
-def ff_planner():
-    """Our planner (iropro_ff, built in the catkin workspace) as the solver's planner callable,
-    through its command line: what /planner/plan answers, without ROS."""
+def ff_binary(name="iropro_ff"):
+    """The built planner (or its plan validator) in the workspace's devel space, or None."""
+    import shutil
+    ws = os.environ.get("IROPRO_WS", os.path.join(ROOT, "ws"))
+    for path in (os.path.join(ws, "devel", "lib", "iropro", name), shutil.which(name)):
+        if path and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def ff_cli_planner(binary):
+    """The real planner (iropro_ff, the binary planner_node wraps) as the core's planner
+    callable: PDDL text to files, the CLI's exit code and plan file back to a PlannerReply."""
     import subprocess
     import tempfile
 
     from iropro.core import solving as S
-    ws = os.environ.get("IROPRO_WS") or os.path.join(ROOT, "ws")
-    binary = os.path.join(ws, "devel", "lib", "iropro", "iropro_ff")
-    if not os.path.exists(binary):
-        raise RuntimeError(f"{binary} is not built: run tools/build.sh")
 
     def plan(domain_pddl, problem_pddl, time_limit, optimal=False, optimal_time_limit=0.0):
-        with tempfile.TemporaryDirectory() as t:
-            d, p, out = (os.path.join(t, n) for n in ("d.pddl", "p.pddl", "plan"))
-            with open(d, "w") as f:
-                f.write(domain_pddl)
-            with open(p, "w") as f:
-                f.write(problem_pddl)
-            cmd = [binary, "-o", d, "-f", p, "--plan-file", out, "-q", "-t", str(time_limit)]
+        with tempfile.TemporaryDirectory(prefix="iropro-ff-") as tmp:
+            paths = [os.path.join(tmp, n) for n in ("domain.pddl", "problem.pddl", "plan")]
+            for p, text in zip(paths, (domain_pddl, problem_pddl)):
+                with open(p, "w") as f:
+                    f.write(text)
+            cmd = [binary, "-o", paths[0], "-f", paths[1], "-t", f"{time_limit:g}", "-m", "512",
+                   "--plan-file", paths[2], "-q"]
             if optimal:
-                cmd += ["--optimal"] + (["--optimal-time", str(optimal_time_limit)]
+                cmd += ["--optimal"] + (["--optimal-time", f"{optimal_time_limit:g}"]
                                         if optimal_time_limit > 0 else [])
-            r = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 30)
-            proved = "(proved shortest)" in r.stdout
-            steps = []
-            if r.returncode == 0 and os.path.exists(out):
-                for line in open(out):
-                    line = line.strip()
-                    if line.startswith("("):
-                        words = line.strip("()").split()
-                        steps.append((words[0], tuple(words[1:])))
-            if r.returncode == 0:
-                reply = S.PlannerReply(S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN,
-                                       steps)
-                reply.optimal = bool(optimal and proved)
+            run = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + 30)
+            lines = (run.stdout + run.stderr).splitlines()
+            warnings = [ln for ln in lines if ": warning: " in ln]
+            errors = [ln for ln in lines if ": error: " in ln or ln.startswith("error")]
+            if run.returncode == 0:
+                steps = []
+                if os.path.exists(paths[2]):
+                    for ln in open(paths[2]):
+                        ln = ln.strip()
+                        if ln.startswith("(") and not ln.startswith(";"):
+                            words = ln.strip("()").split()
+                            steps.append((words[0], tuple(words[1:])))
+                outcome = S.REPLY_PLAN_FOUND if steps else S.REPLY_EMPTY_PLAN
+                reply = S.PlannerReply(outcome, steps, warnings=warnings)
+                reply.optimal = bool(optimal and "(proved shortest)" in run.stdout)
                 return reply
-            if r.returncode == 2:
-                return S.PlannerReply(S.REPLY_UNSOLVABLE, message="no plan exists")
-            if r.returncode == 3:
-                return S.PlannerReply(S.REPLY_TIME_LIMIT, message="time limit")
-            return S.PlannerReply(S.REPLY_PARSE_ERROR, message=(r.stdout + r.stderr)[-2000:])
+            if run.returncode == 2:
+                return S.PlannerReply(S.REPLY_UNSOLVABLE, message="proved unsolvable",
+                                      warnings=warnings)
+            if run.returncode == 3:
+                memory = any("memory" in ln for ln in lines)
+                return S.PlannerReply(S.REPLY_MEMORY_LIMIT if memory else S.REPLY_TIME_LIMIT,
+                                      message="; ".join(lines[-2:]), warnings=warnings)
+            return S.PlannerReply(S.REPLY_PARSE_ERROR,
+                                  message="; ".join(errors or lines[-3:]), warnings=warnings)
     return plan
+
+
+def ff_planner():
+    """Our planner (iropro_ff, built in the catkin workspace) as the solver's planner callable,
+    through its command line: what /planner/plan answers, without ROS."""
+    binary = ff_binary()
+    if binary is None:
+        raise RuntimeError("iropro_ff is not built: run tools/build.sh")
+    return ff_cli_planner(binary)
 
 
 # ---- a cell of two gantry arms with limited reach (reach tests) -----------------------------

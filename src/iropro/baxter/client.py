@@ -15,6 +15,10 @@ that stops moving for STALLED_CLOCK wall seconds ends such a wait too, so a simu
 never hangs its caller. Waits for connections and echoes, and the zero-g stream, are on the wall
 clock: the stream is paced by it and the robot's command timeout is set (~zero_g_timeout) well
 above its period, so a busy machine does not drop the arm out of teaching mode.
+
+A wait on another node also ends when that node dies (iropro.liveness): the trajectory wait
+when the arm's trajectory server goes away, the gripper's when the robot's driver (the
+publisher of joint states) does, each saying what went away, within 0.5 s.
 """
 from __future__ import annotations
 
@@ -32,6 +36,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
+from .. import liveness
 from . import interface as bx
 
 
@@ -46,14 +51,26 @@ class Cancelled(Exception):
 STALLED_CLOCK = 20.0     # wall seconds without the robot's clock moving: the robot is not running
 
 
-def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
-    """Until condition() or `timeout` wall seconds (connections, echoes)."""
+def _wait(condition: Callable[[], bool], timeout: float, period: float = 0.02,
+          gone: Optional[Callable[[], None]] = None) -> bool:
+    """Until condition() or `timeout` wall seconds (connections, echoes); gone() (raises when
+    the other side died) is checked every 0.5 s."""
     deadline = time.monotonic() + timeout
+    next_check = time.monotonic() + 0.5
     while not condition():
         if time.monotonic() > deadline or rospy.is_shutdown():
             return condition()
+        if gone is not None and time.monotonic() > next_check:
+            gone()
+            next_check = time.monotonic() + 0.5
         time.sleep(period)
     return True
+
+
+def went_away(who: str, what: str) -> str:
+    return (f"{who} went away during {what}: the robot (or the simulator) stopped or "
+            f"restarted, so the arm is where it was left. Check it is running, detect the scene "
+            f"and plan again")
 
 
 class RobotDeadline:
@@ -85,12 +102,18 @@ class RobotDeadline:
         return f"in {self.end - self.start:.0f} s of the robot's time"
 
 
-def _wait_robot(condition: Callable[[], bool], timeout: float, period: float = 0.02) -> bool:
-    """Until condition() or `timeout` seconds of the robot's clock (RobotDeadline)."""
+def _wait_robot(condition: Callable[[], bool], timeout: float, period: float = 0.02,
+                gone: Optional[Callable[[], None]] = None) -> bool:
+    """Until condition() or `timeout` seconds of the robot's clock (RobotDeadline); gone() as
+    in _wait."""
     deadline = RobotDeadline(timeout)
+    next_check = time.monotonic() + 0.5
     while not condition():
         if deadline.passed() or rospy.is_shutdown():
             return condition()
+        if gone is not None and time.monotonic() > next_check:
+            gone()
+            next_check = time.monotonic() + 0.5
         time.sleep(period)
     return True
 
@@ -109,6 +132,8 @@ class BaxterRobot:
         self._positions: Dict[str, float] = {}
         self._velocities: Dict[str, float] = {}
         self._joint_stamp = None
+        self._joint_count = 0           # joint-state messages heard so far
+        self._driver = ""               # the node publishing the joint states (the driver)
         self._pub_enable = rospy.Publisher(self.names.enable(), Bool, queue_size=1)
         rospy.Subscriber(self.names.state(), AssemblyState, self._on_state, queue_size=1)
         rospy.Subscriber(self.names.joint_states(), JointState, self._on_joints, queue_size=5)
@@ -121,16 +146,60 @@ class BaxterRobot:
             self._state = msg
 
     def _on_joints(self, msg):
+        header = getattr(msg, "_connection_header", None) or {}
         with self._lock:
+            self._driver = header.get("callerid", self._driver)
             for n, p in zip(msg.name, msg.position):
                 self._positions[n] = p
             for n, v in zip(msg.name, msg.velocity):
                 self._velocities[n] = v
             self._joint_stamp = msg.header.stamp
+            self._joint_count += 1
 
     def state(self) -> Optional[AssemblyState]:
         with self._lock:
             return self._state
+
+    def driver_watch(self) -> Optional[liveness.NodeWatch]:
+        """A watch on the robot's driver (the node that publishes its joint states) as it is
+        now; None before any joint state was heard or while the driver does not answer."""
+        with self._lock:
+            name = self._driver
+        watch = liveness.NodeWatch(name) if name else None
+        return watch if watch is not None and watch.known else None
+
+    def driver_check(self, what: str) -> Optional[Callable[[], None]]:
+        """A check for long waits: raises RobotError once the robot's driver (the node that
+        publishes its joint states) has died or been restarted since this call."""
+        with self._lock:
+            name = self._driver
+        watch = liveness.NodeWatch(name) if name else None
+        if watch is None or not watch.known:
+            return None
+
+        def check():
+            if watch.gone():
+                raise RobotError(went_away(f"the robot's driver ({name})", what))
+        return check
+
+    def require_driver(self, what: str) -> None:
+        """RobotError unless the robot's driver (the node whose joint states we hear) is running
+        and has just reported: when it died or is still restarting, its last joint states and
+        transforms are stale, and what the caller is about to read from them (a pose to save)
+        would describe an arm nobody drives. The wait for a fresh message is on the wall clock
+        (a message's arrival, like a connection)."""
+        with self._lock:
+            name, heard = self._driver, self._joint_count
+        if not name:
+            return                      # nothing heard yet: joints() says so
+        if not liveness.running(name):
+            raise RobotError(f"the robot's driver ({name}) is not running, so {what} is not "
+                             f"known: the robot (or the simulator) stopped or is restarting. "
+                             f"Check it is running and try again")
+        if not _wait(lambda: self._joint_count > heard, self.state_timeout):
+            raise RobotError(f"the robot's driver ({name}) has sent no joint states for "
+                             f"{self.state_timeout:.0f} s, so {what} is not known: it may be "
+                             f"restarting. Check it is running and try again")
 
     def joints(self, side: str) -> List[float]:
         """The side's seven joint angles (shoulder to wrist); RobotError before any state."""
@@ -267,8 +336,11 @@ class Limb:
         goal.goal_tolerance = [JointTolerance(name=n, position=goal_tolerance)
                                for n in joint_names]
         goal.goal_time_tolerance = rospy.Duration.from_sec(goal_time_tolerance)
+        server = liveness.server_node(self.client)
+        watch = liveness.NodeWatch(server) if server else None
         self.client.send_goal(goal)
         deadline = RobotDeadline(points[-1].time + margin)
+        next_check = time.monotonic() + 0.5
         while not rospy.is_shutdown():
             if self.client.wait_for_result(rospy.Duration(0.02)):
                 break
@@ -276,6 +348,11 @@ class Limb:
                 self.client.cancel_goal()
                 self.client.wait_for_result(rospy.Duration(2.0))
                 raise Cancelled()
+            if watch is not None and time.monotonic() > next_check:
+                next_check = time.monotonic() + 0.5
+                if watch.gone():
+                    raise RobotError(went_away(f"the {self.side} arm's trajectory server "
+                                               f"({server})", "the motion"))
             if deadline.passed():
                 self.client.cancel_goal()
                 raise RobotError(f"the {self.side} arm did not finish its motion "
@@ -341,6 +418,7 @@ class Gripper:
         if not _wait(lambda: self._pub.get_num_connections() > 0, 2.0):
             raise RobotError(f"nothing listens to the {self.side} gripper's commands "
                              f"({self._pub.resolved_name})")
+        gone = self.robot.driver_check(f"the {self.side} gripper's '{command}'")
         with self._lock:
             self._sequence += 1
             seq = self._sequence
@@ -352,16 +430,16 @@ class Gripper:
         def handled():
             s = self.state()
             return s.command_sequence == seq and s.command_sender == msg.sender
-        if self._echoes and not _wait(handled, 1.0):
+        if self._echoes and not _wait(handled, 1.0, gone=gone):
             self._pub.publish(msg)
-            if not _wait(handled, 1.0):
+            if not _wait(handled, 1.0, gone=gone):
                 # a gripper that does not echo commands: settle on its state alone from now on
                 self._echoes = False
                 rospy.logwarn("the %s gripper does not echo command sequences; waiting on its "
                               "state only", self.side)
         if not self._echoes:
             time.sleep(0.2)
-        if not _wait_robot(lambda: done(self.state()), self.timeout):
+        if not _wait_robot(lambda: done(self.state()), self.timeout, gone=gone):
             s = self.state()
             raise RobotError(f"the {self.side} gripper did not finish '{command}' in "
                              f"{self.timeout:.0f} s of the robot's time (position "

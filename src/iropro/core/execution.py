@@ -230,6 +230,17 @@ class ArmDriver:
         """Run a trajectory to its end; raise MotionError on failure, Cancelled when stopped."""
         raise NotImplementedError
 
+    def watch_robot(self, on: bool) -> None:
+        """While on (one execution of a plan), a restart of the robot (its driver) fails every
+        later motion and gripper command with a MotionError that names it: after a restart
+        what the grippers hold, and what the arm did of its last command, are not known to be
+        what the plan left. Off: no such check (teaching, dragging)."""
+
+    def robot_restarted(self) -> str:
+        """The robot's driver when it restarted since watch_robot(True) (e.g. "/sim"), else
+        ""."""
+        return ""
+
 
 class GripperDriver:
     def command(self, arm: str, command: str, position: float) -> None:
@@ -339,8 +350,12 @@ class PlanExecutor:
         if check_perception and check_first and self.perceive is not None and \
                 steps[start:]:
             # the scene may have changed since its initial state was detected
-            perceived = self.perceive([lm for lm in model.state.landmarks.values()
-                                       if lm.kind == KIND_OBJECT])
+            try:
+                perceived = self.perceive([lm for lm in model.state.landmarks.values()
+                                           if lm.kind == KIND_OBJECT])
+            except CoreError as exc:
+                return ExecutionResult(False, 0, f"before step 1: cannot check the scene: {exc}",
+                                       model=model.state)
             mismatches, text = self.compare(model.state, perceived)
             if mismatches:
                 r = ExecutionResult(False, start, f"before step {start + 1}: {text}. The scene "
@@ -382,7 +397,13 @@ class PlanExecutor:
             model.state.apply(action.ground(step.args)[1], f"effect of {step.pddl()}")
             if check_perception and self.perceive is not None:
                 objects = [lm for lm in model.state.landmarks.values() if lm.kind == KIND_OBJECT]
-                perceived = self.perceive(objects)
+                try:
+                    perceived = self.perceive(objects)
+                except CoreError as exc:
+                    return ExecutionResult(False, i + 1, f"after {label}: the step was done but "
+                                                         f"the scene cannot be checked: {exc}. "
+                                                         f"Detect the scene before planning again",
+                                           model=model.state)
                 mismatches, text = self.compare(model.state, perceived)
                 if mismatches:
                     r = ExecutionResult(False, i + 1, f"after {label}: {text}. Detect the "

@@ -360,8 +360,7 @@ class TeachingCore:
         return Reply(f"{len(names)} actions", names=names)
 
     def add_action(self, name: str, arm: str = "left") -> Reply:
-        if arm not in ("left", "right"):
-            raise CoreError(f"arm must be left or right, got '{arm}'")
+        _check_arm(arm)
         with self._operation():
             name = self._new_name(name, "an action", self.store.action_names(self.domain_name))
             a = ActionModel(name, arm=arm)
@@ -482,7 +481,7 @@ class TeachingCore:
         with self._operation():
             self._refuse_if_busy("start a demonstration")
             a = self._action(name or self.current_action)
-            arm = arm or a.arm
+            arm = _check_arm(arm or a.arm)
             p = self._perceive()
             self.recorder.start(a.name, arm, p.state)
             self.world, self.world_notes = p.state, p.notes
@@ -506,7 +505,7 @@ class TeachingCore:
         with self._operation():
             if not self.recorder.active:
                 raise CoreError("no demonstration is running: start one first")
-            arm = arm or self.recorder.demo.arm
+            arm = _check_arm(arm or self.recorder.demo.arm)
             pose = self.robot.tool_pose(arm)
             joints = self.robot.joints(arm)
             kf = self.recorder.save_pose(arm, pose, joints, reference)
@@ -523,8 +522,12 @@ class TeachingCore:
                 if not self.recorder.active:
                     raise CoreError("say which arm's gripper (left or right)")
                 arm = self.recorder.demo.arm
+            _check_arm(arm)
             if command not in ("open", "close"):
                 raise CoreError(f"gripper command must be open or close, got '{command}'")
+            if not isinstance(position, (int, float)) or not 0.0 <= position <= 100.0:
+                raise CoreError(f"gripper position must be from 0 (closed) to 100 (open) %, "
+                                f"got {position!r}")
             if command == "open" and not position:
                 position = 100.0
             hint = self.robot.gripper(arm, command, position)
@@ -1000,6 +1003,7 @@ class TeachingCore:
 
     # ---- planning -----------------------------------------------------------------------------
     def solve(self, name: str = "", time_limit: float = 0.0) -> Reply:
+        check_time_limit(time_limit)
         with self._lock:
             p = self._problem(name or self.current_problem)
             domain = self.domain()
@@ -1106,6 +1110,7 @@ class TeachingCore:
         start, done, replans, check_first = 0, 0, 0, True
         assumed = self._assumed_facts(p)
         recoveries: List[str] = []
+        executor.arms.watch_robot(True)
         try:
             while True:
                 result = executor.execute(plan, model, check_perception, start, check_first,
@@ -1117,8 +1122,19 @@ class TeachingCore:
                 failure = result.message
                 at = result.steps_done            # the step to go on from
                 choice = policy
+                restarted = executor.arms.robot_restarted()
                 if policy == ASK:
                     choice = self._wait_for_choice(failure, at, plan, progress, stop_now)
+                    # the person has seen what happened: go on with the robot as it is now
+                    executor.arms.watch_robot(True)
+                elif restarted and choice == REPLAN:
+                    # what the grippers hold and what the arm did of its last command are not
+                    # known after a restart: the person checks the robot, then plans again
+                    why = (f"not recovered by itself: the robot's driver ({restarted}) restarted "
+                           f"during the execution")
+                    recoveries.append(f"{failure}: {why}")
+                    result.message = f"{failure}; {why}"
+                    break
                 if choice == STOP:
                     if policy == ASK:
                         recoveries.append(f"{failure}: stopped, as chosen")
@@ -1173,6 +1189,7 @@ class TeachingCore:
                 plan[:] = list(sol.steps)
                 start, check_first = 0, False
         finally:
+            executor.arms.watch_robot(False)
             self.busy = ""
             with self._choice_lock:
                 self._waiting = None
@@ -1369,6 +1386,28 @@ class TeachingCore:
                 r.problem = p
                 r.lines += language.describe_problem(self.vocabulary, p)
         return r
+
+
+MAX_TIME_LIMIT = 3600.0
+
+
+def _check_arm(arm) -> str:
+    if arm not in ("left", "right"):
+        raise CoreError(f"arm must be left or right, got '{arm}'")
+    return arm
+
+
+def check_time_limit(time_limit, field: str = "time_limit") -> None:
+    """A planning time limit from a request: 0 (the core's default) up to an hour. NaN, an
+    infinity or a negative number would reach the planner's command line and the call's own
+    deadline as they are (no deadline at all, or one in the past)."""
+    try:
+        t = float(time_limit)
+    except (TypeError, ValueError):
+        raise CoreError(f"{field} must be a number of seconds, got {time_limit!r}") from None
+    if not math.isfinite(t) or t < 0 or t > MAX_TIME_LIMIT:
+        raise CoreError(f"{field} must be from 0 (0: the core's ~planner_time_limit) to "
+                        f"{MAX_TIME_LIMIT:.0f} s, got {t:g}")
 
 
 def _no_planner(domain_pddl, problem_pddl, time_limit):
